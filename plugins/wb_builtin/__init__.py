@@ -1,0 +1,1 @@
+"""The workbench's built-in plugins, registered through entry points like any other."""

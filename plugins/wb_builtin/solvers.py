@@ -1,0 +1,176 @@
+"""Built-in level-1 solvers: NBODY's hybrid iterator and scipy's root finders."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from workbench.options import Option
+from workbench.runners.level1 import SolverOutcome
+
+
+class NbodyHybrid:
+    """NBODY's hybrid iterator (TN D-7543, eqs. (93)-(98), l. 846-890).
+
+    * Linear correction (damped Newton-Raphson) when tau <= tau* (ERSTAR):
+      dX = chi G^-1 (Y-bar - Y), eq. (98); chi is halved on each failure to reduce tau
+      and reset to 1 after a success; G is regenerated after every improvement (flag N).
+    * Univariate search when tau > tau*, or when linear correction bogs down (``max_cutbacks``
+      halvings of chi without improvement): each x_j in turn, the increment grown until
+      tau rises after falling, then the next variable; each cycle starts with increments
+      reduced by ``search_shrink`` (flag E at the start of each search sequence).
+    * The search yields to linear correction when tau < tau* or when it fails to halve
+      tau within 15 N trajectories (the 15N rule).
+    * When both have failed in turn, linear correction runs with chi = 1 and no test as
+      a last-ditch effort (flag P).
+    """
+
+    description = "NBODY hybrid iterator: univariate search + damped Newton (eqs. 93-98)"
+    options = (
+        Option("max_cutbacks", int, 8, low=1, description="halvings of chi before linear correction is "
+               "judged to have bogged down"),
+        Option("search_shrink", float, 0.3, low=1e-3, high=0.99, description="factor on the univariate "
+               "increments after each full cycle"),
+        Option("last_ditch_runs", int, 6, low=0, description="undamped Newton runs (flag P) before giving up"),
+    )
+
+    def __init__(self, max_cutbacks=8, search_shrink=0.3, last_ditch_runs=6):
+        self.max_cutbacks = max_cutbacks
+        self.search_shrink = search_shrink
+        self.last_ditch_runs = last_ditch_runs
+
+    def solve(self, problem, x0):
+        tol, erstar = problem.spec.tolerance, problem.spec.erstar
+        first = problem.evaluate(x0, partials=True, flag="N")
+        ev = first
+        if ev.tau == np.inf:
+            return SolverOutcome(False, f"the first trajectory failed: {ev.flight.message}", ev)
+        steps = np.array([problem.spec.search_step * (abs(v) if v != 0 else
+                          problem_scale(problem, j)) for j, v in enumerate(x0)])
+        failed_newton = failed_search = False
+        while True:
+            if ev.tau < tol:
+                return SolverOutcome(True, f"converged: tau = {ev.tau:.3g} < {tol:g}", ev)
+            if failed_newton and failed_search:
+                return self._last_ditch(problem, ev, tol)
+            if ev.tau > erstar or failed_newton:
+                ev, improved_enough = self._search(problem, ev, steps, erstar)
+                failed_search = not improved_enough
+                failed_newton = False
+                if ev.G is None and ev.tau >= tol:
+                    ev = problem.evaluate(ev.x, partials=True, flag="N")
+                continue
+            ev, ok = self._newton(problem, ev)
+            if not ok:
+                failed_newton = True
+            else:
+                failed_search = False
+
+    def _newton(self, problem, ev):
+        """One linear-correction cycle from ``ev`` (which has G): True on improvement."""
+        chi = 1.0
+        try:
+            step = np.linalg.solve(ev.G, problem.targets - ev.y)
+        except np.linalg.LinAlgError:
+            step = np.linalg.lstsq(ev.G, problem.targets - ev.y, rcond=None)[0]
+        for _ in range(self.max_cutbacks + 1):
+            trial = problem.evaluate(ev.x + chi * step, partials=True, flag="N")
+            if trial.tau < ev.tau and trial.G is not None:
+                return trial, True
+            chi *= 0.5
+        return ev, False
+
+    def _search(self, problem, ev, steps, erstar):
+        """Univariate search; returns (best evaluation, halved tau within 15N or reached tau*)."""
+        n = len(ev.x)
+        start_tau = ev.tau
+        budget = 15 * n
+        used = 0
+        flag = "E"
+        while used < budget:
+            for j in range(n):
+                s = steps[j]
+                direction_tried = False
+                while used < budget:
+                    x = ev.x.copy()
+                    x[j] += s
+                    trial = problem.evaluate(x, flag=flag)
+                    flag = ""
+                    used += 1
+                    if trial.tau < ev.tau:
+                        ev = trial
+                        s *= 2.0  # increase the increment while tau keeps falling
+                        direction_tried = True
+                        if ev.tau < erstar:
+                            return ev, True
+                        continue
+                    if not direction_tried:
+                        s = -s  # tau rose at once: try the other way
+                        direction_tried = True
+                        continue
+                    break  # tau began to increase after a downward trend: next variable
+                steps[j] = s / 2.0
+            steps *= self.search_shrink
+            if ev.tau < 0.5 * start_tau:
+                return ev, True
+        return ev, ev.tau < 0.5 * start_tau
+
+    def _last_ditch(self, problem, ev, tol):
+        best = ev
+        for _ in range(self.last_ditch_runs):
+            if ev.G is None:
+                break
+            try:
+                step = np.linalg.solve(ev.G, problem.targets - ev.y)
+            except np.linalg.LinAlgError:
+                break
+            ev = problem.evaluate(ev.x + step, partials=True, flag="P")
+            if ev.tau < best.tau:
+                best = ev
+            if ev.tau < tol:
+                return SolverOutcome(True, f"converged in the last-ditch mode: tau = {ev.tau:.3g}", ev)
+        return SolverOutcome(False, f"both schemes bogged down; best tau = {best.tau:.3g}", best)
+
+
+def problem_scale(problem, j):
+    from workbench import quantities as Q
+
+    return Q.get(problem.names[j]).scale
+
+
+class ScipyRoot:
+    """scipy.optimize.root on the weighted residuals W (Y - Y-bar), with the problem's
+    partials (integrated or finite-difference) as the Jacobian."""
+
+    description = "scipy.optimize.root (hybr, lm) on the weighted end-condition residuals"
+    options = (
+        Option("method", str, "hybr", choices=("hybr", "lm"), description="scipy root method"),
+    )
+
+    def __init__(self, method="hybr"):
+        self.method = method
+
+    def solve(self, problem, x0):
+        from scipy.optimize import root
+
+        scale = np.array([abs(v) if v != 0 else problem_scale(problem, j) for j, v in enumerate(x0)])
+        tol = problem.spec.tolerance
+
+        class _Done(Exception):
+            pass
+
+        def fun(u):
+            ev = problem.evaluate(u * scale, partials=True, flag="N")
+            if ev.tau < tol:
+                raise _Done()
+            r = (ev.y - problem.targets) / problem.weights
+            J = ev.G * scale[None, :] / problem.weights[:, None]
+            return r, J
+
+        try:
+            sol = root(fun, x0 / scale, jac=True, method=self.method, options={"xtol": 1e-12})
+            msg = sol.message
+        except _Done:
+            msg = "converged"
+        best = problem.best
+        ok = best is not None and best.tau < tol
+        return SolverOutcome(ok, f"{msg}; tau = {best.tau:.3g}" if best else msg, best)

@@ -1,0 +1,1 @@
+"""The engine: building compiled flights from a case and flying them."""

@@ -1,0 +1,87 @@
+"""Plugin options declared as data: name, type, default, unit, bounds, choices, text.
+
+The same declarations validate the ``use:`` blocks of case files, print in
+``workbench plugins`` and drive the TUI forms.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from .units import UnitError, parse_value
+
+
+@dataclass(frozen=True)
+class Option:
+    name: str
+    type: type = float  # float, int, bool, str
+    default: Any = None
+    unit: str = ""  # unit of a bare number; strings with units are converted to SI
+    low: float | None = None  # bounds in SI
+    high: float | None = None
+    choices: tuple = ()
+    description: str = ""
+    required: bool = False
+
+    def describe(self) -> str:
+        parts = [self.type.__name__]
+        if self.unit:
+            parts.append(self.unit)
+        if self.choices:
+            parts.append("one of " + ", ".join(map(str, self.choices)))
+        if self.low is not None or self.high is not None:
+            parts.append(f"in [{self.low if self.low is not None else '-inf'}, "
+                         f"{self.high if self.high is not None else 'inf'}]")
+        default = "required" if self.required else f"default {self.default!r}"
+        return f"{self.name} ({', '.join(parts)}; {default}): {self.description}"
+
+    def convert(self, raw):
+        """Validated value of a raw YAML value; raises ValueError with the reason."""
+        if self.type is bool:
+            if not isinstance(raw, bool):
+                raise ValueError(f"expected true or false, got {raw!r}")
+            return raw
+        if self.type is str:
+            if not isinstance(raw, str):
+                raise ValueError(f"expected text, got {raw!r}")
+            if self.choices and raw not in self.choices:
+                raise ValueError(f"expected one of {', '.join(self.choices)}, got {raw!r}")
+            return raw
+        if self.type is int:
+            if isinstance(raw, bool) or not isinstance(raw, int):
+                raise ValueError(f"expected an integer, got {raw!r}")
+            value = raw
+        else:
+            try:
+                value = parse_value(raw, self.unit)
+            except UnitError as exc:
+                raise ValueError(str(exc)) from None
+        if self.low is not None and value < self.low:
+            raise ValueError(f"expected a value >= {self.low} {self.unit}".rstrip() + f", got {raw!r}")
+        if self.high is not None and value > self.high:
+            raise ValueError(f"expected a value <= {self.high} {self.unit}".rstrip() + f", got {raw!r}")
+        return value
+
+
+def validate(options: tuple[Option, ...], raw: dict, where) -> dict:
+    """Options dict from a raw mapping; ``where(key, message)`` raises the located error."""
+    known = {o.name: o for o in options}
+    out = {}
+    for key in raw:
+        if key == "use":
+            continue
+        if key not in known:
+            allowed = ", ".join(known) or "none"
+            where(key, f"unknown option {key!r} (options: {allowed})")
+    for opt in options:
+        if opt.name in raw:
+            try:
+                out[opt.name] = opt.convert(raw[opt.name])
+            except ValueError as exc:
+                where(opt.name, str(exc))
+        elif opt.required:
+            where(opt.name, f"missing required option ({opt.describe()})")
+        else:
+            out[opt.name] = opt.default
+    return out

@@ -1,0 +1,84 @@
+"""The plugin registry, filled from entry points, one group per kind.
+
+Built-in plugins are registered exactly as a third-party package registers its own:
+
+.. code-block:: toml
+
+    [project.entry-points."workbench.integrators"]
+    my-rk = "my_package.integrators:MyRK"
+
+Listing names reads only the entry-point metadata; a plugin is imported when it is used
+or described. A plugin that fails to import is reported as a warning and skipped.
+"""
+
+from __future__ import annotations
+
+import warnings
+from importlib.metadata import entry_points
+
+from .errors import PluginError
+
+KINDS = {
+    "forces": "force models (gravity, perturbations, aerodynamics)",
+    "integrators": "trajectory integrators",
+    "solvers": "level-1 boundary-value solvers",
+    "optimizers": "level-2 parameter optimizers",
+    "modes": "analysis modes (runners: trajectory, level 1, ...)",
+}
+
+
+class Registry:
+    """Plugins by kind and name."""
+
+    def __init__(self, extra: dict[str, dict[str, type]] | None = None):
+        self._eps = {kind: {} for kind in KINDS}
+        for kind in KINDS:
+            for ep in entry_points(group=f"workbench.{kind}"):
+                self._eps[kind].setdefault(ep.name, ep)
+        self._loaded: dict[tuple[str, str], type] = {}
+        for kind, plugins in (extra or {}).items():
+            for name, cls in plugins.items():
+                self._eps.setdefault(kind, {})[name] = None
+                self._loaded[(kind, name)] = cls
+
+    def names(self, kind: str) -> list[str]:
+        """Installed names of one kind (imports nothing)."""
+        return sorted(self._eps.get(kind, {}))
+
+    def get(self, kind: str, name: str) -> type:
+        """The plugin class; an unknown name lists the installed ones."""
+        if kind not in self._eps:
+            raise PluginError(f"unknown plugin kind {kind!r} (kinds: {', '.join(KINDS)})")
+        key = (kind, name)
+        if key in self._loaded:
+            return self._loaded[key]
+        ep = self._eps[kind].get(name)
+        if ep is None:
+            installed = ", ".join(self.names(kind)) or "none"
+            raise PluginError(f"unknown {kind[:-1]} plugin {name!r} (installed: {installed})")
+        try:
+            cls = ep.load()
+        except Exception as exc:  # a broken third-party plugin must not stop the program
+            raise PluginError(f"{kind[:-1]} plugin {name!r} ({ep.value}) failed to load: {exc}") from exc
+        self._loaded[key] = cls
+        return cls
+
+    def available(self, kind: str) -> dict[str, type]:
+        """Every loadable plugin of a kind; broken ones warn and are skipped."""
+        out = {}
+        for name in self.names(kind):
+            try:
+                out[name] = self.get(kind, name)
+            except PluginError as exc:
+                warnings.warn(str(exc), stacklevel=2)
+        return out
+
+
+_default: Registry | None = None
+
+
+def default_registry() -> Registry:
+    global _default
+    if _default is None:
+        _default = Registry()
+    return _default

@@ -1,0 +1,29 @@
+"""The one entry point front ends call: run a case in its mode."""
+
+from __future__ import annotations
+
+import time
+
+from ..case.model import Case
+from ..engine.flight import FlightModel
+from ..registry import Registry, default_registry
+from .level1 import run_level1
+from .result import Result
+
+
+def run_trajectory(case: Case, registry: Registry, observer=None, should_stop=None) -> Result:
+    """A single trajectory (NBODY with an empty IA list, l. 653)."""
+    t0 = time.perf_counter()
+    model = FlightModel(case, registry)
+    flight = model.fly(dict(case.inputs))
+    return Result(status="completed" if flight.ok else "failed", message=flight.message,
+                  case_name=case.name, case_file=case.file, mode="trajectory", trajectories=1,
+                  rhs_evaluations=flight.rhs_evaluations, steps=flight.steps,
+                  wall_s=time.perf_counter() - t0, first_flight=flight, final_flight=flight)
+
+
+def run(case: Case, registry: Registry | None = None, observer=None, should_stop=None) -> Result:
+    """Run a case: level 1 if it has a boundary-value problem, else one trajectory."""
+    registry = registry or default_registry()
+    mode = registry.get("modes", case.mode)()
+    return mode.run(case, registry, observer, should_stop)
