@@ -104,7 +104,7 @@ class DOP853Reference:
                 state["theta"] = th
                 rec.counters[K.C_STEPS] += 1
                 K._record(rec.t, rec.y, rec.info, rec.counters, sol.t[i], sol.y[:, i], state["eps"],
-                          K.REC_STEP, th)
+                          K.REC_STEP, th, sol.t[i] - sol.t[i - 1])
             y[:] = sol.y[:, -1]
             seg.t = float(sol.t[-1])
             rec.floats[K.F_THETA] = state["theta"]

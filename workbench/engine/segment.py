@@ -23,7 +23,7 @@ class RecordBuffer:
     def __init__(self, capacity: int = 20000):
         self.t = np.empty(capacity)
         self.y = np.empty((capacity, NY))
-        self.info = np.empty((capacity, 5))  # eps, kind, theta, step number, cutbacks
+        self.info = np.empty((capacity, 6))  # eps, kind, theta, step number, cutbacks, step size
         self.counters = np.zeros(K.N_COUNTERS, dtype=np.int64)
         self.floats = np.zeros(K.N_FLOATS)
 

@@ -229,7 +229,7 @@ def free_time_correction(j, t, y, p, theta, codes, targets, k, f):
 
 
 @njit(cache=True)
-def _record(rec_t, rec_y, rec_info, counters, t, y, eps, kind, theta):
+def _record(rec_t, rec_y, rec_info, counters, t, y, eps, kind, theta, h=0.0):
     n = counters[C_NREC]
     if n >= rec_t.shape[0]:
         counters[C_OVERFLOW] = 1
@@ -242,6 +242,7 @@ def _record(rec_t, rec_y, rec_info, counters, t, y, eps, kind, theta):
     rec_info[n, 2] = theta
     rec_info[n, 3] = counters[C_STEPS]
     rec_info[n, 4] = counters[C_CUTS]
+    rec_info[n, 5] = h
     counters[C_NREC] = n + 1
 
 
@@ -299,7 +300,7 @@ def integrate(
     theta = evaluate(Q_THETA, t, y, p, floats[F_THETA])
     rhs(t, y, p, eps, k, fcur)
     counters[C_FEV] += 1
-    _record(rec_t, rec_y, rec_info, counters, t, y, eps, REC_START, theta)
+    _record(rec_t, rec_y, rec_info, counters, t, y, eps, REC_START, theta, h)
     for j in range(nev):
         armed[j] = ev_arm_codes[j] < 0 or evaluate(ev_arm_codes[j], t, y, p, theta) > ev_arm_values[j]
         g_prev[j] = evaluate(ev_codes[j], t, y, p, theta) - ev_targets[j]
@@ -444,17 +445,17 @@ def integrate(
             counters[C_SWITCHES] += 1
             rhs(t, y, p, eps, k, fcur)
             counters[C_FEV] += 1
-            _record(rec_t, rec_y, rec_info, counters, t, y, eps, REC_SWITCH, theta)
+            _record(rec_t, rec_y, rec_info, counters, t, y, eps, REC_SWITCH, theta, hs)
             phase = 0  # restart the integrator after the interrupt
             h = hs if hs > 0.05 * h else h
             continue
         if hit >= 0:
-            _record(rec_t, rec_y, rec_info, counters, t, y, eps, REC_EVENT, theta)
+            _record(rec_t, rec_y, rec_info, counters, t, y, eps, REC_EVENT, theta, hs)
             counters[C_EVENT] = hit
             floats[F_H] = h
             floats[F_THETA] = theta
             return EVENT, t, eps
-        _record(rec_t, rec_y, rec_info, counters, t, y, eps, kind, theta)
+        _record(rec_t, rec_y, rec_info, counters, t, y, eps, kind, theta, hs)
         floats[F_THETA] = theta
         # next step size
         if phase == 0:

@@ -1,0 +1,219 @@
+"""Command line: ``workbench run | validate | plugins | quantities | tui``.
+
+Data (full-output blocks, the one-line summary, tables) go to stdout, diagnostics to
+stderr. Exit codes: 0 converged (or a single trajectory completed), 1 not converged or
+failed, 2 bad input (the message names file, line, key and the valid choices),
+130 interrupted (the best result so far is still written).
+"""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import sys
+from pathlib import Path
+
+from rich.console import Console
+from rich.live import Live
+from rich.table import Table
+
+from . import __version__
+from . import quantities as Q
+from . import report
+from .errors import WorkbenchError
+from .registry import KINDS, default_registry
+
+out = Console(highlight=False, soft_wrap=True)
+err = Console(stderr=True, highlight=False)
+
+
+def _load(path):
+    from .case import load_case
+
+    return load_case(path)
+
+
+def cmd_validate(args) -> int:
+    bad = 0
+    for path in args.cases:
+        try:
+            case = _load(path)
+        except WorkbenchError as exc:
+            err.print(f"[red]error[/red] {exc}", markup=True)
+            bad += 1
+            continue
+        extra = f", level 1: {len(case.level1.vary)} variables" if case.level1 else ""
+        out.print(f"{path}: ok ({case.mode}, {len(case.stages)} stage(s){extra})")
+    return 2 if bad else 0
+
+
+def cmd_plugins(args) -> int:
+    reg = default_registry()
+    for kind, text in KINDS.items():
+        out.print(f"[bold]{kind}[/bold]: {text}", markup=True)
+        for name in reg.names(kind):
+            try:
+                cls = reg.get(kind, name)
+            except WorkbenchError as exc:
+                out.print(f"  {name}: [red]broken[/red] ({exc})", markup=True)
+                continue
+            out.print(f"  {name}: {getattr(cls, 'description', '')}")
+            if args.describe:
+                for opt in getattr(cls, "options", ()):
+                    out.print(f"      {opt.describe()}")
+                doc = (cls.__doc__ or "").strip()
+                if doc:
+                    for line in doc.splitlines():
+                        out.print(f"      | {line.strip()}")
+    return 0
+
+
+def cmd_quantities(args) -> int:
+    table = Table(title="quantities", show_lines=False)
+    for col in ("name", "kind", "unit", "NBODY", "description"):
+        table.add_column(col)
+    for q in Q.all_quantities():
+        if args.kind and q.kind != args.kind:
+            continue
+        table.add_row(q.name, q.kind, q.unit, q.nbody, q.description)
+    out.print(table)
+    al = Q.aliases()
+    if al:
+        out.print("aliases: " + ", ".join(f"{a} = {n}" for a, n in sorted(al.items())))
+    out.print("stage quantities exist for every stage: stage[2].isp, stage[3].duration, ...")
+    return 0
+
+
+def _summary_table(first) -> Table:
+    t = Table(title="one-line summary", box=None, pad_edge=False)
+    for h in report.summary_header(first):
+        t.add_column(h, justify="right")
+    return t
+
+
+def cmd_run(args) -> int:
+    from .runners import run
+
+    try:
+        case = _load(args.case)
+    except WorkbenchError as exc:
+        err.print(f"error: {exc}")
+        return 2
+    stop = {"flag": False}
+
+    def on_sigint(signum, frame):
+        if stop["flag"]:
+            raise KeyboardInterrupt
+        stop["flag"] = True
+        err.print("interrupt: stopping after the current trajectory (again to abort)")
+
+    old = signal.signal(signal.SIGINT, on_sigint)
+    err.print(f"{case.name}  [{case.mode}]  {case.file}")
+    table = None
+    live = None
+
+    def observer(rec):
+        nonlocal table, live
+        if args.quiet:
+            return
+        if table is None:
+            table = _summary_table(rec)
+            if out.is_terminal:
+                live = Live(table, console=out, refresh_per_second=8, transient=False)
+                live.start()
+            else:
+                out.print("  ".join(report.summary_header(rec)))
+        table.add_row(*report.summary_row(rec))
+        if live is None:
+            out.print("  ".join(report.summary_row(rec)))
+
+    try:
+        result = run(case, observer=observer, should_stop=lambda: stop["flag"])
+    except WorkbenchError as exc:
+        err.print(f"error: {exc}")
+        return 2
+    finally:
+        if live is not None:
+            live.stop()
+        signal.signal(signal.SIGINT, old)
+    if stop["flag"] and result.status not in ("converged", "completed"):
+        result.status = "cancelled"
+    body = dict(case.forces[0].options).get("body", "sun")
+    if not args.quiet and args.full:
+        flights = [("FIRST TRAJECTORY", result.first_flight)]
+        if result.final_flight is not None and result.final_flight is not result.first_flight:
+            flights.append(("CONVERGED TRAJECTORY" if result.converged else "BEST TRAJECTORY",
+                            result.final_flight))
+        for title, fl in flights:
+            if fl is None:
+                continue
+            out.print(f"\n{title}\n")
+            for line in report.full_output(fl, case.output_steps, body):
+                out.print(line)
+        if result.setup:
+            out.print("")
+            for line in report.setup_lines(result.setup):
+                out.print(line)
+    h = result.headline()
+    out.print("")
+    out.print(f"status: {result.status}  ({result.message})")
+    out.print(f"runs: {result.runs}  trajectories: {result.trajectories}  "
+              f"wall: {result.wall_s:.3f} s  rhs evaluations: {result.rhs_evaluations}")
+    for name, value in result.solution.items():
+        out.print(f"  {name} = {report.g(report.shown(name, value))} {Q.get(name).unit}")
+    if h:
+        out.print(f"payload ratio: {h['payload_ratio']:.7f}  delta-v: {h['delta_v']:.3f} m/s  "
+                  f"final mass: {h['final_mass']:.5f} kg")
+    if args.json:
+        result.write_json(args.json)
+        err.print(f"results written to {args.json}")
+    if result.status == "cancelled":
+        return 130
+    return 0 if result.converged else 1
+
+
+def cmd_tui(args) -> int:
+    try:
+        from .tui.app import main as tui_main
+    except ImportError as exc:
+        err.print(f"error: the terminal UI is not available ({exc})")
+        return 2
+    return tui_main(args.paths)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="workbench", description="Trajectory workbench (NBODY, MAESTRO)")
+    ap.add_argument("--version", action="version", version=f"workbench {__version__}")
+    sub = ap.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("run", help="run a case (level 1 if it has one, else one trajectory)")
+    p.add_argument("case")
+    p.add_argument("--json", metavar="FILE", help="write the results contract (JSON)")
+    p.add_argument("--quiet", action="store_true", help="only the closing summary")
+    p.add_argument("--no-full", dest="full", action="store_false",
+                   help="skip the full-output blocks of the first and converged trajectories")
+    p.set_defaults(fn=cmd_run)
+    p = sub.add_parser("validate", help="check case files")
+    p.add_argument("cases", nargs="+")
+    p.set_defaults(fn=cmd_validate)
+    p = sub.add_parser("plugins", help="list installed plugins")
+    p.add_argument("--describe", action="store_true", help="with options and documentation")
+    p.set_defaults(fn=cmd_plugins)
+    p = sub.add_parser("quantities", help="list the quantity catalogue")
+    p.add_argument("--kind", choices=("input", "state", "vehicle"))
+    p.set_defaults(fn=cmd_quantities)
+    p = sub.add_parser("tui", help="open the terminal UI")
+    p.add_argument("paths", nargs="*", default=[str(Path("cases"))])
+    p.set_defaults(fn=cmd_tui)
+    args = ap.parse_args(argv)
+    try:
+        return args.fn(args)
+    except KeyboardInterrupt:
+        err.print("aborted")
+        return 130
+    except WorkbenchError as exc:
+        err.print(f"error: {exc}")
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
