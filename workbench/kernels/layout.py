@@ -50,7 +50,12 @@ P_SOLAR = 6  # 1: power ratio zeta(r) of eq. (8); 0: constant power
 P_TSKIP0 = 8  # engine switches are ignored for TSKIP0 < t < TSKIP1 (l. 1505)
 P_TSKIP1 = 9
 P_RBODY = 10  # reference radius of the central body, m (altitude)
-NP = 16
+# slots 16-39: Earth environment and aerodynamics (oblateness, rotation, atmosphere,
+#              drag and lift tables, exit-area thrust loss)
+# slots 40-63: specified thrust programs and electric-vehicle terms
+P_EARTH0 = 16
+P_THRUST0 = 40
+NP = 64
 
 STEER_OPTIMAL = 0
 STEER_SPECIFIED = 1

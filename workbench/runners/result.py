@@ -108,6 +108,9 @@ class Result:
         return out
 
     def write_json(self, path) -> None:
+        from pathlib import Path
+
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
         with open(path, "w") as fh:
             json.dump(self.to_json(), fh, indent=2)
             fh.write("\n")
