@@ -24,7 +24,7 @@ from .errors import WorkbenchError
 from .registry import KINDS, default_registry
 
 out = Console(highlight=False, soft_wrap=True)
-err = Console(stderr=True, highlight=False)
+err = Console(stderr=True, highlight=False, soft_wrap=True)
 
 
 def _load(path):

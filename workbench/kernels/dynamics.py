@@ -78,13 +78,11 @@ def kappa_dot(y):
 
 
 @njit(cache=True)
-def thrust_direction(y, p, out):
-    """Unit thrust vector T into ``out`` (eq. (48) optimal, eq. (43) specified)."""
+def thrust_direction(y, p):
+    """Unit thrust vector T as a tuple (eq. (48) optimal, eq. (43) specified)."""
     if p[P_STEER] == STEER_OPTIMAL:
         lam = math.sqrt(y[ILV] ** 2 + y[ILV + 1] ** 2 + y[ILV + 2] ** 2)
-        for i in range(3):
-            out[i] = y[ILV + i] / lam
-        return
+        return y[ILV] / lam, y[ILV + 1] / lam, y[ILV + 2] / lam
     rx, ry, rz = y[IR], y[IR + 1], y[IR + 2]
     vx, vy, vz = y[IV], y[IV + 1], y[IV + 2]
     hx, hy, hz = ry * vz - rz * vy, rz * vx - rx * vz, rx * vy - ry * vx
@@ -101,9 +99,9 @@ def thrust_direction(y, p, out):
     beta = p[P_BETA]
     ca, sa = math.cos(alpha), math.sin(alpha)
     sb, cb = math.sin(beta), math.cos(beta)
-    out[0] = ca * vx / vn + sa * sb * hx / hn + sa * cb * bx / bn
-    out[1] = ca * vy / vn + sa * sb * hy / hn + sa * cb * by / bn
-    out[2] = ca * vz / vn + sa * sb * hz / hn + sa * cb * bz / bn
+    return (ca * vx / vn + sa * sb * hx / hn + sa * cb * bx / bn,
+            ca * vy / vn + sa * sb * hy / hn + sa * cb * by / bn,
+            ca * vz / vn + sa * sb * hz / hn + sa * cb * bz / bn)
 
 
 @njit(cache=True)
@@ -130,19 +128,20 @@ def rhs(t, y, p, eps, k, dy):
     zeta, dzeta = power_ratio(r, p)
     optimal = p[P_STEER] == STEER_OPTIMAL
     thrusting = eps != 0.0 and p[P_STEER] <= STEER_SPECIFIED
-    T = np.empty(3)
     if thrusting:
-        thrust_direction(y, p, T)
+        tx, ty, tz = thrust_direction(y, p)
         acc = -c * md0 * zeta / m  # thrust acceleration, eq. (40) with P/P_r = zeta
         mdot = md0 * zeta
     else:
-        T[0] = T[1] = T[2] = 0.0
+        tx = ty = tz = 0.0
         acc = 0.0
         mdot = 0.0
     # state equations (45a)-(45c)
     for i in range(3):
         dy[IR + i] = y[IV + i]
-        dy[IV + i] = -mu * y[IR + i] / r3 + acc * T[i]
+    dy[IV] = -mu * x / r3 + acc * tx
+    dy[IV + 1] = -mu * yy / r3 + acc * ty
+    dy[IV + 2] = -mu * z / r3 + acc * tz
     dy[IM] = mdot
     dy[IC] = 0.0
     dy[IMD] = 0.0
@@ -270,22 +269,19 @@ def jacobian(y, p, eps, A):
     elif thrusting:
         # specified steering: thrust acc * T(R, V) with T from eq. (43)
         acc = -c * md0 * zeta / m
-        T = np.empty(3)
-        thrust_direction(y, p, T)
+        T = thrust_direction(y, p)
         for i in range(3):
             A[IV + i, IM] += -acc / m * T[i]
             A[IV + i, IC] += -md0 * zeta / m * T[i]
             A[IV + i, IMD] += -c * zeta / m * T[i]
         A[IM, IMD] = zeta
         yp = y[:NY].copy()
-        Tp = np.empty(3)
-        Tm = np.empty(3)
         for j in range(6):
             h = 1e-7 * max(abs(y[j]), 1e-3 * math.sqrt(y[j - j % 3] ** 2 + y[j - j % 3 + 1] ** 2 + y[j - j % 3 + 2] ** 2))
             yp[j] = y[j] + h
-            thrust_direction(yp, p, Tp)
+            Tp = thrust_direction(yp, p)
             yp[j] = y[j] - h
-            thrust_direction(yp, p, Tm)
+            Tm = thrust_direction(yp, p)
             yp[j] = y[j]
             for i in range(3):
                 A[IV + i, j] += acc * (Tp[i] - Tm[i]) / (2.0 * h)

@@ -1,0 +1,54 @@
+"""The plugin registry over entry points."""
+
+import sys
+import warnings
+from importlib.metadata import EntryPoint
+
+import pytest
+
+from workbench.errors import PluginError
+from workbench.registry import Registry
+from workbench.options import Option, validate
+
+
+def test_builtins_are_registered_through_entry_points():
+    reg = Registry()
+    assert "point-mass" in reg.names("forces")
+    assert {"nbody-rk4", "dop853"} <= set(reg.names("integrators"))
+    assert {"nbody-hybrid", "scipy-root"} <= set(reg.names("solvers"))
+    assert {"trajectory", "level1"} <= set(reg.names("modes"))
+
+
+def test_unknown_name_lists_installed_ones():
+    with pytest.raises(PluginError) as exc:
+        Registry().get("integrators", "rk45")
+    assert str(exc.value).startswith("unknown integrator plugin 'rk45' (installed: dop853, nbody-rk4")
+
+
+def test_listing_does_not_import_and_broken_plugin_is_skipped():
+    reg = Registry()
+    reg._eps["forces"]["broken"] = EntryPoint("broken", "no_such_module_xyz:Force", "workbench.forces")
+    assert "broken" in reg.names("forces")
+    assert "no_such_module_xyz" not in sys.modules
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        ok = reg.available("forces")
+    assert "broken" not in ok and "point-mass" in ok
+    assert any("broken" in str(w.message) and "failed to load" in str(w.message) for w in caught)
+
+
+def test_options_validate_as_declared():
+    opts = (Option("eref", float, 1e-4, low=1e-14, high=0.1), Option("method", str, "hybr", choices=("hybr", "lm")))
+    errors = []
+
+    def where(key, msg):
+        errors.append((key, msg))
+        raise ValueError(msg)
+
+    assert validate(opts, {"eref": "1e-6"}, where) == {"eref": 1e-6, "method": "hybr"}
+    with pytest.raises(ValueError):
+        validate(opts, {"method": "newton"}, where)
+    assert errors[-1] == ("method", "expected one of hybr, lm, got 'newton'")
+    with pytest.raises(ValueError):
+        validate(opts, {"erefs": 1}, where)
+    assert errors[-1] == ("erefs", "unknown option 'erefs' (options: eref, method)")
