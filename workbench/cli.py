@@ -112,17 +112,24 @@ def cmd_run(args) -> int:
     table = None
     live = None
 
+    from .runners.result import RunRecord, SweepPoint
+
+    points_mode = case.mode in ("level2", "sweep")  # plain lines, interrupted by YIELDS lines
+
     def observer(rec):
         nonlocal table, live
         if args.quiet:
             return
+        if not isinstance(rec, RunRecord):  # a solution of level 2 or a sweep, or a note
+            out.print(report.yields_line(rec) if isinstance(rec, SweepPoint) else rec.text, markup=False)
+            return
         if table is None:
             table = _summary_table(rec)
-            if out.is_terminal:
+            if out.is_terminal and not points_mode:
                 live = Live(table, console=out, refresh_per_second=8, transient=False)
                 live.start()
             else:
-                out.print("  ".join(report.summary_header(rec)))
+                out.print("  ".join(report.summary_header(rec)), markup=False)
         table.add_row(*report.summary_row(rec))
         if live is None:
             out.print("  ".join(report.summary_row(rec)))
@@ -141,6 +148,8 @@ def cmd_run(args) -> int:
     body = dict(case.forces[0].options).get("body", "sun")
     if not args.quiet and args.full:
         flights = [("FIRST TRAJECTORY", result.first_flight)]
+        flights += [(f"SOLUTION AT {report.parameters_text(p.parameters)}", p.flight) for p in result.points
+                     if p.printed and p.flight is not None and p.flight is not result.final_flight]
         if result.final_flight is not None and result.final_flight is not result.first_flight:
             flights.append(("CONVERGED TRAJECTORY" if result.converged else "BEST TRAJECTORY",
                             result.final_flight))
@@ -161,12 +170,23 @@ def cmd_run(args) -> int:
               f"wall: {result.wall_s:.3f} s  rhs evaluations: {result.rhs_evaluations}")
     for name, value in result.solution.items():
         out.print(f"  {name} = {report.g(report.shown(name, value))} {Q.get(name).unit}")
+    if result.criterion:
+        name = result.criterion["name"]
+        out.print(f"criterion: {name} = {report.g(report.shown(name, result.criterion['value']))}"
+                  f"{report.unit_suffix(name)}")
+    if result.points:
+        out.print("")
+        for line in report.points_table(result.points):
+            out.print(line, markup=False)
     if h:
         out.print(f"payload ratio: {h['payload_ratio']:.7f}  delta-v: {h['delta_v']:.3f} m/s  "
                   f"final mass: {h['final_mass']:.5f} kg")
     if args.json:
         result.write_json(args.json)
         err.print(f"results written to {args.json}")
+    if args.csv:
+        result.write_csv(args.csv)
+        err.print(f"points table written to {args.csv}")
     if result.status == "cancelled":
         return 130
     return 0 if result.converged else 1
@@ -188,6 +208,7 @@ def main(argv=None) -> int:
     p = sub.add_parser("run", help="run a case (level 1 if it has one, else one trajectory)")
     p.add_argument("case")
     p.add_argument("--json", metavar="FILE", help="write the results contract (JSON)")
+    p.add_argument("--csv", metavar="FILE", help="write the points of a sweep, grid or level 2 (CSV)")
     p.add_argument("--quiet", action="store_true", help="only the closing summary")
     p.add_argument("--no-full", dest="full", action="store_false",
                    help="skip the full-output blocks of the first and converged trajectories")

@@ -23,6 +23,7 @@ class Option:
     choices: tuple = ()
     description: str = ""
     required: bool = False
+    plugin_kind: str = ""  # a str option naming an installed plugin of this kind (e.g. "atmospheres")
 
     def describe(self) -> str:
         parts = [self.type.__name__]
@@ -30,6 +31,8 @@ class Option:
             parts.append(self.unit)
         if self.choices:
             parts.append("one of " + ", ".join(map(str, self.choices)))
+        if self.plugin_kind:
+            parts.append(f"an installed {self.plugin_kind} plugin")
         if self.low is not None or self.high is not None:
             parts.append(f"in [{self.low if self.low is not None else '-inf'}, "
                          f"{self.high if self.high is not None else 'inf'}]")
@@ -47,6 +50,13 @@ class Option:
                 raise ValueError(f"expected text, got {raw!r}")
             if self.choices and raw not in self.choices:
                 raise ValueError(f"expected one of {', '.join(self.choices)}, got {raw!r}")
+            if self.plugin_kind:
+                from .registry import default_registry
+
+                names = default_registry().names(self.plugin_kind)
+                if raw not in names:
+                    raise ValueError(f"expected one of {', '.join(names) or 'none'} (installed "
+                                     f"{self.plugin_kind} plugins), got {raw!r}")
             return raw
         if self.type is int:
             if isinstance(raw, bool) or not isinstance(raw, int):

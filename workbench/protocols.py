@@ -56,8 +56,48 @@ class Solver(Protocol):
 
 
 @runtime_checkable
+class Atmosphere(Protocol):
+    """An atmosphere model for the ``aerodynamics`` force.
+
+    ``kernel`` is the model code the compiled right-hand side understands
+    (:data:`workbench.kernels.earth_forces.ATM_US1962`, ...): a new model is a kernel change,
+    like a new force term. ``state(altitude)`` gives ``(T, p, rho, a)`` in K, Pa, kg/m^3,
+    m/s for an altitude in m (scalar or array), for reports and checks.
+    """
+
+    description: ClassVar[str]
+    options: ClassVar[tuple[Option, ...]]
+    kernel: ClassVar[int]
+
+    def state(self, altitude): ...
+
+
+@runtime_checkable
+class Optimizer(Protocol):
+    """Optimizes a level-2 criterion (TN D-7543, l. 1139-1181).
+
+    ``optimize(l2)`` drives a :class:`workbench.runners.level2.Level2Problem`:
+    ``l2.evaluate(z)`` (a level-2 evaluation with ``value`` = Gamma and ``score``, the form
+    to minimize, or None where level 1 does not converge) or ``l2.score(z)``, with
+    ``l2.z0()``, ``l2.initial_steps()`` (PERT2), ``l2.lower``/``l2.upper`` (bounds),
+    ``l2.scales`` and ``l2.tolerance`` (|TOL2|), and returns a
+    :class:`workbench.runners.level2.OptimizerOutcome`. MAXNUM and cancellation end it by
+    exceptions the runner handles.
+    """
+
+    description: ClassVar[str]
+    options: ClassVar[tuple[Option, ...]]
+
+    def optimize(self, l2): ...
+
+
+@runtime_checkable
 class Mode(Protocol):
-    """An analysis mode (a runner): trajectory, level 1, later level 2, sweeps, missions."""
+    """An analysis mode (a runner): trajectory, level 1, level 2, sweeps, later missions.
+
+    The observer receives :class:`workbench.runners.result.RunRecord` (one-line records) and,
+    from level 2 and sweeps, :class:`~workbench.runners.result.SweepPoint` (a solution: its
+    YIELDS line) and :class:`~workbench.runners.result.SweepNote` (a line of text)."""
 
     description: ClassVar[str]
     options: ClassVar[tuple[Option, ...]]

@@ -12,7 +12,9 @@ Kinds:
 * ``state``: a compiled trajectory quantity, evaluated at any point (events) and at the
   end of the flight (level-1 end conditions), code into
   :mod:`workbench.kernels.trajectory_quantities`;
-* ``vehicle``: computed from a whole flight (payload ratio, delta-v).
+* ``vehicle``: computed from a whole flight (payload ratio, delta-v);
+* ``target``: ``target.<q>``, the level-1 target of the matched quantity ``q`` (DESIRE),
+  set by sweeps and level 2 (e.g. ``target.r`` in Example 1's multidimensional sweep).
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ import re
 from dataclasses import dataclass
 from typing import Callable
 
+from .kernels import earth_forces as ef
 from .kernels import trajectory_quantities as tq
 
 
@@ -41,6 +44,9 @@ class Quantity:
 _CATALOGUE: dict[str, Quantity] = {}
 _ALIASES: dict[str, str] = {}
 _STAGE_RE = re.compile(r"^stage\[(\d+)\]\.(\w+)$")
+# ``target.<quantity>``: the level-1 target of a matched quantity (NBODY's DESIRE array,
+# COMMON 866-875), addressable by sweeps and level 2 like an input (l. 1179, eq. (135)).
+TARGET_PREFIX = "target."
 
 
 def register(q: Quantity, aliases: tuple[str, ...] = ()) -> Quantity:
@@ -66,6 +72,12 @@ def get(name: str) -> Quantity:
         return Quantity(name, base.kind, base.si_unit, base.unit,
                         base.description.replace("stage 1", f"stage {m.group(1)}"),
                         base.nbody, base.scale)
+    if name.startswith(TARGET_PREFIX):
+        base = get(name[len(TARGET_PREFIX):])
+        if base.kind in ("state", "vehicle"):
+            return Quantity(TARGET_PREFIX + base.name, "target", base.si_unit, base.unit,
+                            f"level-1 target (desired value) of {base.name}", "DESIRE(i), 866-875",
+                            base.scale, path_angle=base.path_angle)
     raise KeyError(name)
 
 
@@ -158,6 +170,58 @@ for i, ax in enumerate("xyz"):
         f"(Lambda/lambda_m), {ax} component: the flyby condition of eq. (69)",
         f"{363 + i}" if i < 2 else "", 0.1)
 
+# --- launch vehicles: Earth-fixed start, stage extras, atmospheric flight -----------------
+_EF = (("latitude", "rad", "deg", "launch-site north latitude phi (geocentric)", "LAT, 45", 1.0),
+       ("longitude", "rad", "deg", "launch-site east longitude (Greenwich at t = 0)", "LONG, 46", 1.0),
+       ("azimuth", "rad", "deg", "launch azimuth sigma, east of north", "AZI, 47", 1.0),
+       ("elevation", "rad", "deg", "elevation gamma of the relative velocity after the vertical rise",
+        "ELEV, 48", 1.0),
+       ("speed", "m/s", "m/s", "Earth-relative speed at lift-off", "VEL0, 49", 1e2),
+       ("altitude", "m", "m", "lift-off altitude above the reference sphere a_e", "ALT0, 50", 1e2),
+       ("vertical_rise", "s", "s", "duration t_v of the closed-form vertical rise, eqs. (128)-(131)",
+        "TKICK, 51", 10.0))
+for key, si, unit, text, nbody, scale in _EF:
+    _inp(f"earth_fixed.{key}", si, unit, text, nbody, scale)
+_inp("stage[1].reference_area", "m^2", "m^2", "aerodynamic reference area S_ref of stage 1",
+     "REFA(i), 1265-1274", 10.0)
+_inp("stage[1].exit_area", "m^2", "m^2", "engine exit area A_e of stage 1 (thrust loss p A_e)",
+     "AEXIT(i), 1282-1291", 1.0)
+_inp("stage[1].mass_drop", "kg", "kg", "mass dropped between the previous stage and stage 1",
+     "VMASS(i) < 0, 398-407", 1e3)
+_inp("stage[1].engine_specific_weight", "1", "1", "engine mass of stage 1 per unit of its "
+     "thrust weight f/g (adds to the structure factor)", "", 0.1)
+_inp("vehicle.tankage_factor", "1", "1", "tankage factor k_t: tank mass per propellant mass, eq. (9)",
+     "KE, 396", 0.1)
+_inp("vehicle.structure_factor", "1", "1", "structure factor k_s: structure over lift-off mass, eq. (10)",
+     "STRUCT, 446", 0.1)
+
+
+def _fd(name, index, si, unit, text, nbody="", scale=1.0, path_angle=False):
+    _st(name, tq.Q_FLIGHT0 + index, si, unit, text, nbody, scale, path_angle)
+
+
+_fd("pressure", ef.FD_PRESSURE, "Pa", "Pa", "ambient pressure (atmosphere model)", "PRESS, 1278", 1e4)
+_fd("density", ef.FD_DENSITY, "kg/m^3", "kg/m^3", "atmospheric density rho", "DENSITY, 1277", 1.0)
+_fd("speed_of_sound", ef.FD_SOUND, "m/s", "m/s", "speed of sound (atmosphere model)", "", 300.0)
+_fd("relative_speed", ef.FD_VR, "m/s", "m/s", "speed relative to the rotating atmosphere, eq. (34)",
+    "VQ, 1304", 1e3)
+_fd("relative_path_angle", ef.FD_RGAMMA, "rad", "deg", "path angle of the relative velocity",
+    "R PATH ANGLE", 1.0, path_angle=True)
+_fd("mach", ef.FD_MACH, "1", "1", "Mach number v_r / a", "VMACH, 1306", 1.0)
+_fd("dynamic_pressure", ef.FD_Q, "Pa", "Pa", "dynamic pressure q = rho v_r^2 / 2, eq. (33)", "Q, 1281", 1e4)
+_fd("drag_coefficient", ef.FD_CD, "1", "1", "drag coefficient C_D, eqs. (23)-(25)", "CD, 1275")
+_fd("lift_coefficient", ef.FD_CL, "1", "1", "lift coefficient C_L, eq. (26)", "CL, 1276")
+_fd("drag_acceleration", ef.FD_DRAG, "m/s^2", "m/s^2", "drag acceleration |D|/m, eq. (32)", "TDRAG, 1299")
+_fd("lift_acceleration", ef.FD_LIFT, "m/s^2", "m/s^2", "lift acceleration l/m, eq. (38)", "TLIFT, 1300")
+_fd("heating_rate", ef.FD_HEAT, "W/m^2 kg", "W/m^2 kg", "heating rate per unit mass rho v_r^3 / m",
+    "HEATR, 1293", 1e-3)
+_fd("thrust_acceleration", ef.FD_PUSH, "m/s^2", "m/s^2", "thrust acceleration a, eq. (40)", "PUSH", 10.0)
+_fd("axial_load", ef.FD_GLOAD, "1", "1", "thrust and aerodynamic acceleration along the vehicle axis, "
+    "in g (9.80665 m/s^2)", "G", 1.0)
+_fd("latitude", ef.FD_LATITUDE, "rad", "deg", "geocentric latitude", "", 1.0)
+_fd("longitude", ef.FD_LONGITUDE, "rad", "deg", "east longitude in the rotating (Earth-fixed) frame", "", 1.0)
+_fd("angle_of_attack", ef.FD_ALPHA, "rad", "deg", "angle between the thrust axis and V_r", "", 1.0)
+
 
 # --- vehicle quantities (from a whole flight) ----------------------------------------
 def _veh(name, si, unit, text, nbody, fn, scale=1.0):
@@ -169,7 +233,78 @@ _veh("final_mass", "kg", "kg", "mass at the end of the flight", "RMASS, 2159",
 _veh("mass_ratio", "1", "1", "final over initial mass, all stages", "TOTAL MASS RATIO",
      lambda f: f.final_mass / f.initial_mass)
 _veh("payload_ratio", "1", "1",
-     "payload ratio (final over initial mass when no net-mass model is given)", "PAYLOAD, 437",
+     "payload ratio m_n/m0: final over initial mass less tankage k_t m_p and structure k_s "
+     "(eqs. (2), (9), (10); launch vehicles l. 300-302); with the electric-spacecraft model the "
+     "net mass over the launch vehicle's reference mass m_n/m_ref, eq. (15)", "PAYLOAD, 437",
      lambda f: f.payload_ratio)
 _veh("delta_v", "m/s", "m/s", "ideal velocity increment, sum over stages of c ln(m_start/m_end)",
      "DELV", lambda f: f.delta_v, 1e4)
+
+
+# --- electric spacecraft (workbench.engine.electric_vehicle; l. 1294-1357) -----------------
+_inp("electric.power", "W", "kW", "electric power at 1 AU P_r (stage 1's thrust input, eq. (7))",
+     "POWER, 397", 1e4)
+_inp("electric.reference_mass", "kg", "kg", "reference mass m_ref: the launch vehicle's payload in "
+     "the parking orbit, eqs. (15)-(16)", "BOOSTM, 382", 1e4)
+_inp("electric.alpha_ps", "kg/W", "kg/kW", "specific mass of the electric propulsion system, eq. (3)",
+     "ALFPOW, 379", 0.03)
+_inp("electric.efficiency_b", "1", "1", "efficiency factor b of eq. (4)", "BE, 380", 1.0)
+_inp("electric.efficiency_d", "m/s", "m/s", "efficiency factor d of eq. (4)", "DE, 381", 1e4)
+_inp("launch.speed", "m/s", "m/s", "launch-vehicle burnout speed v_l, eqs. (16), (59)", "VB1, 429", 1e4)
+_inp("launch.soi_ratio", "1", "1", "departure sphere-of-influence radius over launch radius r_s,d/r_l",
+     "RRAT1, 466", 100.0)
+_inp("launch.circular_speed", "m/s", "m/s", "circular speed of the parking orbit v_c,l", "VC1, 464", 1e4)
+_inp("launch.exhaust_speed", "m/s", "m/s", "launch-vehicle curve-fit parameter c_l, eq. (16)",
+     "VJET1, 431", 1e3)
+_inp("launch.k", "1", "1", "launch-vehicle curve-fit parameter k_l, eq. (16)", "K1, 394", 0.1)
+_inp("spiral.circular_speed", "m/s", "m/s", "circular speed of the orbit the escape spiral starts from, "
+     "eqs. (19), (55)", "VC1, 464", 1e4)
+_inp("capture.speed", "m/s", "m/s", "planetocentric periapsis speed before the retrofire v_r, eqs. (14), (63)",
+     "VB2, 430", 1e4)
+_inp("capture.soi_ratio", "1", "1", "arrival sphere-of-influence radius over periapsis radius r_s,a/r_r",
+     "RRAT2, 467", 100.0)
+_inp("capture.circular_speed", "m/s", "m/s", "circular speed at the capture periapsis v_c,r", "VC2, 465", 1e4)
+_inp("capture.exhaust_speed", "m/s", "m/s", "retro exhaust speed c_r, eq. (11)", "VJET2, 432", 1e3)
+_inp("capture.tankage_factor", "1", "1", "retro tankage factor k_rt, eq. (12)", "K2, 395", 0.1)
+_inp("capture.eccentricity", "1", "1", "eccentricity e_r of the capture orbit, eq. (14)", "ECC2, 461", 1.0)
+
+
+def _el(attr):
+    """A vehicle quantity from the flight's electric summary (NaN without the model)."""
+    def f(flight):
+        e = getattr(flight, "electric", None)
+        return attr(e) if e is not None else float("nan")
+    return f
+
+
+_veh("net_mass_ratio", "1", "1", "net spacecraft mass over the initial mass m_n/m0, eq. (2)", "ML/M1",
+     _el(lambda e: e.budget.m_n))
+_veh("net_mass", "kg", "kg", "net spacecraft mass m_n (gross payload), eq. (1)", "",
+     _el(lambda e: e.budget.m_n * e.m0), 1e3)
+_veh("propulsion_mass_ratio", "1", "1", "propulsion-system mass over the initial mass m_ps/m0, eq. (3)",
+     "MPP/M1", _el(lambda e: e.budget.m_ps))
+_veh("launch_mass_ratio", "1", "1", "initial spacecraft mass over the reference mass m0/m_ref, "
+     "eq. (16) or (19)", "M1/M0", _el(lambda e: e.m0_mref))
+_veh("efficiency", "1", "1", "thruster efficiency eta(c), eq. (4)", "ETAPOW", _el(lambda e: e.eta))
+_veh("jet_power", "W", "kW", "initial jet power eta P_r = -mdot0 c^2/2 at 1 AU", "PJ",
+     _el(lambda e: e.jet_power), 1e4)
+_veh("launch.soi_speed", "m/s", "m/s", "speed at the departure sphere of influence v_s,d, eq. (59)",
+     "VSPH1", _el(lambda e: e.v_sd), 1e3)
+_veh("capture.soi_speed", "m/s", "m/s", "speed at the arrival sphere of influence v_s,a, eq. (63)",
+     "VSPH2", _el(lambda e: e.v_sa), 1e3)
+_veh("capture.delta_v", "m/s", "m/s", "impulsive retro speed change dv_r, eq. (14)", "",
+     _el(lambda e: e.dv_r), 100.0)
+_veh("spiral_time", "s", "d", "duration of the analytic escape spiral t_s, eq. (55)", "TSPIR",
+     _el(lambda e: e.t_spiral), 1e6)
+_veh("mission_time", "s", "d", "flight time plus the escape spiral's time", "TMISSION",
+     _el(lambda e: e.mission_time), 1e7)
+_veh("capsule_ratio", "1", "1", "net mass over the reference mass if the propulsion system and tankage "
+     "are jettisoned before the retro (j = 1)", "CAPSML/M0", _el(lambda e: e.capsule_ratio))
+for _key, _text, _nbody in (
+        ("flow_rate", "optimum initial flow rate (or thrust-to-weight ratio, or power), T_mdot0 of eq. (70a)",
+         "TRAA, 360"),
+        ("isp", "optimum exhaust speed (specific impulse), T_c of eq. (70b)", "TRAC, 359"),
+        ("launch_speed", "optimum launch speed v_l, T_vl of eq. (70c)", "TRAVB1, 361"),
+        ("retro_speed", "optimum retro speed v_r, T_vr of eq. (70d)", "TRAVB2, 362")):
+    _veh(f"transversality.{_key}", "1", "1", f"transversality condition for the {_text}: 0 at the optimum",
+         _nbody, _el(lambda e, k=_key: e.transversality[k]))

@@ -24,6 +24,7 @@ KINDS = {
     "solvers": "level-1 boundary-value solvers",
     "optimizers": "level-2 parameter optimizers",
     "modes": "analysis modes (runners: trajectory, level 1, ...)",
+    "atmospheres": "atmosphere models for the aerodynamics force (compiled model code, Python state)",
 }
 
 

@@ -13,8 +13,10 @@ import numpy as np
 from . import quantities as Q
 from .kernels import rk4_nbody as K
 from .kernels import trajectory_quantities as TQ
+from .kernels import earth_forces as EF
 from .kernels.dynamics import kappa, kappa_dot
-from .kernels.layout import ILM, ILR, ILV, IM, IR, IV, P_MU
+from .kernels.layout import (IC, ILM, ILR, ILV, IM, IMD, IR, IV, P_AEXIT, P_ALPHA, P_ATMOS,
+                             P_BETA, P_MU, P_RBODY, P_REFA, P_STEER, STEER_OPTIMAL, STEER_SPECIFIED)
 from .orbit import elements
 from .units import from_si
 
@@ -39,7 +41,9 @@ def block(flight, i: int, body: str = "SUN") -> list[str]:
     t = float(flight.t[i])
     y = flight.y[i]
     info = flight.info[i]
-    p = flight.params[min(_stage_of(flight, t), len(flight.params) - 1)]
+    if int(info[1]) == K.REC_LIFTOFF:
+        return liftoff_block(flight, i)
+    p = flight.params[min(_stage_of(flight, t, int(info[1]) == K.REC_START), len(flight.params) - 1)]
     R, V = y[IR:IR + 3], y[IV:IV + 3]
     el = elements(R, V, p[P_MU])
     r, v = float(np.linalg.norm(R)), float(np.linalg.norm(V))
@@ -54,6 +58,8 @@ def block(flight, i: int, body: str = "SUN") -> list[str]:
         alfa = math.acos(max(-1.0, min(1.0, float(L @ V) / (lam * v)))) * DEG
         if L[0] * V[1] - L[1] * V[0] < 0:
             alfa = -alfa
+    elif p[P_STEER] == STEER_SPECIFIED:
+        alfa = p[P_ALPHA] * DEG  # the programmed angle (from V_r, or alpha_c with ALPHAC)
     lines = [
         f"STEP= {int(info[3])}. + {int(info[4])}.  ECCENTRICITY= {g(el['e'])}  OMEGA= {g(el['omega'])}  "
         f"V= {g(v)}  R= {g(r)}  REFER={body[:4].upper()}  RECT {2 if abs(R[2]) + abs(V[2]) == 0 else 3}",
@@ -64,6 +70,8 @@ def block(flight, i: int, body: str = "SUN") -> list[str]:
         f"ALFA= {g(alfa)}  PATH ANGLE= {g(gamma * DEG)}  INCL= {g(el['incl'])}  VZ= {g(V[2])}  Z= {g(R[2])}  "
         f"DELT= {g(float(info[5]))}",
     ]
+    if p[P_ATMOS]:
+        lines.extend(atmosphere_lines(t, y, p, float(info[0])))
     if lam > 0:
         psi = TQ.evaluate(TQ.Q_PSI, t, y, p, theta) * DEG
         dpsi = TQ.evaluate(TQ.Q_PSI_DOT, t, y, p, theta) * DEG
@@ -74,7 +82,49 @@ def block(flight, i: int, body: str = "SUN") -> list[str]:
     return lines
 
 
-def _stage_of(flight, t) -> int:
+def atmosphere_lines(t, y, p, eps) -> list[str]:
+    """The two lines of atmospheric flight (l. 1579-1594): BETA, R PATH ANGLE, DRAG, VR, G,
+    PUSH / ALT., MACH NUMBER, LIFT, CD, Q, HEAT (earth_forces.flight_data)."""
+    d = np.empty(EF.N_FLIGHT_DATA)
+    TQ.flight_values(t, y, p, eps, d)
+    return [f"BETA= {g(p[P_BETA] * DEG)}  R PATH ANGLE= {g(d[EF.FD_RGAMMA] * DEG)}  DRAG= {g(d[EF.FD_DRAG])}  "
+            f"VR= {g(d[EF.FD_VR])}  G= {g(d[EF.FD_GLOAD])}  PUSH= {g(d[EF.FD_PUSH])}",
+            f"ALT.= {g(d[EF.FD_ALT])}  MACH NUMBER= {g(d[EF.FD_MACH])}  LIFT= {g(d[EF.FD_LIFT])}  "
+            f"CD= {g(d[EF.FD_CD])}  Q= {g(d[EF.FD_Q])}  HEAT= {g(d[EF.FD_HEAT])}"]
+
+
+def liftoff_block(flight, i) -> list[str]:
+    """The Earth-fixed initial block of a launch (Example 4, l. 2590-2591)."""
+    site = flight.launch or {}
+    y = flight.y[i]
+    a = lambda k: g(site.get(k, 0.0) * DEG)  # noqa: E731
+    return [f"STEP= 0. + 0.  LAT.= {a('latitude')}  LONG.= {a('longitude')}  AZI.= {a('azimuth')}  "
+            f"ELEV.= {a('elevation')}  ALT.= {g(site.get('altitude', 0.0))}",
+            f"TIME= {g(float(flight.t[i]))}  VEL.= {g(site.get('speed', 0.0))}  RMASS= {g(y[IM])}  "
+            f"X= {g(y[IR])}  Y= {g(y[IR + 1])}  Z= {g(y[IR + 2])}"]
+
+
+def stage_header(flight, k: int, y) -> str:
+    """``2 DIMENSIONS 7 DIFF.EQNS. T/W= ISP= PFLOW= REFA= AEXIT=`` at the start of stage k + 1
+    (l. 2592, 2775); T/W is the thrust-to-weight ratio of eq. (22) at the stage start, at
+    sea level for an Earth-fixed lift-off."""
+    p, s = flight.params[k], flight.stages[k]
+    dims = 3 if any(abs(v) > 0 for v in flight.y[:, IR + 2]) or any(abs(v) > 0 for v in flight.y[:, IV + 2]) else 2
+    neq = 14 if p[P_STEER] == STEER_OPTIMAL else 7
+    c, md0 = float(y[IC]), float(y[IMD])
+    p_ae = 0.0
+    if p[P_ATMOS] and p[P_AEXIT]:
+        alt = 0.0 if (k == 0 and flight.launch) else float(np.linalg.norm(y[IR:IR + 3])) - p[P_RBODY]
+        p_ae = EF.atmosphere(int(p[P_ATMOS]), alt)[1] * p[P_AEXIT]
+    tw = (-md0 * c - p_ae) / (s.m_start * EF.G0) if md0 else 0.0
+    return (f"{dims} DIMENSIONS  {neq} DIFF.EQNS.  T/W= {g(tw)}  ISP= {g(c / EF.G0)}  PFLOW= {g(-md0)}  "
+            f"REFA= {g(p[P_REFA])}  AEXIT= {g(p[P_AEXIT])}")
+
+
+def _stage_of(flight, t, start: bool = False) -> int:
+    """Index of the stage of a record at time t; ``start``: the stage that starts there."""
+    if start:
+        return max([k for k, s in enumerate(flight.stages) if s.t_start <= t * (1 + 1e-12)] or [0])
     for k, s in enumerate(flight.stages):
         if t <= s.t_end * (1 + 1e-12):
             return k
@@ -86,18 +136,26 @@ def full_output(flight, steps: int = 0, body: str = "SUN") -> list[str]:
     stage ends, with the interrupt and stage lines of the examples."""
     out: list[str] = []
     stage_end = {round(s.t_end, 6): s for s in flight.stages}
+    headed: set[int] = set()
     for i in range(len(flight.t)):
         kind = int(flight.info[i, 1])
         step = int(flight.info[i, 3])
-        show = kind in (K.REC_START, K.REC_SWITCH, K.REC_EVENT, K.REC_END, K.REC_PRINT) or \
+        show = kind in (K.REC_START, K.REC_SWITCH, K.REC_EVENT, K.REC_END, K.REC_PRINT, K.REC_LIFTOFF) or \
             (steps and step % steps == 0 and kind == K.REC_STEP)
         if not show:
             continue
+        if kind == K.REC_START and flight.params:
+            k = min(_stage_of(flight, float(flight.t[i]), True), len(flight.params) - 1)
+            if k not in headed and (k > 0 or flight.launch is not None):
+                headed.add(k)
+                out.append(stage_header(flight, k, flight.y[i]))
         out.extend(block(flight, i, body))
+        if kind == K.REC_LIFTOFF:
+            continue
         if kind == K.REC_SWITCH:
             out.append("TRAJECTORY INTERRUPT -- engine switch, kappa = 0 (C(LOOKX(5)) = 0)")
         elif kind == K.REC_EVENT:
-            out.append("TRAJECTORY INTERRUPT -- user event")
+            out.append("TRAJECTORY INTERRUPT -- " + _event_text(flight, i))
         out.append("")
         s = stage_end.get(round(float(flight.t[i]), 6))
         if s is not None and kind in (K.REC_END, K.REC_EVENT):
@@ -106,12 +164,30 @@ def full_output(flight, steps: int = 0, body: str = "SUN") -> list[str]:
     return out
 
 
+def _event_text(flight, i) -> str:
+    """``gamma = -1.8491502E-07 deg`` for the user event at record i (NBODY prints
+    ``C(LOOKX(1)) = -1.8491502E-07``, l. 2839)."""
+    t = float(flight.t[i])
+    name = next((q for te, q in flight.events if abs(te - t) <= 1e-9 * max(1.0, abs(t))), None)
+    if name is None:
+        return "user event"
+    q = Q.get(name)
+    p = flight.params[min(_stage_of(flight, t), len(flight.params) - 1)]
+    value = TQ.evaluate(q.code, t, flight.y[i], p, float(flight.info[i, 2]))
+    unit = "" if q.unit in ("", "1") else f" {q.unit}"
+    return f"{name} = {g(shown(name, value))}{unit}"
+
+
 def stage_line(flight, s) -> str:
+    """``PHASE i COMPLETED. DELV= MASS RATIO=``, with the totals and the payload ratio after
+    the last phase (Example 4, l. 2773, 2888)."""
+    line = f"PHASE {s.index} COMPLETED.  DELV= {s.delta_v:.0f}.  MASS RATIO= {s.mass_ratio:.5f}"
+    if s is not flight.stages[-1]:
+        return line
     done = [x for x in flight.stages if x.index <= s.index]
     total_dv = sum(x.delta_v for x in done)
     total_mr = done[-1].m_end / done[0].m_start
-    return (f"PHASE {s.index} COMPLETED.  DELV= {s.delta_v:.0f}.  MASS RATIO= {s.mass_ratio:.5f}  ***  "
-            f"TOTAL DELV= {total_dv:.0f}.  TOTAL MASS RATIO= {total_mr:.5f}  "
+    return (f"{line}  ***  TOTAL DELV= {total_dv:.0f}.  TOTAL MASS RATIO= {total_mr:.5f}  "
             f"PAYLOAD RATIO= {flight.payload_ratio:.5f}")
 
 
@@ -143,3 +219,47 @@ def summary_row(rec) -> list[str]:
 def summary_header(rec) -> list[str]:
     return ["RUN", "", "N", "ERROR", "TIME"] + [f"{k} [{Q.get(k).unit}]" for k in rec.x] + \
         [f"{k} [{Q.get(k).unit}]" for k in rec.y]
+
+
+# --- level 2 and sweeps ----------------------------------------------------------------
+def unit_suffix(name: str) -> str:
+    unit = Q.get(name).unit
+    return "" if unit in ("", "1") else f" {unit}"
+
+
+def parameters_text(values: dict) -> str:
+    """``name = value unit, ...`` in display units (the C(IAA) = ... part of a YIELDS line)."""
+    return ", ".join(f"{k} = {g(shown(k, v))}{unit_suffix(k)}" for k, v in values.items())
+
+
+def yields_line(pt) -> str:
+    """NBODY's solution notation, named by quantity (l. 1616, 1822):
+    ``C(866) = 7.7779999E+11 YIELDS C(437) = 0.5226778 DELV= 31812.287 PAY= 0.5226778``
+    reads ``target.r = 7.7780000E+11 m, ... YIELDS payload_ratio = 0.5226778 DELV= ... PAY= ...``."""
+    head = f"[{pt.progress[0]}/{pt.progress[1]}] " if pt.progress else ""
+    if pt.homotopy is not None:
+        head += f"l_s = {pt.homotopy:.6g}: "
+    head += parameters_text(pt.parameters)
+    if not pt.converged:
+        return f"{head} DID NOT CONVERGE ({pt.message})"
+    return (f"{head} YIELDS {pt.criterion} = {g(shown(pt.criterion, pt.value))}{unit_suffix(pt.criterion)}  "
+            f"DELV= {pt.delta_v:.3f}  PAY= {pt.payload_ratio:.7f}")
+
+
+def points_table(points) -> list[str]:
+    """The points of a sweep, a grid or level 2 as aligned text lines."""
+    if not points:
+        return []
+    names = list(dict.fromkeys(k for p in points for k in p.parameters))
+    crit = points[0].criterion
+    head = ["#", "status", *(f"{k} [{Q.get(k).unit}]" for k in names), "start err", "runs", "traj",
+            f"{crit}", "DELV", "PAY"]
+    rows = []
+    for p in points:
+        rows.append([str(p.index), p.status, *(g(shown(k, p.parameters[k])) if k in p.parameters else ""
+                                               for k in names),
+                     f"{p.start_error:.4g}", str(p.runs), str(p.trajectories),
+                     g(shown(crit, p.value)) if p.converged else "", f"{p.delta_v:.3f}" if p.converged else "",
+                     f"{p.payload_ratio:.7f}" if p.converged else ""])
+    widths = [max(len(r[i]) for r in [head] + rows) for i in range(len(head))]
+    return ["  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in [head] + rows]

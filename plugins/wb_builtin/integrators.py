@@ -7,8 +7,9 @@ from scipy.integrate import solve_ivp
 
 from workbench.kernels import rk4_nbody as K
 from workbench.kernels import trajectory_quantities as TQ
+from workbench.kernels import electric as E
 from workbench.kernels.dynamics import kappa, rhs
-from workbench.kernels.layout import NY, P_COAST, P_STEER, STEER_OPTIMAL
+from workbench.kernels.layout import IR, NY, P_COAST, P_POWER_ZONE, P_SOLAR, P_STEER, STEER_OPTIMAL
 from workbench.options import Option
 
 
@@ -82,6 +83,29 @@ class DOP853Reference:
         optimal_coast = p[P_STEER] == STEER_OPTIMAL and p[P_COAST] != 0.0
         if optimal_coast:
             funcs.append(kap)
+        # the break radii of the solar power curve, eq. (8): the piece in use (p[P_POWER_ZONE])
+        # switches there, with the sensitivity jump, as in the compiled RK4
+        zone_funcs = []
+        if p[P_SOLAR] != 0.0:
+            if p[P_POWER_ZONE] == E.ZONE_FROM_R:
+                p[P_POWER_ZONE] = E.solar_power_zone(float(np.linalg.norm(y[IR:IR + 3])))
+            for low in (E.ZONE_CUT, E.ZONE_PLATEAU):
+                rb = E.solar_power_zone_boundary(low, low + 1)
+
+                def zf(t, yy, rb=rb):
+                    return float(np.linalg.norm(yy[IR:IR + 3])) - rb
+
+                zf.terminal = True
+                zf.low = low
+                zone_funcs.append(zf)
+                funcs.append(zf)
+
+        def zone_directions():
+            z = int(p[P_POWER_ZONE])
+            for zf in zone_funcs:  # falling out of the upper piece, rising out of the lower
+                zf.direction = -1.0 if z == zf.low + 1 else 1.0 if z == zf.low else 0.0
+
+        zone_directions()
         user = []
         for j in range(len(ev.codes)):
             if not ev.active[j]:
@@ -115,6 +139,18 @@ class DOP853Reference:
                 return K.DONE
             fired = [i for i, te in enumerate(sol.t_events) if len(te)]
             i = fired[0]
+            zf = funcs[i] if funcs[i] in zone_funcs else None
+            if zf is not None:
+                fminus = f(seg.t, y)
+                p[P_POWER_ZONE] = zf.low if zf.direction < 0 else zf.low + 1
+                if k:
+                    grad = np.zeros(NY)
+                    grad[IR:IR + 3] = y[IR:IR + 3] / np.linalg.norm(y[IR:IR + 3])
+                    fplus = np.empty(NY)
+                    rhs(seg.t, y[:NY].copy(), p, state["eps"], 0, fplus)
+                    K._saltation(y, k, grad, fminus[:NY], fplus, float(grad @ fminus[:NY]))
+                zone_directions()
+                continue
             if optimal_coast and i == 0:
                 fminus = f(seg.t, y)
                 eps_new = 0.0 if state["eps"] == 1.0 else 1.0
@@ -131,7 +167,7 @@ class DOP853Reference:
                 rec.info[rec.counters[K.C_NREC] - 1, 1] = K.REC_SWITCH
                 kap.direction = -1.0 if eps_new == 1.0 else 1.0
                 continue
-            j = user[i - (1 if optimal_coast else 0)]
+            j = user[i - (1 if optimal_coast else 0) - len(zone_funcs)]
             rec.info[rec.counters[K.C_NREC] - 1, 1] = K.REC_EVENT
             rec.counters[K.C_EVENT] = j
             return K.EVENT

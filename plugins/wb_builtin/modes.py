@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 from workbench.runners.level1 import run_level1
+from workbench.runners.level2 import run_level2
 from workbench.runners.run import run_trajectory
+from workbench.runners.sweep import run_sweep
 
 
 class TrajectoryMode:
@@ -26,3 +28,25 @@ class Level1Mode:
 
     def run(self, case, registry, observer=None, should_stop=None):
         return run_level1(case, registry, observer, should_stop)
+
+
+class Level2Mode:
+    description = "level-2 optimization: extremize a criterion over parameters, level 1 re-solved at each"
+    options = ()
+
+    def applies(self, case):
+        return case.mode == "level2"
+
+    def run(self, case, registry, observer=None, should_stop=None):
+        return run_level2(case, registry, observer, should_stop)
+
+
+class SweepMode:
+    description = "sweeps (manual, automatic, multidimensional) and grids of level-1 or level-2 solutions"
+    options = ()
+
+    def applies(self, case):
+        return case.mode == "sweep"
+
+    def run(self, case, registry, observer=None, should_stop=None):
+        return run_sweep(case, registry, observer, should_stop)

@@ -6,6 +6,7 @@ import numpy as np
 
 from workbench.options import Option
 from workbench.runners.level1 import SolverOutcome
+from workbench.runners.univariate import univariate_cycle
 
 
 class NbodyHybrid:
@@ -80,35 +81,22 @@ class NbodyHybrid:
         return ev, False
 
     def _search(self, problem, ev, steps, erstar):
-        """Univariate search; returns (best evaluation, halved tau within 15N or reached tau*)."""
-        n = len(ev.x)
+        """Univariate search (the routine level 2 shares, l. 1143); returns (best evaluation,
+        halved tau within 15N or reached tau*)."""
         start_tau = ev.tau
-        budget = 15 * n
-        used = 0
-        flag = "E"
-        while used < budget:
-            for j in range(n):
-                s = steps[j]
-                direction_tried = False
-                while used < budget:
-                    x = ev.x.copy()
-                    x[j] += s
-                    trial = problem.evaluate(x, flag=flag)
-                    flag = ""
-                    used += 1
-                    if trial.tau < ev.tau:
-                        ev = trial
-                        s *= 2.0  # increase the increment while tau keeps falling
-                        direction_tried = True
-                        if ev.tau < erstar:
-                            return ev, True
-                        continue
-                    if not direction_tried:
-                        s = -s  # tau rose at once: try the other way
-                        direction_tried = True
-                        continue
-                    break  # tau began to increase after a downward trend: next variable
-                steps[j] = s / 2.0
+        budget = 15 * len(ev.x)
+        used = [0]
+
+        def trial(x, best):
+            t = problem.evaluate(x, flag="E" if used[0] == 0 else "")  # E: start of a search sequence
+            used[0] += 1
+            return t
+
+        while used[0] < budget:
+            ev, reached = univariate_cycle(trial, ev, steps, lambda c, b: c.tau < b.tau,
+                                           may_try=lambda: used[0] < budget, done=lambda b: b.tau < erstar)
+            if reached:
+                return ev, True
             steps *= self.search_shrink
             if ev.tau < 0.5 * start_tau:
                 return ev, True

@@ -17,19 +17,37 @@ from ..options import validate as validate_options
 from ..registry import Registry, default_registry
 from ..units import UnitError, parse_value
 from ..yamlio import load as load_yaml
-from .model import Case, EventSpec, Level1Spec, MatchSpec, PluginUse, StageSpec
+from . import electric as electric_sections
+from . import launch
+from . import thrust_program
+from .model import (Case, EventSpec, Level1Spec, Level2Spec, Level2Variable, MatchSpec, PluginUse,
+                    StageSpec, SweepSpec)
 
 SCHEMA = 1
 PRESETS = {
     "free": 0,
     "cartesian-rendezvous": 1,
     "polar-rendezvous": 2,
+    "optimum-angle-rendezvous": 3,
+    "flyby": 4,
+    "optimum-angle-flyby": 5,
     "free-optimal": 6,
     "free-optimum-angle": 7,
 }
-SUPPORTED_PRESETS = (0, 1, 2, 6, 7)
+SUPPORTED_PRESETS = (0, 1, 2, 3, 4, 5, 6, 7)
+# level1.optimize (OPTC, OPTA, OPTVB1, OPTVB2, l. 1507-1512)
+OPTIMIZE_KEYS = ("flow_rate", "isp", "launch_speed", "retro_speed")
 TOP_KEYS = ("schema", "name", "description", "reference", "model", "vehicle", "initial_state",
-            "costates", "events", "level1", "output")
+            "costates", "events", "level1", "level2", "sweep", "output")
+# keys of the sweep section by scheme (besides the common ones)
+_SWEEP_STEP_KEYS = ("target_error", "max_error", "first_step", "max_growth", "max_cutbacks")
+_SWEEP_COMMON = ("scheme", "criterion", "fit_order", "fit_points", "falter_runs")
+SWEEP_KEYS = {
+    "manual": ("quantity", "values", "points"),
+    "automatic": ("quantity", "values") + _SWEEP_STEP_KEYS,
+    "multidimensional": ("to", "print_at") + _SWEEP_STEP_KEYS,
+    "grid": ("grid", "workers") + _SWEEP_STEP_KEYS,
+}
 
 
 class _Ctx:
@@ -175,7 +193,11 @@ def loads_case(text: str, file: str | None = None, registry: Registry | None = N
 
     # --- vehicle -------------------------------------------------------------------
     vehicle = ctx.mapping(data, "vehicle", "vehicle", required=True)
-    ctx.known(vehicle, ("stages",), "vehicle")
+    ctx.known(vehicle, ("stages", "aerodynamics", "tankage_factor", "structure_factor")
+              + electric_sections.SECTIONS, "vehicle")
+    launch.vehicle_factors(ctx, vehicle, inputs)
+    electric = electric_sections.sections(ctx, vehicle, inputs)
+    mach_tables = launch.mach_tables(ctx, vehicle)
     stages_raw = vehicle.get("stages")
     if not isinstance(stages_raw, list) or not stages_raw:
         ctx.fail(vehicle, "stages", "vehicle.stages", "expected a list of at least one stage")
@@ -188,25 +210,28 @@ def loads_case(text: str, file: str | None = None, registry: Registry | None = N
         if not isinstance(st, dict):
             ctx.fail(stages_raw, i - 1, sp, f"expected a mapping, got {st!r}")
         ctx.known(st, ("duration", "end_time", "mass", "isp", "thrust_to_weight", "flow_rate",
-                       "steering", "coast", "alpha", "beta", "alpha_reference", "step"), sp)
+                       "steering", "coast", "alpha", "beta", "alpha_reference", "step",
+                       "mass_drop", "reference_area", "exit_area", "engine_specific_weight")
+                  + thrust_program.STAGE_KEYS, sp)
         if "duration" in st and "end_time" in st:
             ctx.fail(st, "end_time", f"{sp}.end_time", "give duration or end_time, not both")
         if "end_time" in st:  # NBODY's negative TB: cumulative time of stages 1..i
             end = ctx.number(st, "end_time", f"{sp}.end_time", "s", low=elapsed, strict_low=True)
             duration = end - elapsed
         else:
+            if st.get("duration") is None:
+                ctx.fail(st, "duration" if "duration" in st else None, f"{sp}.duration",
+                         "every stage needs a flight time: duration (TB > 0) or end_time "
+                         "(TB < 0, the total time of stages 1 to i; l. 1301-1302)")
             duration = ctx.number(st, "duration", f"{sp}.duration", "s", low=0.0, strict_low=True,
                                   required=True)
         elapsed += duration
         inputs[f"stage[{i}].duration"] = duration
+        given = electric_sections.thrust_inputs(ctx, st, sp, i, electric)
         mass = ctx.number(st, "mass", f"{sp}.mass", "kg", low=0.0, strict_low=True,
-                          required=(i == 1))
+                          required=(i == 1 and given != ["power"]))
         if mass is not None:
             inputs[f"stage[{i}].mass"] = mass
-        given = [k for k in ("thrust_to_weight", "flow_rate") if k in st]
-        if len(given) > 1:
-            ctx.fail(st, given[1], f"{sp}.{given[1]}",
-                     "enter only one of thrust_to_weight, flow_rate (NBODY l. 1304)")
         steering = ctx.choice(st, "steering", f"{sp}.steering", ("optimal", "specified", "none"),
                               "optimal" if given else "none")
         thrust_input = given[0] if given else "none"
@@ -216,33 +241,53 @@ def loads_case(text: str, file: str | None = None, registry: Registry | None = N
         if thrust_input != "none":
             isp = ctx.number(st, "isp", f"{sp}.isp", "s", low=0.0, strict_low=True, required=True)
             inputs[f"stage[{i}].isp"] = isp
-            inputs[f"stage[{i}].{thrust_input}"] = ctx.number(
-                st, thrust_input, f"{sp}.{thrust_input}", "kg/s" if thrust_input == "flow_rate" else "1",
-                low=0.0)
+            if thrust_input != "power":  # the power is vehicle.electric.power
+                inputs[f"stage[{i}].{thrust_input}"] = ctx.number(
+                    st, thrust_input, f"{sp}.{thrust_input}", "kg/s" if thrust_input == "flow_rate" else "1",
+                    low=0.0)
         else:
             inputs[f"stage[{i}].isp"] = ctx.number(st, "isp", f"{sp}.isp", "s", low=0.0,
                                                    strict_low=True, default=1.0)
+        mass_input = launch.stage_extras(ctx, st, sp, i, inputs)
+        alpha_table, fixed_angles = thrust_program.stage_program(ctx, st, sp, steering, dims)
         stages.append(StageSpec(
-            index=i, thrust_input=thrust_input, mass_input="set" if mass is not None else "continuous",
+            index=i, thrust_input=thrust_input, mass_input=mass_input,
             steering=steering, coast=ctx.flag(st, "coast", f"{sp}.coast", True),
             alpha=ctx.number(st, "alpha", f"{sp}.alpha", "deg", default=0.0),
             beta=ctx.number(st, "beta", f"{sp}.beta", "deg", default=0.0),
             alpha_reference=ctx.choice(st, "alpha_reference", f"{sp}.alpha_reference",
                                        ("velocity", "circumferential"), "velocity"),
-            step=ctx.number(st, "step", f"{sp}.step", "s", low=0.0, strict_low=True)))
+            step=ctx.number(st, "step", f"{sp}.step", "s", low=0.0, strict_low=True),
+            alpha_table=alpha_table, fixed_angles=fixed_angles))
 
     # --- initial state ---------------------------------------------------------------
     init = ctx.mapping(data, "initial_state", "initial_state", required=True)
-    ctx.known(init, ("position", "velocity"), "initial_state")
-    pos = ctx.vector(init, "position", "initial_state.position", "m", dims)
-    vel = ctx.vector(init, "velocity", "initial_state.velocity", "m/s", dims)
-    if pos is None or vel is None:
-        ctx.fail(init, None, "initial_state", "needs position and velocity (Cartesian, l. 1372-1373)")
-    if sum(x * x for x in pos) == 0.0:
-        ctx.fail(init, "position", "initial_state.position", "the position must not be the body centre")
-    for ax, x, vx in zip("xyz", pos, vel):
-        inputs[f"initial.{ax}"] = x
-        inputs[f"initial.v{ax}"] = vx
+    ctx.known(init, ("position", "velocity", "earth_fixed"), "initial_state")
+    initial_form = "earth-fixed" if "earth_fixed" in init else "cartesian"
+    if initial_form == "earth-fixed":
+        if "position" in init or "velocity" in init:
+            ctx.fail(init, "earth_fixed", "initial_state.earth_fixed",
+                     "give position and velocity or earth_fixed, not both")
+        launch.earth_fixed(ctx, init, dims, central_body, inputs)
+    else:
+        pos = ctx.vector(init, "position", "initial_state.position", "m", dims)
+        vel = ctx.vector(init, "velocity", "initial_state.velocity", "m/s", dims)
+        if pos is None or vel is None:
+            ctx.fail(init, None, "initial_state", "needs position and velocity (Cartesian, l. 1372-1373) "
+                     "or earth_fixed (l. 1385-1400)")
+        if sum(x * x for x in pos) == 0.0:
+            ctx.fail(init, "position", "initial_state.position", "the position must not be the body centre")
+        for ax, x, vx in zip("xyz", pos, vel):
+            inputs[f"initial.{ax}"] = x
+            inputs[f"initial.v{ax}"] = vx
+    if initial_form == "earth-fixed" and inputs["earth_fixed.vertical_rise"] > 0.0:
+        if stages[0].thrust_input == "none":
+            ctx.fail(init["earth_fixed"], "vertical_rise", "initial_state.earth_fixed.vertical_rise",
+                     "the vertical rise needs a thrusting first stage (thrust_to_weight or flow_rate)")
+        if inputs["earth_fixed.vertical_rise"] >= inputs["stage[1].duration"]:
+            ctx.fail(init["earth_fixed"], "vertical_rise", "initial_state.earth_fixed.vertical_rise",
+                     f"expected a value below the first stage's duration "
+                     f"({inputs['stage[1].duration']:g} s), got {init['earth_fixed']['vertical_rise']!r}")
 
     # --- costates ------------------------------------------------------------------
     cost = ctx.mapping(data, "costates", "costates")
@@ -302,7 +347,11 @@ def loads_case(text: str, file: str | None = None, registry: Registry | None = N
     # --- level 1 --------------------------------------------------------------------
     level1 = None
     if "level1" in data:
-        level1 = _level1(ctx, data, dims, stages, form, registry)
+        level1 = _level1(ctx, data, dims, stages, form, registry, electric)
+
+    # --- level 2 and sweeps -----------------------------------------------------------
+    level2 = _level2(ctx, data, inputs, level1, registry) if "level2" in data else None
+    sweep = _sweep(ctx, data, inputs, level1, level2) if "sweep" in data else None
 
     # --- output ---------------------------------------------------------------------
     out = ctx.mapping(data, "output", "output")
@@ -317,8 +366,10 @@ def loads_case(text: str, file: str | None = None, registry: Registry | None = N
     return Case(name=name, description=str(data.get("description", "")).strip(), file=file,
                 dimensions=dims, central_body=central_body, forces=forces, integrator=integrator,
                 stages=tuple(stages), inputs=MappingProxyType(inputs), costate_form=form,
-                events=tuple(events), level1=level1, output_steps=steps, output_interval=interval,
-                reference=str(data.get("reference", "")), raw=MappingProxyType(data))
+                events=tuple(events), level1=level1, level2=level2, sweep=sweep,
+                output_steps=steps, output_interval=interval,
+                reference=str(data.get("reference", "")), raw=MappingProxyType(data),
+                initial_form=initial_form, mach_tables=mach_tables, electric=electric)
 
 
 def _state_quantity(ctx, mapping, key, path):
@@ -332,10 +383,10 @@ def _state_quantity(ctx, mapping, key, path):
     return q.name
 
 
-def _level1(ctx, data, dims, stages, form, registry) -> Level1Spec:
+def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spec:
     l1 = ctx.mapping(data, "level1", "level1")
     ctx.known(l1, ("preset", "nopt", "vary", "match", "tolerance", "erstar", "maxnum", "partials",
-                   "perturbation", "search_step", "solver"), "level1")
+                   "perturbation", "search_step", "solver", "nbvp", "optimize"), "level1")
     if "preset" in l1 and "nopt" in l1:
         ctx.fail(l1, "nopt", "level1.nopt", "give preset or nopt, not both")
     if "nopt" in l1:
@@ -354,7 +405,18 @@ def _level1(ctx, data, dims, stages, form, registry) -> Level1Spec:
                  f"NOPT {nopt} is not available yet (available: {', '.join(map(str, SUPPORTED_PRESETS))})")
     if nopt in (2, 3, 4, 5) and dims != 2:
         ctx.fail(l1, "preset", "level1.preset", f"NOPT {nopt} is for 2-dimensional cases (Table IV)")
-    first = stages[0]
+    first = next((s for s in stages if s.steering == "optimal"), stages[0])  # NBVP (l. 1500)
+    nbvp = None
+    if "nbvp" in l1:
+        nbvp = _whole(ctx, l1, "nbvp", "level1.nbvp", 1)
+        if nbvp > len(stages) or stages[nbvp - 1].steering != "optimal":
+            ctx.fail(l1, "nbvp", "level1.nbvp", f"expected the number of an optimally steered stage (the "
+                     f"costates start there; optimal: {', '.join(str(x.index) for x in stages if x.steering == 'optimal') or 'none'}), "
+                     f"got {nbvp!r}")
+        first = stages[nbvp - 1]
+    if nopt in range(1, 6) and electric is not None and electric.power_input:
+        ctx.fail(l1, "nopt" if "nopt" in l1 else "preset", "level1.nopt", f"the power input "
+                 f"(vehicle.electric.power) allows NOPT 0, 6 or 7 only (l. 1307), got NOPT {nopt}")
     match_raw = l1.get("match", {})
     if not isinstance(match_raw, dict):
         ctx.fail(l1, "match", "level1.match", "expected a mapping quantity: target")
@@ -367,9 +429,20 @@ def _level1(ctx, data, dims, stages, form, registry) -> Level1Spec:
     elif nopt == 2:
         vary_auto = ["costate.lambda_v.x", "costate.lambda_v.y", "costate.lambda_r.x", "costate.lambda_r.y"]
         match_auto = ["r", "v", "gamma", "theta"]
+    elif nopt == 3:  # optimum-angle rendezvous: lambda_5 from eq. (68a) at departure
+        vary_auto = ["costate.lambda_v.x", "costate.lambda_v.y", "costate.lambda_r.x"]
+        match_auto = ["r", "v", "gamma"]
+    elif nopt == 4:  # flyby, eqs. (64), (67), (69): theta is the 4th end condition
+        vary_auto = ["costate.lambda_v.x", "costate.lambda_v.y", "costate.lambda_r.x", "costate.lambda_r.y"]
+        match_auto = ["r", "primer_over_lambda_m.x", "primer_over_lambda_m.y", "theta"]
+    elif nopt == 5:  # optimum-angle flyby: lambda_5 from eq. (68a)
+        vary_auto = ["costate.lambda_v.x", "costate.lambda_v.y", "costate.lambda_r.x"]
+        match_auto = ["r", "primer_over_lambda_m.x", "primer_over_lambda_m.y"]
+    # the flyby condition (Lambda/lambda_m)_a = 0 of eq. (69) is the default target (l. 667)
+    default_targets = {"primer_over_lambda_m.x": 0.0, "primer_over_lambda_m.y": 0.0}
     if vary_auto and not first.coast:
         # all-propulsion (COAST=F): the initial flow rate or T/W replaces lambda_1 (Table IV note b)
-        vary_auto[0] = f"stage[1].{first.thrust_input}"
+        vary_auto[0] = f"stage[{first.index}].{first.thrust_input}"
     if vary_auto and form == "alternative" and nopt in (1, 2):
         pass  # the alternative set starts the first trajectory; the preset iterates lambdas
     vary = list(vary_auto)
@@ -388,12 +461,15 @@ def _level1(ctx, data, dims, stages, form, registry) -> Level1Spec:
             ctx.fail(extra, i, f"level1.vary[{i + 1}]", f"{q.name!r} is varied twice")
         vary.append(q.name)
     for name in match_auto:
-        if name not in match_raw:
+        if name not in match_raw and name not in default_targets:
             ctx.fail(l1, "match", "level1.match",
                      f"preset NOPT {nopt} needs a target for {name!r} (targets: {', '.join(match_auto)})")
     matches = []
     order = match_auto + [k for k in match_raw if Q.canonical(str(k)) not in match_auto]
     for key in order:
+        if key not in match_raw:  # a preset's default target
+            matches.append(MatchSpec(key, default_targets[key], None, ctx.marks.line(l1, "match")))
+            continue
         try:
             q = Q.get(str(key))
         except KeyError:
@@ -412,13 +488,17 @@ def _level1(ctx, data, dims, stages, form, registry) -> Level1Spec:
             target = ctx.number(match_raw, key, mp, q.unit, required=True)
             weight = None
         matches.append(MatchSpec(q.name, target, weight, ctx.marks.line(match_raw, key)))
+    optimize = _optimize(ctx, l1, stages, electric, vary, matches)
     if len(vary) != len(matches):
         ctx.fail(l1, None, "level1", f"{len(vary)} varied quantities ({', '.join(vary)}) but "
                  f"{len(matches)} targets ({', '.join(m.quantity for m in matches)}): they must be equal")
     if len(vary) > 10:
         ctx.fail(l1, "vary", "level1.vary", f"at most 10 variables (NBODY l. 649), got {len(vary)}")
     partials = ctx.choice(l1, "partials", "level1.partials", ("auto", "integrated", "finite-difference"),
-                          "finite-difference" if forced_fd else "auto")
+                          "finite-difference" if forced_fd or optimize else "auto")
+    if optimize and partials == "integrated":
+        ctx.fail(l1, "partials", "level1.partials", "the transversality conditions of level1.optimize need "
+                 "finite-difference partials (l. 710): give auto or finite-difference, got 'integrated'")
     solver = ctx.use(l1, "solver", "level1.solver", "solvers", registry, default={"use": "nbody-hybrid"})
     maxnum = l1.get("maxnum", 500)
     if isinstance(maxnum, bool) or not isinstance(maxnum, int) or maxnum < 1:
@@ -430,4 +510,247 @@ def _level1(ctx, data, dims, stages, form, registry) -> Level1Spec:
         maxnum=maxnum, partials=partials,
         perturbation=ctx.number(l1, "perturbation", "level1.perturbation", "1", default=-1e-4),
         search_step=ctx.number(l1, "search_step", "level1.search_step", "1", default=-1e-2),
-        solver=solver)
+        solver=solver, nbvp=nbvp, optimize=optimize)
+
+
+def _optimize(ctx, l1, stages, electric, vary, matches) -> tuple[str, ...]:
+    """``level1.optimize`` (OPTC, OPTA, OPTVB1, OPTVB2; l. 1507-1512): append each (unknown,
+    transversality condition = 0) pair to vary/match, in NBODY's order (isp, flow_rate,
+    launch_speed, retro_speed; Example 3, l. 2311-2317); weights 1 by eq. (94)."""
+    from .electric import OPTIMIZE_NBODY, OPTIMIZE_ORDER, optimize_pair
+
+    raw = l1.get("optimize", [])
+    if not raw:
+        return ()
+    if not isinstance(raw, list):
+        ctx.fail(l1, "optimize", "level1.optimize", f"expected a list of {', '.join(OPTIMIZE_KEYS)}, got {raw!r}")
+    for i, key in enumerate(raw):
+        p = f"level1.optimize[{i + 1}]"
+        if key not in OPTIMIZE_KEYS:
+            ctx.fail(raw, i, p, f"expected one of {', '.join(OPTIMIZE_KEYS)}, got {key!r}")
+        if raw.index(key) != i:
+            ctx.fail(raw, i, p, f"{key!r} is given twice")
+        if electric is None:
+            ctx.fail(raw, i, p, "the transversality conditions (70a)-(70d) hold for the electric-spacecraft "
+                     "mass model only (l. 645): add vehicle.electric")
+        need = {"launch_speed": ("launch", "vehicle.launch"), "retro_speed": ("capture", "vehicle.capture")}
+        if key in need and not getattr(electric, need[key][0]):
+            ctx.fail(raw, i, p, f"optimizing the {key.replace('_', ' ')} ({OPTIMIZE_NBODY[key]}) needs "
+                     f"{need[key][1]}")
+        if stages[0].steering != "optimal" or stages[0].thrust_input == "none":
+            ctx.fail(raw, i, p, "the transversality conditions need an optimally steered, thrusting stage 1")
+    keys = tuple(k for k in OPTIMIZE_ORDER if k in raw)
+    for key in keys:
+        unknown, condition = optimize_pair(key, stages[0].thrust_input)
+        if unknown in vary or condition in [m.quantity for m in matches]:
+            ctx.fail(l1, "optimize", "level1.optimize", f"{unknown!r} or {condition!r} is already in "
+                     f"level1.vary or level1.match; level1.optimize adds the pair ({OPTIMIZE_NBODY[key]})")
+        vary.append(unknown)
+        matches.append(MatchSpec(condition, 0.0, None, ctx.marks.line(l1, "optimize")))
+    return keys
+
+
+# --- level 2 and sweeps: quantities they set, criteria, counts ----------------------------
+def _whole(ctx, mapping, key, path, default, low=1):
+    value = mapping.get(key, default)
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, int) or value < low:
+        ctx.fail(mapping, key, path, f"expected a whole number >= {low}, got {value!r}")
+    return value
+
+
+def _settable(ctx, container, key, path, inputs, level1, section, named_by_key=False):
+    """An input quantity of this case or a level-1 target ``target.<q>`` (DESIRE): the
+    quantities level 2 (IAA) and sweeps (NSWEEP, IAA) may set. The name is the value at
+    ``key``, or the key itself with ``named_by_key`` (``to:``, ``grid:``, ``points:``)."""
+    name = key if named_by_key else container[key] if isinstance(container, list) else container.get(key)
+    try:
+        q = Q.get(str(name))
+    except KeyError:
+        q = None
+    matched = [m.quantity for m in level1.match] if level1 else []
+    ok = q is not None and ((q.kind == "input" and q.name in inputs) or
+                            (q.kind == "target" and q.name[len(Q.TARGET_PREFIX):] in matched))
+    if not ok:
+        allowed = list(inputs) + [Q.TARGET_PREFIX + m for m in matched]
+        ctx.fail(container, key, path, f"{name!r} is not an input or a level-1 target of this case "
+                 f"(allowed: {', '.join(allowed)})")
+    if level1 is not None and q.name in level1.vary:
+        ctx.fail(container, key, path, f"{q.name!r} is a level-1 variable (level1.vary); {section} cannot set it")
+    return q.name
+
+
+def _initial(name, inputs, level1) -> float:
+    """The case's own value of a settable quantity (SI)."""
+    if name.startswith(Q.TARGET_PREFIX):
+        base = name[len(Q.TARGET_PREFIX):]
+        return next(m.target for m in level1.match if m.quantity == base)
+    return inputs[name]
+
+
+def _output_quantity(ctx, mapping, key, path, default):
+    name = mapping.get(key, default)
+    try:
+        q = Q.get(str(name))
+    except KeyError:
+        q = None
+    if q is None or q.kind not in ("state", "vehicle"):
+        ctx.fail(mapping, key, path, f"unknown output quantity {name!r} (valid: {Q.suggest(None, 'vehicle')}, "
+                 f"{Q.suggest(None, 'state')})")
+    return q.name
+
+
+def _level2(ctx, data, inputs, level1, registry) -> Level2Spec:
+    """``level2:`` (l. 1514-1522): vary (IAA, PERT2, bounds), objective (IBB), tolerance (TOL2)."""
+    l2 = ctx.mapping(data, "level2", "level2")
+    ctx.known(l2, ("vary", "objective", "tolerance", "maxnum", "max_error", "max_cutbacks",
+                   "falter_runs", "optimizer"), "level2")
+    raw = l2.get("vary")
+    if not isinstance(raw, list) or not raw:
+        ctx.fail(l2, "vary" if "vary" in l2 else None, "level2.vary",
+                 f"expected a list of quantities to optimize (IAA), e.g. [stage[1].isp], got {raw!r}")
+    if len(raw) > 10:
+        ctx.fail(l2, "vary", "level2.vary", f"at most 10 variables (NBODY l. 1518), got {len(raw)}")
+    vary: list[Level2Variable] = []
+    for i, item in enumerate(raw):
+        p = f"level2.vary[{i + 1}]"
+        pert, low, high = 1e-3, None, None
+        if isinstance(item, dict):
+            ctx.known(item, ("quantity", "perturbation", "low", "high"), p)
+            name = _settable(ctx, item, "quantity", f"{p}.quantity", inputs, level1, "level 2")
+            unit = Q.get(name).unit
+            pert = ctx.number(item, "perturbation", f"{p}.perturbation", "1", default=1e-3)
+            low = ctx.number(item, "low", f"{p}.low", unit)
+            high = ctx.number(item, "high", f"{p}.high", unit)
+            if pert == 0.0:
+                ctx.fail(item, "perturbation", f"{p}.perturbation", "expected a non-zero fraction (PERT2), got 0")
+            if low is not None and high is not None and low >= high:
+                ctx.fail(item, "high", f"{p}.high",
+                         f"expected a value > low ({item.get('low')!r}), got {item['high']!r}")
+        else:
+            name = _settable(ctx, raw, i, p, inputs, level1, "level 2")
+        if name in [v.quantity for v in vary]:
+            ctx.fail(raw, i, p, f"{name!r} is varied twice")
+        vary.append(Level2Variable(name, pert, low, high, ctx.marks.line(raw, i)))
+    tol = ctx.number(l2, "tolerance", "level2.tolerance", "1", default=1e-3)
+    if tol == 0.0:
+        ctx.fail(l2, "tolerance", "level2.tolerance", "TOL2 must not be 0 (> 0 maximises, < 0 minimises)")
+    return Level2Spec(
+        vary=tuple(vary), objective=_output_quantity(ctx, l2, "objective", "level2.objective", "payload_ratio"),
+        tolerance=tol, maxnum=_whole(ctx, l2, "maxnum", "level2.maxnum", None),
+        max_error=ctx.number(l2, "max_error", "level2.max_error", "1", low=0.0, strict_low=True, default=0.3),
+        max_cutbacks=_whole(ctx, l2, "max_cutbacks", "level2.max_cutbacks", 6, low=0),
+        falter_runs=_whole(ctx, l2, "falter_runs", "level2.falter_runs", None),
+        optimizer=ctx.use(l2, "optimizer", "level2.optimizer", "optimizers", registry,
+                          default={"use": "nbody-univariate"}))
+
+
+def _sweep_values(ctx, mapping, key, path, name, required=True):
+    raw = mapping.get(key)
+    if not isinstance(raw, list) or not raw:
+        ctx.fail(mapping, key if key in mapping else None, path, f"expected a non-empty list of values of {name}, "
+                 f"got {raw!r}")
+    unit = Q.get(name).unit
+    return tuple(ctx.number(raw, i, f"{path}[{i + 1}]", unit, required=True) for i in range(len(raw)))
+
+
+def _sweep(ctx, data, inputs, level1, level2) -> SweepSpec:
+    """``sweep:`` (l. 1183-1220, 1524-1544): manual, automatic, multidimensional, or a grid."""
+    sw = ctx.mapping(data, "sweep", "sweep")
+    scheme = sw.get("scheme")
+    if scheme not in SWEEP_KEYS:
+        ctx.fail(sw, "scheme" if "scheme" in sw else None, "sweep.scheme",
+                 f"expected one of {', '.join(SWEEP_KEYS)}, got {scheme!r}")
+    ctx.known(sw, _SWEEP_COMMON + SWEEP_KEYS[scheme], "sweep")
+    if level2 is not None and scheme in ("automatic", "multidimensional"):
+        ctx.fail(sw, "scheme", "sweep.scheme", f"an {scheme} sweep is for level 1 only (l. 1210, 1541); "
+                 "with level 2 use scheme: manual or grid")
+
+    def settable(container, key, path, named_by_key=True):
+        return _settable(ctx, container, key, path, inputs, level1, "a sweep", named_by_key)
+
+    parameter, print_at = "", (1.0,)
+    if scheme in ("manual", "automatic"):
+        if scheme == "manual" and "points" in sw:
+            if "values" in sw:
+                ctx.fail(sw, "values", "sweep.values", "give values (with quantity) or points, not both")
+            quantities, values = _manual_points(ctx, sw, settable, inputs, level1)
+            parameter = quantities[0]
+            if "quantity" in sw:
+                parameter = settable(sw, "quantity", "sweep.quantity", False)
+                if parameter not in quantities:
+                    ctx.fail(sw, "quantity", "sweep.quantity", f"the extrapolation quantity must be set by "
+                             f"the points (set: {', '.join(quantities)}), got {parameter!r}")
+        else:
+            if "quantity" not in sw:
+                ctx.fail(sw, None, "sweep.quantity", "missing the quantity to sweep (NSWEEP / IAA)")
+            parameter = settable(sw, "quantity", "sweep.quantity", False)
+            quantities = (parameter,)
+            values = tuple((v,) for v in _sweep_values(ctx, sw, "values", "sweep.values", parameter))
+    elif scheme == "multidimensional":
+        to = ctx.mapping(sw, "to", "sweep.to", required=True)
+        if not to or len(to) > 10:
+            ctx.fail(sw, "to", "sweep.to", f"expected 1 to 10 quantities with their sought values, got {len(to)}")
+        quantities = tuple(settable(to, k, f"sweep.to.{k}") for k in to)
+        values = (tuple(ctx.number(to, k, f"sweep.to.{k}", Q.get(q).unit, required=True)
+                        for k, q in zip(to, quantities)),)
+        if "print_at" in sw:
+            raw = sw["print_at"]
+            if not isinstance(raw, list) or not raw:
+                ctx.fail(sw, "print_at", "sweep.print_at", f"expected a list of l_s values in (0, 1], got {raw!r}")
+            print_at = tuple(sorted({ctx.number(raw, i, f"sweep.print_at[{i + 1}]", "1", low=0.0, strict_low=True,
+                                                high=1.0, required=True) for i in range(len(raw))} | {1.0}))
+    else:  # grid
+        axes = ctx.mapping(sw, "grid", "sweep.grid", required=True)
+        if not axes:
+            ctx.fail(sw, "grid", "sweep.grid", "expected a mapping quantity: [values]")
+        quantities = tuple(settable(axes, k, f"sweep.grid.{k}") for k in axes)
+        values = tuple(_sweep_values(ctx, axes, k, f"sweep.grid.{k}", q) for k, q in zip(axes, quantities))
+    if len(set(quantities)) != len(quantities):
+        ctx.fail(sw, None, "sweep", f"a quantity is swept twice: {', '.join(quantities)}")
+    if level2 is not None and set(quantities) & {v.quantity for v in level2.vary}:
+        ctx.fail(sw, None, "sweep", "a swept quantity is also a level-2 variable (level2.vary)")
+    max_error = ctx.number(sw, "max_error", "sweep.max_error", "1", low=0.0, strict_low=True, default=0.3)
+    return SweepSpec(
+        scheme=scheme, quantities=quantities, values=values, parameter=parameter, print_at=print_at,
+        criterion=_output_quantity(ctx, sw, "criterion", "sweep.criterion",
+                                   level2.objective if level2 else "payload_ratio"),
+        target_error=ctx.number(sw, "target_error", "sweep.target_error", "1", low=0.0, strict_low=True,
+                                high=max_error, default=min(0.1, max_error)),
+        max_error=max_error,
+        first_step=ctx.number(sw, "first_step", "sweep.first_step", "1", low=0.0, strict_low=True, high=1.0,
+                              default=0.01),
+        max_growth=ctx.number(sw, "max_growth", "sweep.max_growth", "1", low=1.0, default=3.0),
+        max_cutbacks=_whole(ctx, sw, "max_cutbacks", "sweep.max_cutbacks", 8, low=0),
+        fit_order=_whole(ctx, sw, "fit_order", "sweep.fit_order", 1, low=0),
+        fit_points=_whole(ctx, sw, "fit_points", "sweep.fit_points", 2),
+        falter_runs=_whole(ctx, sw, "falter_runs", "sweep.falter_runs", None),
+        workers=_whole(ctx, sw, "workers", "sweep.workers", None), line=ctx.marks.line(data, "sweep"))
+
+
+def _manual_points(ctx, sw, settable, inputs, level1):
+    """``points:`` a list of mappings {quantity: value}; a quantity a point leaves out keeps
+    its value from the point before (NBODY's later data sets, l. 1190-1194)."""
+    raw = sw["points"]
+    if not isinstance(raw, list) or not raw:
+        ctx.fail(sw, "points", "sweep.points", f"expected a list of mappings quantity: value, got {raw!r}")
+    names: list[str] = []
+    parsed = []
+    for i, pt in enumerate(raw):
+        p = f"sweep.points[{i + 1}]"
+        if not isinstance(pt, dict) or not pt:
+            ctx.fail(raw, i, p, f"expected a mapping quantity: value, got {pt!r}")
+        row = {}
+        for k in pt:
+            q = settable(pt, k, f"{p}.{k}")
+            row[q] = ctx.number(pt, k, f"{p}.{k}", Q.get(q).unit, required=True)
+            if q not in names:
+                names.append(q)
+        parsed.append(row)
+    current = {q: _initial(q, inputs, level1) for q in names}
+    values = []
+    for row in parsed:
+        current.update(row)
+        values.append(tuple(current[q] for q in names))
+    return tuple(names), tuple(values)

@@ -11,10 +11,25 @@ from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 
 
+class _Picklable:
+    """Frozen data holding read-only mappings (``MappingProxyType``, which pickle refuses)
+    travels to worker processes (sweep grids) as plain dicts and comes back read-only."""
+
+    _PROXIES: tuple[str, ...] = ()
+
+    def __getstate__(self):
+        return {k: dict(v) if k in self._PROXIES and v is not None else v for k, v in self.__dict__.items()}
+
+    def __setstate__(self, state):
+        for k, v in state.items():
+            object.__setattr__(self, k, MappingProxyType(v) if k in self._PROXIES and v is not None else v)
+
+
 @dataclass(frozen=True)
-class PluginUse:
+class PluginUse(_Picklable):
     """A ``use:`` block: plugin name and validated options."""
 
+    _PROXIES = ("options",)
     name: str
     options: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
 
@@ -26,13 +41,32 @@ class StageSpec:
 
     index: int
     thrust_input: str  # "thrust_to_weight", "flow_rate" or "none"
-    mass_input: str  # "set" (stage[i].mass given) or "continuous"
+    mass_input: str  # "set" (stage[i].mass), "continuous" or "drop" (stage[i].mass_drop)
     steering: str  # "optimal", "specified" or "none" (ballistic)
     coast: bool = True  # coast arcs allowed (COAST), optimal steering only
     alpha: float = 0.0  # rad, specified steering
     beta: float = 0.0  # rad
     alpha_reference: str = "velocity"  # or "circumferential" (ALPHAC)
     step: float | None = None  # initial step, s (STEP(i)); default t_f/100
+    # specified steering: ALFCOE, eq. (41), NBODY word order t_1, a10, a11, a12, t_2, ...,
+    # t_(n+1) (s, rad, rad/s, rad/s^2); empty: the constant alpha
+    alpha_table: tuple[float, ...] = ()
+    # optimal steering restricted to a set of fixed angles (ALF, eqs. (50)-(52)), rad
+    fixed_angles: tuple[float, ...] = ()
+
+
+@dataclass(frozen=True)
+class ElectricSpec:
+    """The structure of NBODY's electric-spacecraft model (l. 1294-1357); its numbers are
+    inputs ``electric.*``, ``launch.*``, ``spiral.*``, ``capture.*`` of :attr:`Case.inputs`
+    (see :mod:`workbench.engine.electric_vehicle`)."""
+
+    solar: bool = False  # SOLAR: power ratio of eq. (8); else constant (nuclear) power
+    jettison: bool = False  # DISPO: j = 1, propulsion system and tankage dropped before the retro
+    power_input: bool = False  # POWER given: stage 1's flow rate from eq. (7), its mass from (16)
+    launch: bool = False  # analytic high-thrust launch, eqs. (15)-(18), (58)-(59)
+    spiral: bool = False  # SPIR: analytic low-thrust escape spiral, eqs. (19), (20), (55)
+    capture: bool = False  # analytic high-thrust capture, eqs. (11)-(14), (62)-(63)
 
 
 @dataclass(frozen=True)
@@ -68,10 +102,81 @@ class Level1Spec:
     perturbation: float = -1e-4  # PERTNR: relative step of finite-difference partials
     search_step: float = -1e-2  # PERTEN: relative initial step of the univariate search
     solver: PluginUse = field(default_factory=lambda: PluginUse("nbody-hybrid"))
+    nbvp: int | None = None  # NBVP: the stage where the boundary-value problem (the costates)
+    # starts; None: the first optimally steered stage (l. 1500)
+    # OPTC, OPTA, OPTVB1, OPTVB2 as given (flow_rate, isp, launch_speed, retro_speed); their
+    # (unknown, condition = 0) pairs are already in vary and match
+    optimize: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
-class Case:
+class Level2Variable:
+    """One level-2 variable z_i (IAA(i), l. 1518) with its initial perturbation PERT2(i)
+    (a fraction of z_i, l. 1522) and optional bounds (SI; used by bounded optimizers and
+    to clip the univariate search)."""
+
+    quantity: str  # an input quantity or a level-1 target ``target.<q>``
+    perturbation: float = 1e-3  # PERT2
+    low: float | None = None
+    high: float | None = None
+    line: int | None = None
+
+
+@dataclass(frozen=True)
+class Level2Spec:
+    """Level 2 (l. 1139-1181, 1514-1522): extremize the criterion Gamma (IBB) over Z (IAA),
+    re-solving level 1 at every change of Z."""
+
+    vary: tuple[Level2Variable, ...]
+    objective: str = "payload_ratio"  # IBB: any output quantity
+    tolerance: float = 1e-3  # TOL2, eq. (134): > 0 maximise, < 0 minimise
+    maxnum: int | None = None  # MAXNUM for levels 1 and 2 together; None: level1.maxnum
+    max_error: float = 0.3  # a change of Z is cut back while the initial level-1 error exceeds it (l. 1153)
+    max_cutbacks: int = 6  # halvings of a change of Z before it counts as a failure
+    falter_runs: int | None = None  # runs (one-line records) per level-1 re-solve; None: automatic
+    optimizer: PluginUse = field(default_factory=lambda: PluginUse("nbody-univariate"))
+
+    @property
+    def maximize(self) -> bool:
+        return self.tolerance > 0.0
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A sweep (l. 1183-1220, 1524-1544), or a grid of independent points (beyond NBODY).
+
+    ``scheme``:
+    * ``manual``: each point of ``values`` solved in turn (NSWEEP), the third on started from
+      a linear extrapolation of X and Z of the two previous solutions (l. 1196);
+    * ``automatic``: the program steps ``quantities[0]`` toward each of ``values`` (SVALUE)
+      aiming at a starting level-1 error ``target_error`` (l. 1202);
+    * ``multidimensional``: all ``quantities`` moved together, S = S1 + l_s (S2 - S1),
+      eq. (135), S2 = ``values[0]``, with printouts at the l_s values ``print_at``;
+    * ``grid``: every combination of the axis values ``values[i]`` of ``quantities[i]``.
+    """
+
+    scheme: str
+    quantities: tuple[str, ...]
+    values: tuple[tuple[float, ...], ...]  # SI; manual: per point; automatic: (s,) per SVALUE;
+    # multidimensional: (S2,); grid: the values of each axis
+    parameter: str = ""  # manual: the quantity the extrapolation runs on (NSWEEP)
+    print_at: tuple[float, ...] = (1.0,)  # multidimensional: l_s values with a full printout
+    criterion: str = "payload_ratio"  # the C(IBB) of the YIELDS lines
+    target_error: float = 0.1  # ERRBAR
+    max_error: float = 0.3
+    first_step: float = 0.01  # relative first step (s2 = 1.01 s1, l. 1198; l_s = 0.01)
+    max_growth: float = 3.0  # largest ratio of two successive steps
+    max_cutbacks: int = 8  # step reductions in a row before the sweep gives up
+    fit_order: int = 1  # MORDER
+    fit_points: int = 2  # MAXPTS
+    falter_runs: int | None = None  # runs per point before the iteration "falters"
+    workers: int | None = None  # grid: processes (None: one per CPU; 1: in this process)
+    line: int | None = None
+
+
+@dataclass(frozen=True)
+class Case(_Picklable):
+    _PROXIES = ("inputs", "raw")
     name: str
     description: str
     file: str | None
@@ -84,13 +189,24 @@ class Case:
     costate_form: str  # "direct" (LAMDA) or "alternative" (PS, DPS, KAPPA, DKAPPA, LAM)
     events: tuple[EventSpec, ...] = ()
     level1: Level1Spec | None = None
+    level2: Level2Spec | None = None
+    sweep: SweepSpec | None = None
     output_steps: int = 0  # STEPS
     output_interval: float = 0.0  # DELMAX, s
     reference: str = ""
     raw: MappingProxyType | None = None  # the parsed YAML, for round trips
+    initial_form: str = "cartesian"  # or "earth-fixed" (MODEI = 4: inputs earth_fixed.*)
+    # Mach tables CD0C, CDIC, CLC of eqs. (24)-(26), NBODY word order M1, a, b, c, M2, ...
+    mach_tables: tuple[tuple[float, ...], ...] = ((), (), ())
+    electric: ElectricSpec | None = None  # the electric-spacecraft model, if any
 
     @property
     def mode(self) -> str:
+        """The runner: ``sweep``, ``level2``, ``level1`` or ``trajectory`` (outermost level first)."""
+        if self.sweep is not None:
+            return "sweep"
+        if self.level2 is not None:
+            return "level2"
         return "level1" if self.level1 is not None and self.level1.vary else "trajectory"
 
     def with_inputs(self, **changes) -> "Case":

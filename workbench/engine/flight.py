@@ -22,15 +22,20 @@ from ..errors import WorkbenchError
 from ..kernels import rk4_nbody as K
 from ..kernels import trajectory_quantities as TQ
 from ..kernels.dynamics import rhs
+from ..kernels.earth_forces import atmosphere as air_state
 from ..kernels.layout import (
-    IC, ILM, ILR, ILV, IM, IMD, IR, IV, NP, NY, P_ALPHA, P_ALPHAC, P_BETA, P_COAST, P_MU, P_RBODY,
-    P_SOLAR, P_STEER, P_TSKIP0, P_TSKIP1, STEER_NONE, STEER_OPTIMAL, STEER_SPECIFIED,
+    IC, ILC, ILM, ILR, ILV, IM, IMD, IR, IV, MACH_TABLE_LEN, NP, NY, P_AEXIT, P_ALF0, P_ALF_N, P_ALPHA,
+    P_ALPHA_TABLE, P_ALPHA_TIME, P_ALPHAC, P_ATMOS,
+    P_BETA, P_COAST, P_EARTH, P_MACH_TABLES, P_MU, P_RBODY, P_REFA, P_SOLAR, P_STEER, P_TSKIP0,
+    P_TSKIP1, STEER_NONE, STEER_OPTIMAL, STEER_SPECIFIED,
 )
 from ..registry import Registry, default_registry
+from . import earth_fixed, electric_vehicle, vehicle_mass
 from .segment import EventArrays, RecordBuffer, Segment
 
 STATUS_TEXT = {K.DONE: "ok", K.EVENT: "event", K.MAX_STEPS: "step limit reached",
-               K.FAILED: "integration failed (non-finite state or vanishing step)"}
+               K.FAILED: "integration failed (non-finite state or vanishing step)",
+               K.NO_MASS: "the vehicle mass reached zero (thrust too long or too strong)"}
 
 
 @dataclass
@@ -70,6 +75,11 @@ class Flight:
     cutbacks: int
     rhs_evaluations: int
     events: list[tuple[float, str]] = field(default_factory=list)
+    tankage_factor: float = 0.0  # k_t, eq. (9)
+    structure_factor: float = 0.0  # k_s, eq. (10), engine specific weights included
+    launch: dict | None = None  # earth_fixed.* inputs (SI) of an Earth-fixed start
+    electric: "electric_vehicle.ElectricSummary | None" = None  # the electric-spacecraft numbers
+    arrival_speed: float = 0.0  # v_s,a of an analytic capture (eq. (63)): V~ of eq. (62) at arrival
 
     @property
     def final_t(self) -> float:
@@ -97,7 +107,13 @@ class Flight:
 
     @property
     def payload_ratio(self) -> float:
-        return self.final_mass / self.initial_mass
+        """m_n/m_ref of eq. (15) with the electric-spacecraft model; otherwise m_n/m0 of
+        :mod:`workbench.engine.vehicle_mass` (m_f/m0 without k_t, k_s)."""
+        if self.electric is not None:
+            return self.electric.payload_ratio
+        burnt = sum(s.m_start - s.m_end for s in self.stages)
+        return vehicle_mass.payload_ratio(self.initial_mass, self.final_mass, burnt,
+                                          self.tankage_factor, self.structure_factor)
 
     def value(self, name: str) -> float:
         """An output quantity at the end of the flight (SI)."""
@@ -106,7 +122,15 @@ class Flight:
             return float(q.evaluate(self))
         if q.kind != "state":
             raise KeyError(f"{name} is not an output quantity")
-        return float(TQ.evaluate(q.code, self.final_t, self.final_y, self.params[-1], self.final_theta))
+        return float(TQ.evaluate(q.code, self.final_t, self._arrival_y(q.name, self.final_y),
+                                 self.params[-1], self.final_theta))
+
+    def _arrival_y(self, name: str, y: np.ndarray) -> np.ndarray:
+        """The final state as quantity ``name`` sees it: with an analytic capture, v, gamma
+        and the velocity components are those of the modified velocity of eq. (62)."""
+        if self.arrival_speed and name in electric_vehicle.MODIFIED_AT_ARRIVAL:
+            return electric_vehicle.modified_arrival_state(y, self.arrival_speed)
+        return y
 
     def gradient(self, name: str) -> np.ndarray | None:
         """d(quantity)/d(final state) by central differences of the compiled quantity,
@@ -123,16 +147,49 @@ class Flight:
                 continue
             y0 = y[i]
             y[i] = y0 + h
-            fp = TQ.evaluate(q.code, t, y, p, th)
+            fp = TQ.evaluate(q.code, t, self._arrival_y(q.name, y), p, th)
             y[i] = y0 - h
-            fm = TQ.evaluate(q.code, t, y, p, th)
+            fm = TQ.evaluate(q.code, t, self._arrival_y(q.name, y), p, th)
             y[i] = y0
             g[i] = (fp - fm) / (2 * h)
         return g
 
 
+def _failed(message: str) -> Flight:
+    """A flight that could not start (no records beyond an empty state)."""
+    return Flight(ok=False, message=message, t=np.zeros(1), y=np.zeros((1, NY)), info=np.zeros((1, 6)),
+                  stages=[], params=[], sens=None, sens_names=(), switches=0, steps=0, cutbacks=0,
+                  rhs_evaluations=0)
+
+
+def travel_angle_3d(y: np.ndarray) -> None:
+    """Eq. (68b) at departure, in place: (Lambda x V + Lambda_r x R) = 0 fixes lambda_3,
+    lambda_5, lambda_6 (NOPT 7 in 3-D, l. 673); its z row is the 2-D eq. (68a).
+
+    Linear in (lambda_3, lambda_5, lambda_6); the matrix has determinant -x h_z, so the
+    departure must be off the y-z plane with an in-plane angular momentum h_z != 0."""
+    x, yy, z = y[IR:IR + 3]
+    vx, vy, vz = y[IV:IV + 3]
+    l1, l2 = y[ILV], y[ILV + 1]
+    l4 = y[ILR]
+    M = np.array([[-vy, z, -yy], [vx, 0.0, x], [0.0, -x, 0.0]])
+    rhs_ = np.array([-l2 * vz, l1 * vz + l4 * z, -(l1 * vy - l2 * vx + l4 * yy)])
+    if abs(np.linalg.det(M)) < 1e-12 * max(abs(x), 1.0) * max(abs(x * vy - yy * vx), 1.0):
+        raise WorkbenchError("eq. (68b) cannot fix lambda_3, lambda_5, lambda_6 at this departure "
+                             "(x = 0 or no angular momentum about z)")
+    y[ILV + 2], y[ILR + 1], y[ILR + 2] = np.linalg.solve(M, rhs_)
+
+
+def _next_print(t: float, dt: float) -> float:
+    """The next point of the printout grid t = n DELMAX after t (NBODY's grid runs from
+    t = 0 across stages and interrupts: Example 4 prints at 100, 200, 300 s, l. 2599-2633)."""
+    if dt <= 0.0:
+        return 0.0
+    return (math.floor(t / dt * (1.0 + 1e-12)) + 1.0) * dt
+
+
 def _group_norm(y, i):
-    if i in (IM, ILM, IC, IMD):
+    if i in (IM, ILM, IC, IMD, ILC):
         return abs(y[i])
     g = (i // 3) * 3 if i < 6 else (ILV if i < ILR else ILR)
     return float(np.sqrt(y[g] ** 2 + y[g + 1] ** 2 + y[g + 2] ** 2))
@@ -154,6 +211,18 @@ class FlightModel:
         self.integrator = integ_cls(**case.integrator.options)
         self.records = RecordBuffer()
         self.events = self._event_arrays()
+        for k, words in enumerate(case.mach_tables):  # CD0C, CDIC, CLC (eqs. (24)-(26))
+            base = P_MACH_TABLES + k * MACH_TABLE_LEN
+            self.base[base] = (len(words) - 1) // 4 if words else 0
+            self.base[base + 1:base + 1 + len(words)] = words
+        # NBVP: the costates (LAMDA or the alternative set) start with the first optimal stage,
+        # or at the stage level1.nbvp names (l. 1500)
+        self.costate_stage = next((s.index for s in case.stages if s.steering == "optimal"), 1)
+        if case.level1 is not None and case.level1.nbvp:
+            self.costate_stage = case.level1.nbvp
+        # NBODY's electric spacecraft (power, launch, spiral, capture, mass budget)
+        self.electric = electric_vehicle.ElectricVehicle(case) if case.electric is not None else None
+        self.earth_terms = bool(self.base[P_EARTH])  # no analytic Jacobian terms for them
 
     # -- inputs -> compiled data ------------------------------------------------------
     def _event_arrays(self) -> EventArrays:
@@ -168,39 +237,137 @@ class FlightModel:
             arm_values=np.array([e.armed_above if e.armed_quantity else 0.0 for e in evs]),
             active=np.ones(len(evs), dtype=np.int64))
 
-    def stage_params(self, i: int) -> np.ndarray:
+    def stage_params(self, i: int, inputs: Mapping[str, float] | None = None) -> np.ndarray:
         st = self.case.stages[i - 1]
+        inputs = self.case.inputs if inputs is None else inputs
         p = self.base.copy()
+        p[P_REFA] = inputs.get(f"stage[{i}].reference_area", 0.0)
+        p[P_AEXIT] = inputs.get(f"stage[{i}].exit_area", 0.0)
         p[P_STEER] = {"optimal": STEER_OPTIMAL, "specified": STEER_SPECIFIED, "none": STEER_NONE}[st.steering]
         p[P_COAST] = 1.0 if st.coast else 0.0
         p[P_ALPHA], p[P_BETA] = st.alpha, st.beta
         p[P_ALPHAC] = 1.0 if st.alpha_reference == "circumferential" else 0.0
-        p[P_SOLAR] = 0.0
+        p[P_SOLAR] = 1.0 if self.electric is not None and self.electric.spec.solar else 0.0  # eq. (8)
+        if st.alpha_table:  # ALFCOE, eq. (41)
+            p[P_ALPHA_TIME] = 1.0
+            p[P_ALPHA_TABLE] = (len(st.alpha_table) - 1) // 4
+            p[P_ALPHA_TABLE + 1:P_ALPHA_TABLE + 1 + len(st.alpha_table)] = st.alpha_table
+        if st.fixed_angles:  # ALF, eqs. (50)-(52)
+            p[P_ALF_N] = len(st.fixed_angles)
+            p[P_ALF0:P_ALF0 + len(st.fixed_angles)] = st.fixed_angles
         return p
 
-    def _thrust(self, i: int, inputs: Mapping[str, float], m_start: float) -> tuple[float, float]:
-        """Exhaust speed c and flow rate mdot0 (< 0) of stage i, eqs. (6)."""
+    def _time_breaks(self, i: int, t: float, t_end: float) -> list[float]:
+        """Times inside (t, t_end) where stage i's programmed angle may jump (the ALFCOE
+        table's t_i, eq. (41)): the integration stops and restarts there."""
+        table = self.case.stages[i - 1].alpha_table
+        return [b for b in table[0::4] if t < b < t_end * (1.0 - 1e-12)]
+
+    def _thrust(self, i: int, inputs: Mapping[str, float], m_start: float,
+                y: np.ndarray | None = None) -> tuple[float, float]:
+        """Exhaust speed c and flow rate mdot0 (< 0) of stage i, eqs. (6) and (22).
+
+        Eq. (22) adds the back-pressure loss p A_e to the thrust-to-weight ratio, with p the
+        ambient pressure at the stage start ``y``; at an Earth-fixed lift-off (``y`` None)
+        the sea-level pressure, which reproduces Example 4's PFLOW = 6854.8022 kg/s.
+        """
         st = self.case.stages[i - 1]
         c = inputs[f"stage[{i}].isp"] * G0
         if st.thrust_input == "flow_rate":
             md0 = -inputs[f"stage[{i}].flow_rate"]
+        elif st.thrust_input == "power":
+            md0 = self.electric.flow_rate(inputs, c)  # eq. (7) with eta of eq. (4)
         elif st.thrust_input == "thrust_to_weight":
-            md0 = -inputs[f"stage[{i}].thrust_to_weight"] * m_start * G0 / c  # eq. (6)
+            area = inputs.get(f"stage[{i}].exit_area", 0.0)
+            p_ae = 0.0
+            if area and self.base[P_ATMOS]:
+                alt = 0.0 if y is None else float(np.linalg.norm(y[IR:IR + 3])) - self.base[P_RBODY]
+                p_ae = air_state(int(self.base[P_ATMOS]), alt)[1] * area
+            md0 = -(inputs[f"stage[{i}].thrust_to_weight"] * m_start * G0 + p_ae) / c  # eqs. (6), (22)
         else:
             md0 = 0.0
         return c, md0
 
     def initial_state(self, inputs: Mapping[str, float]) -> np.ndarray:
-        """The 16-slot state at departure from input values (SI)."""
+        """The state block where the integration starts (SI): at departure, or at the end
+        of the vertical rise of an Earth-fixed start (:meth:`departure`). With an analytic
+        launch V0 gains v_s,d along the initial primer, eq. (58) (ValueError if v_l does not
+        reach the sphere of influence, eq. (59))."""
+        inputs = self._complete(inputs)
         y = np.zeros(NY)
-        for k, ax in enumerate("xyz"):
-            y[IR + k] = inputs[f"initial.{ax}"]
-            y[IV + k] = inputs[f"initial.v{ax}"]
         m0 = inputs["stage[1].mass"]
-        y[IM] = m0
-        y[IC], y[IMD] = self._thrust(1, inputs, m0)
-        c = y[IC]
-        if self.case.costate_form == "direct":
+        if self.case.initial_form == "earth-fixed":
+            y[IC], y[IMD] = self._thrust(1, inputs, m0)
+            d = self.departure(inputs, y[IC], y[IMD])
+            y[IR:IR + 3], y[IV:IV + 3], y[IM] = d.R, d.V, d.mass
+        else:
+            for k, ax in enumerate("xyz"):
+                y[IR + k] = inputs[f"initial.{ax}"]
+                y[IV + k] = inputs[f"initial.v{ax}"]
+            y[IM] = m0
+            y[IC], y[IMD] = self._thrust(1, inputs, m0, y)
+        if self.electric is not None and self.electric.spec.launch:
+            primer = self._primer0(inputs) if self.costate_stage == 1 else None
+            y[IV:IV + 3] = electric_vehicle.launch_increment(y[IV:IV + 3], primer,
+                                                             self.electric.departure_speed(inputs))
+        if self.costate_stage == 1:
+            self._set_costates(y, inputs)
+        return y
+
+    def seed_costates(self, inputs: dict, vary: Sequence[str]) -> dict:
+        """With the alternative set and a level 1 that iterates LAMDA itself (NOPT 1-5), the
+        alternative set gives the first trajectory's adjoints (l. 689-690): ``costate.*``
+        inputs computed from it at the start of the boundary-value problem."""
+        if self.case.costate_form == "direct" or not any(n.startswith("costate.") for n in vary):
+            return inputs
+        inputs = dict(inputs)
+        if self.costate_stage == 1:
+            y = self.initial_state(inputs)
+        else:  # the state where stage NBVP starts: the first record with a primer
+            f = self.fly(inputs)
+            lam = np.linalg.norm(f.y[:, ILV:ILV + 3], axis=1)
+            y = f.y[int(np.argmax(lam > 0.0))]
+        for k, ax in enumerate("xyz"):
+            inputs[f"costate.lambda_v.{ax}"] = float(y[ILV + k])
+            inputs[f"costate.lambda_r.{ax}"] = float(y[ILR + k])
+        inputs["costate.lambda_m"] = float(y[ILM])
+        return inputs
+
+    def _complete(self, inputs: Mapping[str, float]) -> Mapping[str, float]:
+        """Inputs with what the vehicle model derives from them (the initial mass of eq. (16)
+        with the power input)."""
+        return self.electric.complete(inputs) if self.electric is not None else inputs
+
+    def _primer0(self, inputs: Mapping[str, float]) -> np.ndarray:
+        """Initial primer Lambda_0: LAMDA(1..3), or lambda0 (cos psi0, sin psi0) (74)-(75)."""
+        if self._direct_costates(inputs):
+            return np.array([inputs[f"costate.lambda_v.{ax}"] for ax in "xyz"])
+        lam, psi = inputs["lambda0"], inputs["psi0"]
+        return np.array([lam * math.cos(psi), lam * math.sin(psi), 0.0])
+
+    def _direct_costates(self, inputs: Mapping[str, float]) -> bool:
+        """LAMDA given, or (alternative set with NOPT 1-5) iterated by level 1 from the first
+        trajectory on (l. 690): then ``costate.*`` are among the inputs."""
+        return self.case.costate_form == "direct" or "costate.lambda_v.x" in inputs
+
+    def departure(self, inputs: Mapping[str, float], c: float | None = None,
+                  md0: float | None = None) -> earth_fixed.Departure:
+        """Lift-off and end of the vertical rise of an Earth-fixed start (eqs. (126)-(133))."""
+        m0 = inputs["stage[1].mass"]
+        if c is None:
+            c, md0 = self._thrust(1, inputs, m0)
+        d = earth_fixed.departure(inputs, self.stage_params(1, inputs), m0, c, md0)
+        if self.case.dimensions == 2:  # an equatorial east/west launch: z = 0 up to round-off
+            for v in (d.R, d.V, d.R_liftoff, d.V_liftoff):
+                v[2] = 0.0
+        return d
+
+    def _set_costates(self, y: np.ndarray, inputs: Mapping[str, float]) -> None:
+        """Initial adjoints at the start of the first optimal stage (NBVP, l. 1500), in
+        place: LAMDA, or the alternative set of eqs. (74)-(79) with this state's R, V, m, c."""
+        m0, c = y[IM], y[IC]
+        y[ILC] = 0.0  # (lambda_c)_0 = 0, eq. (73)
+        if self._direct_costates(inputs):
             for k, ax in enumerate("xyz"):
                 y[ILV + k] = inputs[f"costate.lambda_v.{ax}"]
                 y[ILR + k] = inputs[f"costate.lambda_r.{ax}"]
@@ -211,6 +378,8 @@ class FlightModel:
                 if abs(x) < 1e-9 * math.hypot(x, yy):
                     raise WorkbenchError("eq. (68a) cannot fix lambda_5 with the departure on the y axis")
                 y[ILR + 1] = (y[ILV] * vy - y[ILV + 1] * vx + y[ILR] * yy) / x
+            elif self.optimum_angle:
+                travel_angle_3d(y)
         else:
             # alternative set, eqs. (74)-(79); psi_dot in rad/s
             lam, psi, dpsi, kap = (inputs["lambda0"], inputs["psi0"], inputs["psi_dot0"],
@@ -226,15 +395,19 @@ class FlightModel:
             y[ILR] = l2 * dpsi - l1 * m0 * kdot / (c * lam)  # (76)
             y[ILR + 1] = -l1 * dpsi - l2 * m0 * kdot / (c * lam)  # (77)
             y[ILM] = c * lam / m0 - kap  # (78)
-        return y
 
     def stage_entry(self, i: int, y: np.ndarray, inputs: Mapping[str, float]) -> np.ndarray:
-        """State at the start of stage i >= 2: mass set or continuous, new c and flow rate."""
+        """State at the start of stage i >= 2: mass set, continuous or decremented (VMASS < 0),
+        new c and flow rate; the costates if the boundary-value problem starts here."""
         y = y.copy()
         st = self.case.stages[i - 1]
         if st.mass_input == "set":
             y[IM] = inputs[f"stage[{i}].mass"]
-        y[IC], y[IMD] = self._thrust(i, inputs, y[IM])
+        elif st.mass_input == "drop":
+            y[IM] -= inputs[f"stage[{i}].mass_drop"]
+        y[IC], y[IMD] = self._thrust(i, inputs, y[IM], y)
+        if i == self.costate_stage:
+            self._set_costates(y, inputs)
         return y
 
     # -- flying -----------------------------------------------------------------------
@@ -245,14 +418,27 @@ class FlightModel:
         k = len(sens)
         rec = self.records
         rec.reset()
+        inputs = self._complete(inputs)
         y = np.zeros(NY * (1 + k))
-        y[:NY] = self.initial_state(inputs)
+        try:
+            y[:NY] = self.initial_state(inputs)
+        except ValueError as exc:  # e.g. a launch speed below the sphere-of-influence escape
+            return _failed(f"departure: {exc}")
         if k:
             S = self._input_sensitivity(lambda inp: self.initial_state(inp), inputs, sens)
             y[NY:] = S.T.reshape(-1)
         ev = self.events
         ev.active[:] = 1
         t = 0.0
+        launch = None
+        if case.initial_form == "earth-fixed":
+            d = self.departure(inputs, y[IC], y[IMD])
+            y_lift = y[:NY].copy()
+            y_lift[IR:IR + 3], y_lift[IV:IV + 3], y_lift[IM] = d.R_liftoff, d.V_liftoff, inputs["stage[1].mass"]
+            theta = math.atan2(d.R_liftoff[1], d.R_liftoff[0])
+            K._record(rec.t, rec.y, rec.info, rec.counters, 0.0, y_lift, 1.0, K.REC_LIFTOFF, theta, 0.0)
+            rec.floats[K.F_THETA] = theta
+            t, launch = d.t0, d.site
         stages: list[StageSummary] = []
         params: list[np.ndarray] = []
         events: list[tuple[float, str]] = []
@@ -266,18 +452,27 @@ class FlightModel:
                 y[:NY] = self.stage_entry(i, y_prev, inputs)
                 if k:
                     self._map_stage_entry(i, y, y_prev, inputs, sens)
-            p = self.stage_params(i)
+            p = self.stage_params(i, inputs)
             params.append(p)
             duration = inputs[f"stage[{i}].duration"]
-            t_end = t + duration
+            t_start = 0.0 if i == 1 else t  # stage 1 includes the vertical rise
+            t_end = t_start + duration
             eps = K.engine_state(y[:NY], p, 1.0)
             seg = Segment(y=y, t=t, t_end=t_end, p=p, eps=eps, k=k, events=ev, records=rec,
-                          print_dt=case.output_interval, t_print=t + case.output_interval)
+                          print_dt=case.output_interval, t_print=_next_print(t, case.output_interval))
             seg.h = st.step or duration / 100.0  # STEP default t_f/100 (l. 954)
-            m_start = y[IM]
+            m_start = inputs["stage[1].mass"] if i == 1 else y[IM]
             end_flight = False
+            breaks = self._time_breaks(i, t, t_end)
+            seg.t_end = breaks[0] if breaks else t_end
             while True:
                 status = self.integrator.integrate(seg)
+                if status == K.DONE and seg.t_end < t_end:
+                    # a break time of the thrust-angle table: restart there (not a stage end)
+                    rec.info[rec.counters[K.C_NREC] - 1, 1] = K.REC_STEP
+                    breaks.pop(0)
+                    seg.t_end = breaks[0] if breaks else t_end
+                    continue
                 if status == K.EVENT:
                     j = int(rec.counters[K.C_EVENT])
                     e = case.events[j]
@@ -285,6 +480,7 @@ class FlightModel:
                     if e.once:
                         ev.active[j] = 0
                     if e.action == "continue":
+                        seg.t_print = _next_print(seg.t, case.output_interval)
                         continue
                     if k:
                         f = np.zeros(NY * (1 + k))
@@ -296,7 +492,7 @@ class FlightModel:
                     ok, message = False, f"stage {i}: {STATUS_TEXT[status]} at t = {seg.t:.6g} s"
                 break
             t = seg.t
-            stages.append(StageSummary(i, t_end - duration, t, m_start, y[IM], y[IC]))
+            stages.append(StageSummary(i, t_start, t, m_start, y[IM], y[IC]))
             if k and f"stage[{i}].duration" in sens and status == K.DONE:
                 # a later end of stage i moves its end state along f (and the stages after it)
                 f = np.zeros(NY)
@@ -308,11 +504,18 @@ class FlightModel:
             i += 1
         n = int(rec.counters[K.C_NREC])
         S_final = y[NY:].reshape(k, NY).T.copy() if k else None
-        return Flight(ok=ok, message=message, t=rec.t[:n].copy(), y=rec.y[:n].copy(),
-                      info=rec.info[:n].copy(), stages=stages, params=params, sens=S_final,
-                      sens_names=sens, switches=int(rec.counters[K.C_SWITCHES]),
-                      steps=int(rec.counters[K.C_STEPS]), cutbacks=int(rec.counters[K.C_CUTS]),
-                      rhs_evaluations=int(rec.counters[K.C_FEV]), events=events)
+        k_s = vehicle_mass.structure_factor(inputs, stages, [s.thrust_input for s in case.stages])
+        flight = Flight(ok=ok, message=message, t=rec.t[:n].copy(), y=rec.y[:n].copy(),
+                        info=rec.info[:n].copy(), stages=stages, params=params, sens=S_final,
+                        sens_names=sens, switches=int(rec.counters[K.C_SWITCHES]),
+                        steps=int(rec.counters[K.C_STEPS]), cutbacks=int(rec.counters[K.C_CUTS]),
+                        rhs_evaluations=int(rec.counters[K.C_FEV]), events=events,
+                        tankage_factor=inputs.get("vehicle.tankage_factor", 0.0), structure_factor=k_s,
+                        launch=launch)
+        if self.electric is not None and stages:
+            flight.arrival_speed = self.electric.arrival_speed(inputs)
+            flight.electric = self.electric.summary(inputs, flight)
+        return flight
 
     # -- sensitivities of the cheap maps (initial state, stage entry) ---------------------
     @staticmethod
@@ -341,7 +544,9 @@ class FlightModel:
         k = len(sens)
         S = y[NY:].reshape(k, NY).T
         J = np.eye(NY)
-        for s in (IM, IC, IMD):
+        # the costates set at this stage depend on its entry state (eqs. (74)-(79))
+        slots = range(NY) if i == self.costate_stage else (IM, IC, IMD)
+        for s in slots:
             h = 1e-7 * max(abs(y_prev[s]), 1e-12)
             yp, ym = y_prev.copy(), y_prev.copy()
             yp[s] += h

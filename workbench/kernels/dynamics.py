@@ -12,8 +12,13 @@ Equations (TN D-7543):
   ``kappa' = -c (Lambda.Lambda_r) / (m lambda)`` does not depend on the engine state.
 * optimal steering (48): ``T = Lambda / lambda``; engine on-off (49a)-(49b) from the sign
   of kappa, held constant over an integration step and switched at located events.
-* specified steering (43)-(44): ``T = cos a V/|V| + sin a sin b H/|H| + sin a cos b B/|B|``
-  with ``H = R x V``, ``B = V x H``.
+* specified steering (43)-(44): ``T = cos a V_r/|V_r| + sin a sin b H/|H| + sin a cos b B/|B|``
+  with ``H = R x V_r``, ``B = V_r x H`` and V_r the velocity relative to the rotating
+  atmosphere, eq. (34) (V itself when the central body does not rotate).
+* Earth and aerodynamic terms (eqs. (29)-(40)): one call to
+  :func:`workbench.kernels.earth_forces.earth_acceleration`, made only when ``p[P_EARTH]``
+  is set; the adjoint equations ignore them (l. 462) and :func:`jacobian` has no terms
+  for them (level 1 uses finite-difference partials then).
 
 The sensitivity columns obey ``S' = A S`` with ``A = df/dy`` (the variational equations,
 NBODY's eqs. (81a)-(81i) in matrix form); jumps at engine switches are applied by the
@@ -25,9 +30,11 @@ import math
 import numpy as np
 from numba import njit
 
-from .electric import solar_power_ratio, solar_power_ratio_d2r, solar_power_ratio_dr
+from .earth_forces import earth_acceleration
+from .electric import solar_power_ratio_piece
 from .layout import (
     IC,
+    ILC,
     ILM,
     ILR,
     ILV,
@@ -36,10 +43,18 @@ from .layout import (
     IR,
     IV,
     NY,
+    P_ALF0,
+    P_ALF_ACTIVE,
+    P_ALF_N,
     P_ALPHA,
+    P_ALPHA_TABLE,
+    P_ALPHA_TIME,
     P_ALPHAC,
     P_BETA,
+    P_EARTH,
     P_MU,
+    P_OMEGA,
+    P_POWER_ZONE,
     P_SOLAR,
     P_STEER,
     STEER_OPTIMAL,
@@ -48,18 +63,37 @@ from .layout import (
 
 @njit(cache=True)
 def power_ratio(r, p):
-    """Power ratio zeta = P/P_r and d zeta/dr (1/m): 1 for constant power, eq. (8) solar."""
+    """Power ratio zeta = P/P_r and d zeta/dr (1/m): 1 for constant power, eq. (8) solar.
+
+    With solar power the piece of eq. (8) is ``p[P_POWER_ZONE]`` (electric.ZONE_*), held
+    constant over an integration step and switched by the integrator at the located
+    crossings of 0.13 and 0.652 AU; 0 (ZONE_FROM_R) takes the piece that contains r."""
     if p[P_SOLAR] == 0.0:
         return 1.0, 0.0
-    return solar_power_ratio(r), solar_power_ratio_dr(r)
+    z, dz, _ = solar_power_ratio_piece(r, int(p[P_POWER_ZONE]))
+    return z, dz
 
 
 @njit(cache=True)
 def power_ratio_curvature(r, p):
-    """d^2 zeta/dr^2 (1/m^2), eq. (8); 0 for constant power."""
+    """d^2 zeta/dr^2 (1/m^2), eq. (8) (piece ``p[P_POWER_ZONE]``); 0 for constant power."""
     if p[P_SOLAR] == 0.0:
         return 0.0
-    return solar_power_ratio_d2r(r)
+    return solar_power_ratio_piece(r, int(p[P_POWER_ZONE]))[2]
+
+
+@njit(cache=True)
+def alpha_of_time(t, p):
+    """Specified thrust angle alpha(t) = a10 + a11 t + a12 t^2 (rad), eq. (41), from the
+    ALFCOE table at ``p[P_ALPHA_TABLE]`` (n, t_1, (a10, a11, a12)_1, t_2, ..., t_(n+1));
+    set i applies on (t_i, t_(i+1)), the first set before t_1 and the last after t_(n+1)."""
+    base = P_ALPHA_TABLE
+    n = int(p[base])
+    i = 0
+    while i < n - 1 and t >= p[base + 1 + 4 * (i + 1)]:
+        i += 1
+    k = base + 2 + 4 * i
+    return p[k] + t * (p[k + 1] + t * p[k + 2])
 
 
 @njit(cache=True)
@@ -79,18 +113,51 @@ def kappa_dot(y):
 
 @njit(cache=True)
 def thrust_direction(y, p):
-    """Unit thrust vector T as a tuple (eq. (48) optimal, eq. (43) specified)."""
+    """Unit thrust vector T as a tuple: eq. (48) optimal, eq. (43) specified; with a set of
+    fixed angles (ALF, eqs. (50)-(52)) the angle ``p[P_ALF_ACTIVE]`` of the set."""
     if p[P_STEER] == STEER_OPTIMAL:
+        if p[P_ALF_N] > 0.0:
+            return angle_direction(y, p, p[P_ALF0 + int(p[P_ALF_ACTIVE])])
         lam = math.sqrt(y[ILV] ** 2 + y[ILV + 1] ** 2 + y[ILV + 2] ** 2)
         return y[ILV] / lam, y[ILV + 1] / lam, y[ILV + 2] / lam
+    return angle_direction(y, p, p[P_ALPHA])
+
+
+@njit(cache=True)
+def fixed_angle_score(y, p, i):
+    """Lambda . T_i for fixed angle i of the ALF set, eqs. (50)-(51) (kg s/m): the set's
+    best direction maximises it."""
+    tx, ty, tz = angle_direction(y, p, p[P_ALF0 + i])
+    return y[ILV] * tx + y[ILV + 1] * ty + y[ILV + 2] * tz
+
+
+@njit(cache=True)
+def best_fixed_angle(y, p):
+    """Index of the fixed angle that maximises Lambda . T_i, eq. (50)."""
+    best = 0
+    score = fixed_angle_score(y, p, 0)
+    for i in range(1, int(p[P_ALF_N])):
+        s = fixed_angle_score(y, p, i)
+        if s > score:
+            best, score = i, s
+    return best
+
+
+@njit(cache=True)
+def angle_direction(y, p, alpha):
+    """T of eq. (43) for the thrust angle ``alpha`` (rad) from the relative velocity, or
+    from the local horizontal (alpha_c, eq. (44)) when ``p[P_ALPHAC]`` is set; out-of-plane
+    angle ``p[P_BETA]``. In 2-D this is eq. (52): psi = pi/2 + theta - (alpha + gamma)."""
     rx, ry, rz = y[IR], y[IR + 1], y[IR + 2]
-    vx, vy, vz = y[IV], y[IV + 1], y[IV + 2]
+    # the angles refer to the velocity relative to the rotating atmosphere, V_r of eq. (34)
+    # (eqs. (42)-(43)); V_r = V when the central body does not rotate (p[P_OMEGA] = 0)
+    om = p[P_OMEGA]
+    vx, vy, vz = y[IV] + om * ry, y[IV + 1] - om * rx, y[IV + 2]
     hx, hy, hz = ry * vz - rz * vy, rz * vx - rx * vz, rx * vy - ry * vx
     bx, by, bz = vy * hz - vz * hy, vz * hx - vx * hz, vx * hy - vy * hx
     vn = math.sqrt(vx * vx + vy * vy + vz * vz)
     hn = math.sqrt(hx * hx + hy * hy + hz * hz)
     bn = math.sqrt(bx * bx + by * by + bz * bz)
-    alpha = p[P_ALPHA]
     if p[P_ALPHAC] != 0.0:
         # eq. (44): alpha = alpha_c - gamma, gamma the path angle.
         r = math.sqrt(rx * rx + ry * ry + rz * rz)
@@ -128,6 +195,9 @@ def rhs(t, y, p, eps, k, dy):
     zeta, dzeta = power_ratio(r, p)
     optimal = p[P_STEER] == STEER_OPTIMAL
     thrusting = eps != 0.0 and p[P_STEER] <= STEER_SPECIFIED
+    if p[P_ALPHA_TIME] != 0.0:
+        # eq. (41): the programmed angle of this instant, read by thrust_direction
+        p[P_ALPHA] = alpha_of_time(t, p)
     if thrusting:
         tx, ty, tz = thrust_direction(y, p)
         acc = -c * md0 * zeta / m  # thrust acceleration, eq. (40) with P/P_r = zeta
@@ -145,6 +215,9 @@ def rhs(t, y, p, eps, k, dy):
     dy[IM] = mdot
     dy[IC] = 0.0
     dy[IMD] = 0.0
+    if p[P_EARTH] != 0.0:
+        # oblateness, drag, lift, p A_e thrust loss: eqs. (29)-(40); off for heliocentric cases
+        earth_acceleration(y, p, thrusting, (tx, ty, tz), dy)
     lam = 0.0
     kap = 0.0
     ldr = 0.0
@@ -159,9 +232,11 @@ def rhs(t, y, p, eps, k, dy):
             dy[ILV + i] = -y[ILR + i]
             dy[ILR + i] = mu / r3 * (y[ILV + i] - 3.0 * ldr * y[IR + i] / r2) + solar * y[IR + i]
         dy[ILM] = -mdot * c * lam / (m * m)  # eq. (46c)
+        dy[ILC] = mdot * lam / m  # eq. (46e)
     else:
         for i in range(7):
             dy[ILV + i] = 0.0
+        dy[ILC] = 0.0
     if k == 0:
         return
     A = np.zeros((NY, NY))
@@ -228,17 +303,27 @@ def jacobian(y, p, eps, A):
         if thrusting:
             kap = c * lam / m - y[ILM]
             acc = -c * md0 * zeta / m
-            # V' thrust term acc * L / lam
-            for i in range(3):
-                li = L[i] / lam
-                for j in range(3):
-                    dij = 1.0 if i == j else 0.0
-                    A[IV + i, ILV + j] += acc * (dij - li * L[j] / lam) / lam
-                A[IV + i, IM] += -acc / m * li
-                A[IV + i, IC] += -md0 * zeta / m * li
-                A[IV + i, IMD] += -c * zeta / m * li
-                for j in range(3):
-                    A[IV + i, IR + j] += -c * md0 * dzeta / m * li * R[j] / r
+            if p[P_ALF_N] > 0.0:
+                # a fixed angle of the ALF set: T depends on R, V, not on Lambda
+                _direction_terms(y, p, acc, A)
+            else:
+                # V' thrust term acc * L / lam
+                for i in range(3):
+                    li = L[i] / lam
+                    for j in range(3):
+                        dij = 1.0 if i == j else 0.0
+                        A[IV + i, ILV + j] += acc * (dij - li * L[j] / lam) / lam
+                    A[IV + i, IM] += -acc / m * li
+                    A[IV + i, IC] += -md0 * zeta / m * li
+                    A[IV + i, IMD] += -c * zeta / m * li
+                    for j in range(3):
+                        A[IV + i, IR + j] += -c * md0 * dzeta / m * li * R[j] / r
+            # lambda_c' = mdot0 zeta lam / m, eq. (46e)
+            A[ILC, IMD] = zeta * lam / m
+            A[ILC, IM] = -md0 * zeta * lam / (m * m)
+            for j in range(3):
+                A[ILC, ILV + j] = md0 * zeta * L[j] / (lam * m)
+                A[ILC, IR + j] = md0 * dzeta * lam / m * R[j] / r
             # m' = mdot0 zeta
             A[IM, IMD] = zeta
             for j in range(3):
@@ -268,20 +353,36 @@ def jacobian(y, p, eps, A):
                     A[ILR + i, IMD] += dzeta * kap / r * R[i]
     elif thrusting:
         # specified steering: thrust acc * T(R, V) with T from eq. (43)
-        acc = -c * md0 * zeta / m
-        T = thrust_direction(y, p)
-        for i in range(3):
-            A[IV + i, IM] += -acc / m * T[i]
-            A[IV + i, IC] += -md0 * zeta / m * T[i]
-            A[IV + i, IMD] += -c * zeta / m * T[i]
+        _direction_terms(y, p, -c * md0 * zeta / m, A)
+        # m' = mdot0 zeta
         A[IM, IMD] = zeta
-        yp = y[:NY].copy()
-        for j in range(6):
-            h = 1e-7 * max(abs(y[j]), 1e-3 * math.sqrt(y[j - j % 3] ** 2 + y[j - j % 3 + 1] ** 2 + y[j - j % 3 + 2] ** 2))
-            yp[j] = y[j] + h
-            Tp = thrust_direction(yp, p)
-            yp[j] = y[j] - h
-            Tm = thrust_direction(yp, p)
-            yp[j] = y[j]
-            for i in range(3):
-                A[IV + i, j] += acc * (Tp[i] - Tm[i]) / (2.0 * h)
+        for j in range(3):
+            A[IM, IR + j] = md0 * dzeta * R[j] / r
+
+
+@njit(cache=True)
+def _direction_terms(y, p, acc, A):
+    """Terms of ``acc T`` in V' when T = T(R, V) (eq. (43), or a fixed angle of the ALF
+    set): the thrust-magnitude terms analytic (m, c, mdot0 and the solar zeta(r)), the
+    direction terms by a central difference of :func:`thrust_direction`."""
+    R = y[IR:IR + 3]
+    r = math.sqrt(R[0] ** 2 + R[1] ** 2 + R[2] ** 2)
+    m, c, md0 = y[IM], y[IC], y[IMD]
+    zeta, dzeta = power_ratio(r, p)
+    T = thrust_direction(y, p)
+    for i in range(3):
+        A[IV + i, IM] += -acc / m * T[i]
+        A[IV + i, IC] += -md0 * zeta / m * T[i]
+        A[IV + i, IMD] += -c * zeta / m * T[i]
+        for j in range(3):
+            A[IV + i, IR + j] += -c * md0 * dzeta / m * T[i] * R[j] / r
+    yp = y[:NY].copy()
+    for j in range(6):
+        h = 1e-7 * max(abs(y[j]), 1e-3 * math.sqrt(y[j - j % 3] ** 2 + y[j - j % 3 + 1] ** 2 + y[j - j % 3 + 2] ** 2))
+        yp[j] = y[j] + h
+        Tp = thrust_direction(yp, p)
+        yp[j] = y[j] - h
+        Tm = thrust_direction(yp, p)
+        yp[j] = y[j]
+        for i in range(3):
+            A[IV + i, j] += acc * (Tp[i] - Tm[i]) / (2.0 * h)

@@ -95,6 +95,56 @@ def solar_power_ratio_derivs(r):
     return solar_power_ratio(r), solar_power_ratio_dr(r), solar_power_ratio_d2r(r)
 
 
+# The three pieces of eq. (8) as zones: the integrator holds one piece over a step and
+# switches at the located crossings of the break radii (the jump at 0.652 AU and the
+# cut at 0.13 AU are discontinuities a step must not straddle).
+ZONE_FROM_R = 0  #: no piece chosen yet: take the one that contains r
+ZONE_CUT = 1  #: r < 0.13 AU, zeta = 0
+ZONE_PLATEAU = 2  #: 0.13 <= r <= 0.652 AU, zeta = 1.33
+ZONE_CURVE = 3  #: r > 0.652 AU, zeta = 2.825/x^2 - 1.825/x^2.5
+
+
+@njit(cache=True)
+def solar_power_zone(r):
+    """The piece of eq. (8) that contains ``r`` (m): ZONE_CUT, ZONE_PLATEAU or ZONE_CURVE."""
+    x = r / AU
+    if x < R_CUTOFF_AU:
+        return ZONE_CUT
+    if x <= R_PLATEAU_AU:
+        return ZONE_PLATEAU
+    return ZONE_CURVE
+
+
+@njit(cache=True)
+def solar_power_zone_boundary(zone_a, zone_b):
+    """Break radius (m) between two neighbouring pieces of eq. (8): 0.13 AU between the
+    cut-off and the plateau, 0.652 AU between the plateau and the curve."""
+    if min(zone_a, zone_b) == ZONE_CUT:
+        return R_CUTOFF_AU * AU
+    return R_PLATEAU_AU * AU
+
+
+@njit(cache=True)
+def solar_power_ratio_piece(r, zone):
+    """(zeta, d zeta/dr [1/m], d^2 zeta/dr^2 [1/m^2]) of piece ``zone`` of eq. (8) at ``r``
+    (m), the piece's formula continued beyond its interval; ZONE_FROM_R takes the piece
+    that contains r (then equal to :func:`solar_power_ratio_derivs`)."""
+    if zone == ZONE_FROM_R:
+        zone = solar_power_zone(r)
+    if zone == ZONE_CUT:
+        return 0.0, 0.0, 0.0
+    if zone == ZONE_PLATEAU:
+        return PLATEAU, 0.0, 0.0
+    x = r / AU
+    x2 = x * x
+    sx = math.sqrt(x)
+    x3 = x2 * x
+    x4 = x2 * x2
+    return (2.825 / x2 - 1.825 / (x2 * sx),
+            (-5.65 / x3 + 4.5625 / (x3 * sx)) / AU,
+            (16.95 / x4 - 15.96875 / (x4 * sx)) / (AU * AU))
+
+
 # ---------------------------------------------------------------------------
 # Thruster efficiency, eq. (4)
 # ---------------------------------------------------------------------------

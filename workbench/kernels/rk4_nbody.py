@@ -33,6 +33,13 @@ Events are located exactly: the root in ``tau`` of ``g(RK4 step of size tau)`` o
 bracketing step, by the Illinois variant of regula falsi; engine switches (kappa = 0) are
 handled here, with the jump of the sensitivities (eq. (82)); user events (LOOKX) and the
 stage end return to the caller.
+
+Two more discontinuities of the right-hand side are located and crossed the same way, so
+that no step straddles them: the break radii of the solar power curve, eq. (8) (the cut
+to zero power below 0.13 AU and the jump at 0.652 AU; the piece in use is
+``p[P_POWER_ZONE]``), and the changes of the best angle of a fixed-angle set (ALF,
+eq. (50); the angle in use is ``p[P_ALF_ACTIVE]``). Each restarts the integrator and
+jumps the sensitivities by eq. (82) in matrix form.
 """
 
 import math
@@ -40,8 +47,10 @@ import math
 import numpy as np
 from numba import njit
 
-from .dynamics import kappa, kappa_dot, rhs
-from .layout import IC, ILV, IM, NERR, NY, P_COAST, P_STEER, P_TSKIP0, P_TSKIP1, STEER_OPTIMAL
+from .dynamics import best_fixed_angle, fixed_angle_score, kappa, kappa_dot, rhs
+from .electric import ZONE_CUT, ZONE_FROM_R, solar_power_zone, solar_power_zone_boundary
+from .layout import (IC, ILV, IM, IR, NERR, NY, P_ALF_ACTIVE, P_ALF_N, P_COAST, P_POWER_ZONE,
+                     P_SOLAR, P_STEER, P_TSKIP0, P_TSKIP1, STEER_OPTIMAL)
 from .trajectory_quantities import Q_THETA, evaluate
 
 # return codes
@@ -49,6 +58,7 @@ DONE = 0  # reached t_end
 EVENT = 1  # a user event fired; index in counters[C_EVENT]
 MAX_STEPS = 2  # step limit reached
 FAILED = 3  # non-finite state or step size underflow
+NO_MASS = 4  # the vehicle mass fell below 1e-4 of its value at the segment start
 
 # record kinds
 REC_STEP = 0
@@ -57,6 +67,15 @@ REC_SWITCH = 2
 REC_EVENT = 3
 REC_END = 4
 REC_PRINT = 5
+REC_LIFTOFF = 6  # Earth-fixed lift-off point, written by the engine before the vertical rise
+REC_ANGLE = 7  # the best angle of a fixed-angle set changed (ALF, eq. (50); LOOKX(3))
+
+# internal event codes (user events are 0, 1, ...)
+EV_NONE = -1000
+EV_KAPPA = -1  # engine switch, kappa = 0 (eq. (49))
+EV_CUTOFF = -2  # r = 0.13 AU, eq. (8)
+EV_PLATEAU = -3  # r = 0.652 AU, eq. (8)
+EV_ANGLE0 = -10  # -10 - i: fixed angle i becomes the best of the set (eq. (50))
 
 # counters (int64 array shared with the caller)
 C_STEPS = 0  # accepted steps
@@ -142,9 +161,16 @@ def _error_simpson(y0, y2, f0, f1, f2, h):
 
 @njit(cache=True)
 def _event_value(j, t, y, p, theta_ref, codes, targets):
-    if j < 0:
+    if j >= 0:
+        return evaluate(codes[j], t, y, p, theta_ref) - targets[j]
+    if j == EV_KAPPA:
         return kappa(y)
-    return evaluate(codes[j], t, y, p, theta_ref) - targets[j]
+    if j == EV_CUTOFF or j == EV_PLATEAU:
+        r = math.sqrt(y[IR] ** 2 + y[IR + 1] ** 2 + y[IR + 2] ** 2)
+        zone = ZONE_CUT if j == EV_CUTOFF else ZONE_CUT + 1
+        return r - solar_power_zone_boundary(zone, zone + 1)
+    # fixed angle i against the one in use
+    return fixed_angle_score(y, p, EV_ANGLE0 - j) - fixed_angle_score(y, p, int(p[P_ALF_ACTIVE]))
 
 
 @njit(cache=True)
@@ -296,6 +322,14 @@ def integrate(
     armed = np.zeros(max(nev, 1), dtype=np.bool_)
 
     optimal_coast = p[P_STEER] == STEER_OPTIMAL and p[P_COAST] != 0.0
+    solar = p[P_SOLAR] != 0.0
+    if solar and p[P_POWER_ZONE] == ZONE_FROM_R:
+        p[P_POWER_ZONE] = solar_power_zone(math.sqrt(y[IR] ** 2 + y[IR + 1] ** 2 + y[IR + 2] ** 2))
+    fixed_angles = p[P_STEER] == STEER_OPTIMAL and p[P_ALF_N] > 0.0
+    if fixed_angles:
+        p[P_ALF_ACTIVE] = best_fixed_angle(y, p)
+    m_floor = 1e-4 * y[IM]
+    zone_next = 0
     h = floats[F_H]
     theta = evaluate(Q_THETA, t, y, p, floats[F_THETA])
     rhs(t, y, p, eps, k, fcur)
@@ -341,6 +375,9 @@ def integrate(
         counters[C_FEV] += 4
         if not math.isfinite(ynew[0] + ynew[3] + ynew[6] + ynew[7] + ynew[13]):
             return FAILED, t, eps
+        if ynew[IM] <= m_floor:
+            # all but 1e-4 of the mass burnt: the acceleration is unbounded from here
+            return NO_MASS, t, eps
         # error test
         if phase == 0:
             # first step after a (re)start: no test yet (two equal steps, l. 945)
@@ -376,19 +413,51 @@ def integrate(
         # accepted: look for events on (t, t + hs]
         t_new = t + hs
         theta_new = evaluate(Q_THETA, t_new, ynew, p, theta)
-        hit = -2
+        hit = EV_NONE
         tau_hit = hs
+        if solar:
+            # a crossing of a break radius of eq. (8): the piece in use ends there
+            zone = int(p[P_POWER_ZONE])
+            rnew = math.sqrt(ynew[IR] ** 2 + ynew[IR + 1] ** 2 + ynew[IR + 2] ** 2)
+            znew = solar_power_zone(rnew)
+            if znew != zone:
+                zone_next = zone + 1 if znew > zone else zone - 1  # the neighbouring piece
+                jz = EV_CUTOFF if min(zone, zone_next) == ZONE_CUT else EV_PLATEAU
+                g0 = _event_value(jz, t, y, p, theta, ev_codes, ev_targets)
+                g1 = _event_value(jz, t_new, ynew, p, theta, ev_codes, ev_targets)
+                tau = hs
+                if (g0 > 0.0) != (g1 > 0.0) and g0 != 0.0:
+                    tau, _ = _locate(jz, t, y, fcur, hs, g0, g1, p, eps, theta,
+                                     ev_codes, ev_targets, scratch)
+                tau_hit = tau
+                hit = jz
+        if fixed_angles:
+            cur = int(p[P_ALF_ACTIVE])
+            best = best_fixed_angle(ynew, p)
+            if best != cur:
+                ja = EV_ANGLE0 - best
+                g0 = _event_value(ja, t, y, p, theta, ev_codes, ev_targets)
+                g1 = _event_value(ja, t_new, ynew, p, theta, ev_codes, ev_targets)
+                tau = hs
+                if g0 < 0.0 < g1:
+                    tau, _ = _locate(ja, t, y, fcur, hs, g0, g1, p, eps, theta,
+                                     ev_codes, ev_targets, scratch)
+                if hit == EV_NONE or tau < tau_hit:
+                    tau_hit = tau
+                    hit = ja
         if optimal_coast:
             knew = kappa(ynew)
             in_skip = p[P_TSKIP0] < t_new and t < p[P_TSKIP1]
             if not in_skip and ((eps == 1.0 and knew < 0.0) or (eps == 0.0 and knew > 0.0)):
                 kold = kappa(y)
                 if (kold > 0.0) != (knew > 0.0) and kold != 0.0:
-                    tau_hit, _ = _locate(-1, t, y, fcur, hs, kold, knew, p, eps, theta,
-                                         ev_codes, ev_targets, scratch)
+                    tau, _ = _locate(EV_KAPPA, t, y, fcur, hs, kold, knew, p, eps, theta,
+                                     ev_codes, ev_targets, scratch)
                 else:
-                    tau_hit = hs  # kappa reached zero at the step start: switch here
-                hit = -1
+                    tau = hs  # kappa reached zero at the step start: switch here
+                if hit == EV_NONE or tau < tau_hit:
+                    tau_hit = tau
+                    hit = EV_KAPPA
         for j in range(nev):
             if ev_active[j] == 0:
                 continue
@@ -401,11 +470,11 @@ def integrate(
             if (gnew == 0.0) or ((gnew > 0.0) != (g_prev[j] > 0.0) and g_prev[j] != 0.0):
                 tau, _ = _locate(j, t, y, fcur, hs, g_prev[j], gnew, p, eps, theta,
                                  ev_codes, ev_targets, scratch)
-                if tau < tau_hit or hit == -2:
+                if tau < tau_hit or hit == EV_NONE:
                     tau_hit = tau
                     hit = j
             g_prev[j] = gnew
-        if hit != -2 and tau_hit < hs * (1.0 - 1e-13):
+        if hit != EV_NONE and tau_hit < hs * (1.0 - 1e-13):
             # advance the full vector (state and sensitivities) to the event
             _rk4(t, y, tau_hit, p, eps, k, n, ynew, fcur, k2, k3, k4, tmp)
             counters[C_FEV] += 4
@@ -414,9 +483,9 @@ def integrate(
             theta_new = evaluate(Q_THETA, t_new, ynew, p, theta)
             rhs(t_new, ynew, p, eps, k, k1)
             counters[C_FEV] += 1
-            kind = REC_SWITCH if hit == -1 else REC_EVENT
-        elif hit != -2:
-            kind = REC_SWITCH if hit == -1 else REC_EVENT
+            kind = REC_SWITCH if hit == EV_KAPPA else REC_EVENT
+        elif hit != EV_NONE:
+            kind = REC_SWITCH if hit == EV_KAPPA else REC_EVENT
         # shift the controller memory
         for i in range(n):
             yprev2[i] = yprev[i]
@@ -431,21 +500,32 @@ def integrate(
         counters[C_STEPS] += 1
         if kind == REC_PRINT:
             t_print += print_dt
-        if hit == -1:
-            # engine switch at kappa = 0 (trajectory interrupt, l. 962-977)
-            eps_new = 0.0 if eps == 1.0 else 1.0
+        if hit < 0 and hit != EV_NONE:
+            # a discontinuity of the right-hand side: engine switch at kappa = 0 (trajectory
+            # interrupt, l. 962-977), a break radius of eq. (8), a fixed-angle change (50)
             if k > 0:
-                _event_gradient(-1, t, y, p, theta, ev_codes, ev_targets, grad)
+                _event_gradient(hit, t, y, p, theta, ev_codes, ev_targets, grad)
+            eps_new = eps
+            rec_kind = REC_STEP
+            if hit == EV_KAPPA:
+                eps_new = 0.0 if eps == 1.0 else 1.0
+                counters[C_SWITCHES] += 1
+                rec_kind = REC_SWITCH
+            elif hit == EV_CUTOFF or hit == EV_PLATEAU:
+                p[P_POWER_ZONE] = zone_next
+            else:
+                p[P_ALF_ACTIVE] = EV_ANGLE0 - hit
+                rec_kind = REC_ANGLE
+            if k > 0:
                 rhs(t, y, p, eps_new, 0, fplus)
                 gdot = 0.0
                 for i in range(NY):
                     gdot += grad[i] * fcur[i]
                 _saltation(y, k, grad, fcur, fplus, gdot)
             eps = eps_new
-            counters[C_SWITCHES] += 1
             rhs(t, y, p, eps, k, fcur)
             counters[C_FEV] += 1
-            _record(rec_t, rec_y, rec_info, counters, t, y, eps, REC_SWITCH, theta, hs)
+            _record(rec_t, rec_y, rec_info, counters, t, y, eps, rec_kind, theta, hs)
             phase = 0  # restart the integrator after the interrupt
             h = hs if hs > 0.05 * h else h
             continue

@@ -12,8 +12,12 @@ import math
 
 from numba import njit
 
-from .dynamics import kappa, kappa_dot
-from .layout import ILM, ILR, ILV, IM, IR, IV, P_MU, P_RBODY
+import numpy as np
+
+from .dynamics import kappa, kappa_dot, power_ratio, thrust_direction
+from .earth_forces import N_FLIGHT_DATA, flight_data
+from .layout import (IC, ILM, ILR, ILV, IM, IMD, IR, IV, P_COAST, P_MU, P_RBODY, P_STEER,
+                     STEER_OPTIMAL, STEER_SPECIFIED)
 
 Q_TIME = 0
 Q_R = 1
@@ -39,6 +43,9 @@ Q_LV_OVER_LM_Y = 20
 Q_LV_OVER_LM_Z = 21
 Q_PSI_DOT = 22
 N_QUANTITIES = 23
+# Earth-flight quantities (Mach number, dynamic pressure, ...): code Q_FLIGHT0 + FD_* of
+# workbench.kernels.earth_forces, evaluated by :func:`flight_values`
+Q_FLIGHT0 = 100
 
 
 @njit(cache=True)
@@ -105,4 +112,32 @@ def evaluate(code, t, y, p, theta_ref):
         # psi = atan2(l2, l1); psi' = (l1 l2' - l2 l1') / lambda^2 with Lambda' = -Lambda_r
         l1, l2 = y[ILV], y[ILV + 1]
         return (l2 * y[ILR] - l1 * y[ILR + 1]) / (l1 * l1 + l2 * l2)
+    if Q_FLIGHT0 <= code < Q_FLIGHT0 + N_FLIGHT_DATA:
+        out = np.empty(N_FLIGHT_DATA)
+        flight_values(t, y, p, engine_on(y, p), out)
+        return out[code - Q_FLIGHT0]
     return math.nan
+
+
+@njit(cache=True)
+def engine_on(y, p):
+    """Engine indicator at a point: off without steering, from the sign of kappa (eq. 49)
+    on an optimal arc with coasting allowed, on otherwise."""
+    if p[P_STEER] > STEER_SPECIFIED:
+        return 0.0
+    if p[P_STEER] == STEER_OPTIMAL and p[P_COAST] != 0.0:
+        return 1.0 if kappa(y) > 0.0 else 0.0
+    return 1.0
+
+
+@njit(cache=True)
+def flight_values(t, y, p, eps, out):
+    """Atmospheric-flight outputs (earth_forces.FD_*) with engine indicator ``eps``."""
+    thrusting = eps != 0.0 and p[P_STEER] <= STEER_SPECIFIED
+    T = (0.0, 0.0, 0.0)
+    push = 0.0
+    if thrusting:
+        T = thrust_direction(y, p)
+        r = math.sqrt(y[IR] ** 2 + y[IR + 1] ** 2 + y[IR + 2] ** 2)
+        push = -y[IC] * y[IMD] * power_ratio(r, p)[0] / y[IM]  # eq. (40), first term
+    flight_data(t, y, p, T, push, thrusting and y[IMD] != 0.0, out)

@@ -8,6 +8,11 @@ or by finite differences with adaptive perturbations (eq. (80), l. 706-708).
 
 Every trajectory counts against MAXNUM; the one-line records (runs) are the reference
 and trial trajectories; finite-difference perturbations count as trajectories only.
+
+Level 2 and the sweeps drive one problem through many points: :meth:`Level1Problem.set_parameters`
+changes inputs or targets (the weights keep their initial values, as NBODY's did, inventory
+sec. 4.1), :meth:`Level1Problem.begin_point` starts the bookkeeping of a point, and
+:func:`solve` runs the solver plugin from a starting X.
 """
 
 from __future__ import annotations
@@ -20,7 +25,7 @@ from typing import Callable
 import numpy as np
 
 from .. import quantities as Q
-from ..case.model import Case
+from ..case.model import Case, Level1Spec
 from ..engine.flight import Flight, FlightModel
 from ..registry import Registry
 from .result import Result, RunRecord
@@ -53,6 +58,10 @@ class Cancelled(Exception):
     """should_stop() became true."""
 
 
+class Faltered(Exception):
+    """A point's level-1 iteration used its allowance of runs without converging."""
+
+
 def default_weight(q: Q.Quantity, target: float) -> float:
     """Eq. (94): w = y-bar if y-bar != 0; 1 if y-bar = 0; 360 deg for a zero path angle."""
     if target != 0.0:
@@ -61,9 +70,13 @@ def default_weight(q: Q.Quantity, target: float) -> float:
 
 
 class Level1Problem:
+    """The level-1 function of a case. ``spec`` overrides ``case.level1`` (level 2 and sweeps
+    pass one with their MAXNUM; a case without level 1 gets an empty problem, solved by its
+    first trajectory)."""
+
     def __init__(self, case: Case, model: FlightModel, observer: Callable | None = None,
-                 should_stop: Callable[[], bool] | None = None):
-        spec = case.level1
+                 should_stop: Callable[[], bool] | None = None, spec: Level1Spec | None = None):
+        spec = spec or case.level1 or Level1Spec(preset=0, vary=(), match=())
         self.case, self.model, self.spec = case, model, spec
         self.names = list(spec.vary)
         self.outputs = [m.quantity for m in spec.match]
@@ -72,7 +85,7 @@ class Level1Problem:
                                  for m in spec.match])
         self.observer = observer
         self.should_stop = should_stop or (lambda: False)
-        self.base_inputs = dict(case.inputs)
+        self.base_inputs = model.seed_costates(dict(case.inputs), self.names)
         self.trajectories = 0
         self.rhs_evaluations = 0
         self.steps = 0
@@ -80,6 +93,41 @@ class Level1Problem:
         self.first: Evaluation | None = None
         self.best: Evaluation | None = None
         self.integrated = self._integrated_partials_available()
+        self._last: Evaluation | None = None  # the latest evaluation (a repeated X is not flown again)
+        self.point_start = 0  # trajectories before the current point
+        self.point_limit: int | None = None  # runs (one-line records) allowed for the current point
+        self.point_records = 0  # records before the current point
+
+    # -- points of level 2 and sweeps -----------------------------------------------------
+    def set_parameters(self, values) -> None:
+        """Set inputs, or level-1 targets ``target.<q>`` (DESIRE, l. 1179), by name (SI).
+        The weights keep the values they had at the start (inventory sec. 4.1)."""
+        for name, v in values.items():
+            if name.startswith(Q.TARGET_PREFIX):
+                self.targets[self.outputs.index(name[len(Q.TARGET_PREFIX):])] = float(v)
+            else:
+                self.base_inputs[name] = float(v)
+        self._last = None
+
+    def parameters(self, names) -> np.ndarray:
+        """Current values (SI) of inputs or targets by name."""
+        out = []
+        for name in names:
+            if name.startswith(Q.TARGET_PREFIX):
+                out.append(self.targets[self.outputs.index(name[len(Q.TARGET_PREFIX):])])
+            else:
+                out.append(self.base_inputs[name])
+        return np.array(out, dtype=float)
+
+    def begin_point(self, limit: int | None = None) -> None:
+        """Start a point: forget its first and best trajectories, allow ``limit`` runs."""
+        self.first = self.best = None
+        self.point_start = self.trajectories
+        self.point_records = len(self.records)
+        self.point_limit = limit
+
+    def point_trajectories(self) -> int:
+        return self.trajectories - self.point_start
 
     # -- the problem as a function ----------------------------------------------------------
     def _integrated_partials_available(self) -> bool:
@@ -88,6 +136,18 @@ class Level1Problem:
         ok = all(Q.get(n).kind == "state" and Q.get(n).code != 0 for n in self.outputs)
         last = f"stage[{len(self.case.stages)}].duration"
         ok = ok and all(not n.endswith(".duration") or n == last for n in self.names)
+        # the capture's inputs act after the flight (eq. (62)), outside the sensitivity columns
+        ok = ok and not any(n.startswith("capture.") for n in self.names)
+        if self.model.earth_terms:
+            # no Jacobian terms for oblateness, drag, lift and the p A_e loss (eqs. (29)-(40)):
+            # finite differences, as NBODY's NOPT 6 and 7 use
+            if self.spec.partials == "integrated":
+                from ..errors import WorkbenchError
+
+                raise WorkbenchError("level1.partials: integrated partials are not available with the "
+                                     "oblate-earth or aerodynamics forces (eqs. (29)-(40) have no Jacobian "
+                                     "terms); use auto or finite-difference")
+            return False
         if self.spec.partials == "integrated" and not ok:
             from ..errors import WorkbenchError
 
@@ -126,8 +186,20 @@ class Level1Problem:
         return flight, y
 
     def evaluate(self, x, partials: bool = False, flag: str = "", record: bool = True) -> Evaluation:
-        """Fly X; with ``partials`` also G (integrated, or by finite differences)."""
+        """Fly X; with ``partials`` also G (integrated, or by finite differences).
+
+        The X of the latest evaluation is not flown again: a sweep's or level 2's probe of a
+        starting estimate is the solver's first trajectory."""
         x = np.asarray(x, dtype=float)
+        last = self._last
+        if last is not None and np.array_equal(last.x, x):
+            if partials and last.G is None and not self.integrated and math.isfinite(last.tau):
+                last.G = self._finite_difference_G(x, last.y, last.tau)
+            if not partials or last.G is not None:
+                self._note(last)
+                return last
+        if record and self.point_limit is not None and len(self.records) - self.point_records >= self.point_limit:
+            raise Faltered()
         G = None
         if partials and self.integrated:
             flight, y = self._fly(x, self.names)
@@ -147,11 +219,15 @@ class Level1Problem:
             if self.observer:
                 self.observer(rec)
         ev = Evaluation(x, y, tau, G, flight, rec)
+        self._last = ev
+        self._note(ev)
+        return ev
+
+    def _note(self, ev: Evaluation) -> None:
         if self.first is None:
             self.first = ev
-        if self.best is None or tau < self.best.tau:
+        if self.best is None or ev.tau < self.best.tau:
             self.best = ev
-        return ev
 
     def _integrated_G(self, flight: Flight) -> np.ndarray:
         S = flight.sens  # (NY, n): d y_final / d x_j
@@ -188,36 +264,70 @@ class Level1Problem:
         return G
 
 
-def run_level1(case: Case, registry: Registry, observer=None, should_stop=None) -> Result:
-    """Solve the case's level-1 problem with its solver plugin."""
-    t0 = time.perf_counter()
-    model = FlightModel(case, registry, optimum_angle=case.level1.preset in (3, 5, 7))
-    problem = Level1Problem(case, model, observer, should_stop)
-    solver = registry.get("solvers", case.level1.solver.name)(**case.level1.solver.options)
-    status, message = "failed", ""
+def build(case: Case, registry: Registry, observer=None, should_stop=None,
+          maxnum: int | None = None):
+    """The flight model, the level-1 problem (MAXNUM ``maxnum`` if given) and the solver plugin."""
+    spec = case.level1 or Level1Spec(preset=0, vary=(), match=())
+    if maxnum is not None:
+        from dataclasses import replace
+
+        spec = replace(spec, maxnum=maxnum)
+    model = FlightModel(case, registry, optimum_angle=spec.preset in (3, 5, 7))
+    problem = Level1Problem(case, model, observer, should_stop, spec=spec)
+    solver = registry.get("solvers", spec.solver.name)(**spec.solver.options)
+    return model, problem, solver
+
+
+def solve(problem: Level1Problem, solver, x0) -> tuple[str, str]:
+    """Run the solver from ``x0``: ("converged" | "not-converged", message). A point that
+    falters (:meth:`Level1Problem.begin_point` limit) is not converged; MAXNUM
+    (:class:`BudgetExhausted`) and cancellation (:class:`Cancelled`) propagate."""
+    if not problem.names:  # nothing to iterate: the trajectory is the solution
+        problem.evaluate(np.asarray(x0, dtype=float))
+        return "converged", "single trajectory"
     try:
-        outcome = solver.solve(problem, problem.x0())
-        status = "converged" if outcome.converged else "not-converged"
-        message = outcome.message
-    except BudgetExhausted:
-        status, message = "not-converged", f"MAXNUM = {case.level1.maxnum} trajectories reached"
-    except Cancelled:
-        status, message = "cancelled", "cancelled; the best trajectory is kept"
-    best = problem.best
-    result = Result(status=status, message=message, case_name=case.name, case_file=case.file, mode="level1",
+        outcome = solver.solve(problem, np.asarray(x0, dtype=float))
+    except Faltered:
+        best = problem.best
+        return "not-converged", (f"the iteration faltered: {problem.point_limit} runs, "
+                                 f"best tau = {best.tau:.3g}" if best else "the iteration faltered")
+    return ("converged" if outcome.converged else "not-converged"), outcome.message
+
+
+def result_of(problem: Level1Problem, case: Case, mode: str, status: str, message: str, t0: float,
+              best: Evaluation | None = None, first: Evaluation | None = None) -> Result:
+    """The results contract of a level-1 problem's run (records, counts, best trajectory)."""
+    best = best if best is not None else problem.best
+    first = first if first is not None else problem.first
+    spec = problem.spec
+    result = Result(status=status, message=message, case_name=case.name, case_file=case.file, mode=mode,
                     records=problem.records, trajectories=problem.trajectories,
                     rhs_evaluations=problem.rhs_evaluations, steps=problem.steps,
                     wall_s=time.perf_counter() - t0,
-                    first_flight=problem.first.flight if problem.first else None,
+                    first_flight=first.flight if first else None,
                     final_flight=best.flight if best else None,
                     targets=dict(zip(problem.outputs, problem.targets)),
-                    setup={"nopt": case.level1.preset, "vary": problem.names, "match": problem.outputs,
+                    setup={"nopt": spec.preset, "vary": problem.names, "match": problem.outputs,
                            "targets": list(problem.targets), "weights": list(problem.weights),
-                           "perturbation": case.level1.perturbation, "search_step": case.level1.search_step,
-                           "partials": "integrated" if problem.integrated else "finite-difference"})
+                           "perturbation": spec.perturbation, "search_step": spec.search_step,
+                           "partials": "integrated" if problem.integrated else "finite-difference"}
+                    if problem.names else {})
     if best is not None:
         result.solution = dict(zip(problem.names, map(float, best.x)))
         result.achieved = dict(zip(problem.outputs, map(float, best.y)))
         if not message:
             result.message = f"tau = {best.tau:.3g}"
     return result
+
+
+def run_level1(case: Case, registry: Registry, observer=None, should_stop=None) -> Result:
+    """Solve the case's level-1 problem with its solver plugin."""
+    t0 = time.perf_counter()
+    _, problem, solver = build(case, registry, observer, should_stop)
+    try:
+        status, message = solve(problem, solver, problem.x0())
+    except BudgetExhausted:
+        status, message = "not-converged", f"MAXNUM = {case.level1.maxnum} trajectories reached"
+    except Cancelled:
+        status, message = "cancelled", "cancelled; the best trajectory is kept"
+    return result_of(problem, case, "level1", status, message, t0)

@@ -7,7 +7,7 @@ Contract (``workbench run CASE --json FILE``), stable keys:
 ``converged``     bool
 ``message``       one line
 ``case``          name and file
-``mode``          "trajectory" or "level1"
+``mode``          "trajectory", "level1", "level2" or "sweep"
 ``runs``          number of one-line records (as NBODY numbers its runs)
 ``trajectories``  every integration, finite-difference perturbations included
 ``iterations``    the one-line records: run, flag (E/N/P), switches, error, time,
@@ -17,10 +17,23 @@ Contract (``workbench run CASE --json FILE``), stable keys:
 ``payload_ratio``, ``delta_v`` (m/s), ``final_mass`` (kg), ``mass_ratio``
 ``stages``        per stage: index, delta_v, mass_ratio, t_start, t_end
 ``timing``        wall_s, trajectories, rhs_evaluations, steps
+
+Level 2 and sweeps add:
+
+``criterion``     {name, value, unit}: Gamma (IBB) of the final solution
+``sweep``         scheme, quantities, criterion (sweeps only)
+``points``        one entry per solution (:class:`SweepPoint`): index, kind ("point" for a
+                  sweep or grid point, "level2" for a level-2 evaluation), status,
+                  converged, message, parameters {name: {value, unit}} (the swept values
+                  or Z), l_s (eq. (135), multidimensional sweeps), grid_index, start_error
+                  (tau of the point's first trajectory), runs, trajectories, solution,
+                  achieved, criterion, payload_ratio, delta_v, final_mass, printed (a full
+                  output was requested there: SVALUE). ``write_csv`` writes the same table.
 """
 
 from __future__ import annotations
 
+import csv
 import json
 import math
 from dataclasses import dataclass, field
@@ -49,6 +62,74 @@ class RunRecord:
 
 
 @dataclass
+class SweepNote:
+    """A line of text for the one-line summary of a sweep or level 2 (a step cut back, a
+    point that failed); observers receive it besides :class:`RunRecord` and :class:`SweepPoint`."""
+
+    text: str
+
+
+@dataclass
+class SweepPoint:
+    """One solution of a sweep, a grid or level 2 (values in SI); its YIELDS line is
+    :func:`workbench.report.yields_line` (l. 1616, 1822)."""
+
+    index: int
+    kind: str  # "point" (sweep or grid) or "level2" (one evaluation of Gamma(Z))
+    parameters: dict[str, float]  # swept quantities or Z
+    status: str  # converged, not-converged, failed
+    message: str = ""
+    start_error: float = math.nan  # tau of the point's first trajectory
+    runs: int = 0
+    trajectories: int = 0
+    solution: dict[str, float] = field(default_factory=dict)  # X (and Z)
+    achieved: dict[str, float] = field(default_factory=dict)  # Y
+    targets: dict[str, float] = field(default_factory=dict)
+    criterion: str = "payload_ratio"
+    value: float = math.nan  # the criterion
+    payload_ratio: float = math.nan
+    delta_v: float = math.nan
+    final_mass: float = math.nan
+    homotopy: float | None = None  # l_s of eq. (135)
+    grid_index: tuple | None = None
+    printed: bool = False
+    flight: Any = None  # the solution's trajectory (full outputs); not in the JSON
+    evaluation: Any = None  # the level-1 evaluation of the solution; not in the JSON
+    records: list = field(default_factory=list)  # grid points: their one-line records
+    rhs_evaluations: int = 0  # grid points: counts of their trajectories
+    steps: int = 0
+    progress: tuple | None = None  # grid points: (points done, points in all)
+
+    @property
+    def converged(self) -> bool:
+        return self.status == "converged"
+
+    def to_json(self) -> dict:
+        return {"index": self.index, "kind": self.kind, "status": self.status, "converged": self.converged,
+                "message": self.message, "parameters": {k: _valunit(k, v) for k, v in self.parameters.items()},
+                "l_s": self.homotopy, "grid_index": list(self.grid_index) if self.grid_index else None,
+                "start_error": _num(self.start_error), "runs": self.runs, "trajectories": self.trajectories,
+                "solution": {k: _valunit(k, v) for k, v in self.solution.items()},
+                "achieved": {k: dict(_valunit(k, v), target=_disp(k, self.targets.get(k, math.nan)))
+                             for k, v in self.achieved.items()},
+                "criterion": dict(_valunit(self.criterion, self.value), name=self.criterion),
+                "payload_ratio": _num(self.payload_ratio), "delta_v": _num(self.delta_v),
+                "final_mass": _num(self.final_mass), "printed": self.printed}
+
+    def csv_row(self) -> dict:
+        row = {"index": self.index, "kind": self.kind, "status": self.status, "l_s": self.homotopy,
+               "grid_index": " ".join(map(str, self.grid_index)) if self.grid_index else ""}
+        row.update({_col(k): _disp(k, v) for k, v in self.parameters.items()})
+        row.update({"start_error": _num(self.start_error), "runs": self.runs, "trajectories": self.trajectories,
+                    _col(self.criterion): _disp(self.criterion, self.value),
+                    "payload_ratio": _num(self.payload_ratio),
+                    "delta_v [m/s]": _num(self.delta_v), "final_mass [kg]": _num(self.final_mass)})
+        row.update({_col(k): _disp(k, v) for k, v in self.solution.items()})
+        row.update({_col(k): _disp(k, v) for k, v in self.achieved.items()})
+        return row
+
+
+@dataclass
 class Result:
     status: str
     message: str
@@ -66,6 +147,9 @@ class Result:
     achieved: dict[str, float] = field(default_factory=dict)  # SI
     targets: dict[str, float] = field(default_factory=dict)  # SI
     setup: dict = field(default_factory=dict)  # level-1 set-up table
+    points: list[SweepPoint] = field(default_factory=list)  # sweeps, grids, level 2
+    sweep: dict = field(default_factory=dict)  # scheme, quantities, criterion
+    criterion: dict = field(default_factory=dict)  # {name, value} (SI) of the final solution
 
     @property
     def converged(self) -> bool:
@@ -103,9 +187,30 @@ class Result:
                               "t_start": s.t_start, "t_end": s.t_end} for s in f.stages]
             out["switches"] = f.switches
             out["events"] = [{"time": t, "quantity": q} for t, q in f.events]
+        if self.criterion:
+            name = self.criterion["name"]
+            out["criterion"] = dict(_valunit(name, self.criterion["value"]), name=name)
+        if self.sweep:
+            out["sweep"] = dict(self.sweep)
+        if self.points or self.mode in ("sweep", "level2"):
+            out["points"] = [p.to_json() for p in self.points]
         out["timing"] = {"wall_s": self.wall_s, "trajectories": self.trajectories,
                          "rhs_evaluations": self.rhs_evaluations, "steps": self.steps}
         return out
+
+    def write_csv(self, path) -> None:
+        """The points table (sweeps, grids, level 2) as CSV, values in display units."""
+        from pathlib import Path
+
+        rows = [p.csv_row() for p in self.points]
+        columns: list[str] = []
+        for row in rows:
+            columns.extend(k for k in row if k not in columns)
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        with open(path, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=columns or ["index"])
+            w.writeheader()
+            w.writerows(rows)
 
     def write_json(self, path) -> None:
         from pathlib import Path
@@ -129,3 +234,8 @@ def _disp(name, v):
 
 def _valunit(name, v):
     return {"value": _disp(name, v), "unit": Q.get(name).unit}
+
+
+def _col(name):
+    unit = Q.get(name).unit
+    return f"{name} [{unit}]" if unit and unit != "1" else name

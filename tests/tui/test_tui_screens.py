@@ -1,0 +1,116 @@
+"""Snapshot-style checks of the main screens at fixed terminal sizes, on the rendered
+text (pytest-textual-snapshot's SVGs would pin colours and Textual's version too), plus
+the plugins screen and the plot export."""
+
+from __future__ import annotations
+
+import importlib.util
+import re
+import sys
+
+import pytest
+
+from workbench.tui.app import TABS, make_app
+from workbench.tui.export import MISSING
+
+BRAILLE = {chr(c) for c in range(0x2801, 0x2900)}
+
+
+SIZES = [(100, 30), (80, 24)]  # the smallest a terminal is expected to be, and a common one
+
+
+def test_main_screens(case_dir, tui):
+    app = make_app([case_dir], history_path=None)
+    shots = {}
+
+    async def script(pilot):
+        shots[SIZES[0], "cases"] = tui.screen_text(app)
+        await pilot.press("enter", "ctrl+r")
+        await tui.finish_runs(pilot)
+        for size in SIZES:  # one session, resized: the same state at both sizes
+            await pilot.resize_terminal(*size)
+            for i, (tab, _) in enumerate(TABS):
+                await pilot.press(str(i + 1))
+                await pilot.pause()
+                shots[size, tab] = tui.screen_text(app)
+
+    tui.drive(app, script, size=SIZES[0])
+    for (size, tab), text in shots.items():
+        width, height = size
+        lines = text.splitlines()
+        assert len(lines) == height and all(len(line) <= width for line in lines), (size, tab)
+        assert lines[0].split() == ["1", "Cases", "2", "Edit", "3", "Runs", "4", "Results", "5", "Output",
+                                    "6", "Plots", "7", "Plugins"], (size, tab)  # every tab fits
+        assert "^p palette" in lines[-1], (size, tab)  # the footer names the command palette
+    for size in SIZES:
+        _check_screens(size, {tab: text for (sz, tab), text in shots.items() if sz == size})
+
+
+def _check_screens(size, shots):
+    cases = shots["cases"]
+    assert "NBODY Example 1, start problem" in cases and "level 1" in cases
+    assert "⏎ Open" in cases and "n New" in cases and "^r Run" in cases
+    assert "converged  0.62853  3 runs" in cases  # the last result of the case
+    edit = shots["edit"]
+    assert "Model" in edit and "integrator" in edit and "nbody-rk4" in edit and "isp [s]" in edit
+    assert "✓ cases/example1_jupiter_rendezvous_start.yaml: ok" in edit
+    runs = shots["runs"]
+    assert "RUN  flag  N  ERROR" in runs and "#1 converged" in runs and "trajectories 3 / 500" in runs
+    rows = [line.split()[:3] for line in runs.splitlines() if re.match(r"^ [123] +N +2 ", line)]
+    assert rows == [["1", "N", "2"], ["2", "N", "2"], ["3", "N", "2"]]  # RUN, flag, switches
+    results = shots["results"]
+    assert "status: converged" in results and "payload ratio: 0.628527" in results
+    assert "History of this case" in results
+    assert "FIRST TRAJECTORY" in shots["output"] and "STEP= 0. + 0." in shots["output"]
+    plots = shots["plots"]
+    assert "Trajectory (x-y plane)" in plots and "Mass" in plots and "time [d]" in plots
+    assert sum(ch in BRAILLE for ch in plots) > 100  # curves drawn in braille dots
+    plugins = shots["plugins"]
+    assert "forces" in plugins and "nbody-hybrid" in plugins and "point-mass" in plugins
+
+
+def test_plugins_screen_documents_options(case_dir, tui):
+    app = make_app([case_dir], history_path=None)
+
+    async def script(pilot):
+        await pilot.press("7")
+        await pilot.pause()
+        tree = app.query_one("#plugin-tree")
+        node = next(n for n in tree.root.children if n.data[1] == "solvers").children[0]
+        tree.move_cursor(node)
+        await pilot.pause()
+        return str(app.query_one("#plugin-doc").content)
+
+    doc = tui.drive(app, script)
+    assert doc.startswith("nbody-hybrid  (solver)")
+    from workbench.registry import default_registry
+
+    for opt in default_registry().get("solvers", "nbody-hybrid").options:
+        assert opt.describe() in doc  # the lines `workbench plugins --describe` prints
+    assert "NBODY's hybrid iterator" in doc  # the class documentation
+
+
+def test_export_plots(case_dir, tui, tmp_path, monkeypatch):
+    app = make_app([case_dir], history_path=None)
+    out = {}
+
+    async def script(pilot):
+        await pilot.press("enter", "ctrl+r")
+        await tui.finish_runs(pilot)
+        job = app.result_job
+        monkeypatch.setitem(sys.modules, "matplotlib", None)  # as if not installed
+        assert app._export(job, str(tmp_path / "none"), "png") is None
+        await pilot.pause()
+        out["missing"] = str(app.screen.query_one("#error-message").content)
+        await pilot.press("escape")
+        monkeypatch.delitem(sys.modules, "matplotlib")
+        if importlib.util.find_spec("matplotlib"):
+            out["paths"] = app._export(job, str(tmp_path / "plots"), "svg")
+
+    tui.drive(app, script)
+    assert out["missing"] == MISSING and "pip install 'trajectory-workbench[plots]'" in MISSING
+    if "paths" not in out:
+        pytest.skip("matplotlib is not installed (the 'plots' extra)")
+    names = sorted(p.name for p in out["paths"])
+    assert names == [f"example1-jupiter-rendezvous-start-{n}.svg" for n in ("kappa", "mass", "trajectory")]
+    assert all(p.stat().st_size > 5000 for p in out["paths"])

@@ -1,0 +1,66 @@
+"""Export of the plots (:mod:`workbench.tui.plotdata`) to PNG or SVG with matplotlib.
+
+matplotlib is optional (``pip install 'trajectory-workbench[plots]'``): it is imported
+only here, only when an export is asked for, with the Agg backend so no display is
+needed. Headless: no Textual here.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from ..errors import WorkbenchError
+
+FORMATS = ("png", "svg")
+MISSING = ("plot export needs matplotlib, which is not installed: "
+           "pip install 'trajectory-workbench[plots]' (or pip install matplotlib)")
+_STYLES = {"line": "-", "dashed": "--", "dotted": ":", "step": "-"}
+
+
+def slug(text: str) -> str:
+    return re.sub(r"[^A-Za-z0-9]+", "-", text).strip("-").lower() or "case"
+
+
+def export(specs, folder, stem: str, fmt: str = "png") -> list[Path]:
+    """Write one file per plot, ``<folder>/<stem>-<plot>.<fmt>``; returns the paths."""
+    if fmt not in FORMATS:
+        raise WorkbenchError(f"unknown plot format {fmt!r} (formats: {', '.join(FORMATS)})")
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise WorkbenchError(MISSING) from None
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for spec in specs:
+        fig, ax = plt.subplots(figsize=(7, 5.5 if spec.equal else 4.5))
+        right = None
+        for s in spec.series:
+            target = ax
+            if s.right:
+                right = right or ax.twinx()
+                target = right
+            kw = dict(label=s.label, linestyle=_STYLES.get(s.style, "-"), linewidth=1.2)
+            if s.style == "step":
+                target.step(s.x, s.y, where="post", alpha=0.6, **kw)
+            else:
+                target.plot(s.x, s.y, **kw)
+        ax.set(title=spec.title, xlabel=spec.xlabel, ylabel=spec.ylabel)
+        ax.grid(True, alpha=0.3)
+        if spec.equal:
+            ax.set_aspect("equal", adjustable="datalim")
+        if right is not None:
+            right.set_ylabel(spec.ylabel_right)
+            right.set_ylim(-0.1, 1.6)
+        handles = [h for a in (ax, right) if a is not None for h in a.get_legend_handles_labels()[0]]
+        if handles:
+            ax.legend(handles=handles, fontsize="small", loc="best")
+        path = folder / f"{stem}-{spec.name}.{fmt}"
+        fig.savefig(path, dpi=120, bbox_inches="tight")
+        plt.close(fig)
+        paths.append(path)
+    return paths

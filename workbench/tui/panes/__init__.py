@@ -1,0 +1,1 @@
+"""The app's tabs: cases, editor, runs, results, full output, plots, plugins."""

@@ -1,0 +1,86 @@
+"""The case browser: every case file under the folders, its kind and last result."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from rich.text import Text
+from textual.app import ComposeResult
+from textual.binding import Binding
+from textual.containers import Vertical
+from textual.widgets import DataTable, Static
+
+from ..store import CaseEntry, short_result
+
+
+class CaseTable(DataTable):
+    # the table's own Enter selects the row; named here so the footer says what it does
+    BINDINGS = [Binding("enter", "select_cursor", "Open")]
+
+
+class CasesPane(Vertical):
+    BINDINGS = [
+        Binding("n", "app.new_case", "New"),
+        Binding("c", "app.copy_case", "Copy"),
+        Binding("f2", "app.rename_case", "Rename"),
+    ]
+
+    def compose(self) -> ComposeResult:
+        table = CaseTable(id="case-table", cursor_type="row", zebra_stripes=True)
+        table.add_columns("Name", "Kind", "Last result", "File")
+        yield table
+        yield Static("", id="case-detail", markup=False)
+
+    def show(self, entries: list[CaseEntry], history, select: Path | None = None) -> None:
+        table = self.query_one(DataTable)
+        current = self.selected_path() if select is None else select
+        table.clear()
+        self._entries = {str(e.path): e for e in entries}
+        for e in entries:
+            cells = (_clip(e.name, 44), e.kind, short_result(history.last(e.path)), _short(e.path))
+            table.add_row(*map(Text, cells), key=str(e.path))  # Text: names are not markup
+        if current is not None and str(current) in self._entries:
+            table.move_cursor(row=table.get_row_index(str(current)))
+        self._detail()
+
+    def selected_path(self) -> Path | None:
+        table = self.query_one(DataTable)
+        if not table.row_count:
+            return None
+        key = table.coordinate_to_cell_key(table.cursor_coordinate).row_key
+        return Path(key.value)
+
+    def selected_entry(self) -> CaseEntry | None:
+        path = self.selected_path()
+        return getattr(self, "_entries", {}).get(str(path)) if path else None
+
+    def on_data_table_row_highlighted(self, event: DataTable.RowHighlighted) -> None:
+        self._detail()
+
+    async def on_data_table_row_selected(self, event: DataTable.RowSelected) -> None:
+        event.stop()
+        await self.app.run_action("open_selected")
+
+    def _detail(self) -> None:
+        e = self.selected_entry()
+        detail = self.query_one("#case-detail", Static)
+        if e is None:
+            detail.update("No case files here: n creates one from a template.")
+        elif e.error:
+            detail.update(f"{e.path}\n{e.error}")
+        else:
+            c = e.case
+            extra = f"  ·  level 1: {len(c.level1.vary)} variables" if c.level1 else ""
+            detail.update(f"{e.path}  ·  {e.kind}  ·  {len(c.stages)} stage(s){extra}\n"
+                          f"{c.description}\n{c.reference}".rstrip())
+
+
+def _clip(text: str, width: int) -> str:
+    return text if len(text) <= width else text[:width - 1] + "…"
+
+
+def _short(path: Path) -> str:
+    try:
+        return str(path.resolve().relative_to(Path.cwd()))
+    except ValueError:
+        return str(path)

@@ -1,0 +1,53 @@
+"""Plots in the terminal (plotext, braille markers) of the shown result: the trajectory
+in the plane with the target radius, kappa with thrust on/off, and mass against time.
+The curves come from :mod:`workbench.tui.plotdata`, as the PNG/SVG export's do."""
+
+from __future__ import annotations
+
+from textual.app import ComposeResult
+from textual.binding import Binding
+from textual.containers import Grid
+from textual_plotext import PlotextPlot
+
+from .. import plotdata
+
+_COLORS = {"line": "cyan", "dashed": "orange", "dotted": "gray", "step": "green"}
+
+
+class PlotsPane(Grid):
+    BINDINGS = [Binding("ctrl+e", "app.export_plots", "Export plots")]
+
+    def compose(self) -> ComposeResult:
+        yield PlotextPlot(id="plot-trajectory")
+        yield PlotextPlot(id="plot-kappa")
+        yield PlotextPlot(id="plot-mass")
+
+    def on_mount(self) -> None:
+        self.show([])
+
+    def show(self, specs: list[plotdata.PlotSpec]) -> None:
+        by_name = {s.name: s for s in specs}
+        for name in ("trajectory", "kappa", "mass"):
+            widget = self.query_one(f"#plot-{name}", PlotextPlot)
+            draw(widget.plt, by_name.get(name), name)
+            widget.refresh()
+
+
+def draw(plt, spec, name: str) -> None:
+    plt.clear_data()
+    plt.clear_figure()
+    if spec is None or not spec.series:
+        plt.title(f"{name}: no result yet (Ctrl+R runs the open case)")
+        return
+    plt.title(spec.title)
+    plt.xlabel(spec.xlabel)
+    plt.ylabel(spec.ylabel)
+    for s in spec.series:
+        color = _COLORS.get(s.style, "cyan")
+        side = "right" if s.right else "left"
+        # plotext draws every point: thin the first and dotted guides to keep them light
+        step = 3 if s.style in ("dotted", "dashed") else 1
+        plt.plot(list(s.x[::step]), list(s.y[::step]), marker="braille", color=color,
+                 label=s.label, yside=side)
+    if spec.ylabel_right:
+        plt.ylim(-0.1, 1.6, yside="right")

@@ -1,0 +1,114 @@
+"""Results of a run: status and headline figures, the solution and the achieved values
+by quantity name with units, the history of this case's runs, and (in its own tab) the
+NBODY full-output blocks of the first and the converged trajectories."""
+
+from __future__ import annotations
+
+from rich.text import Text
+from textual.app import ComposeResult
+from textual.containers import VerticalScroll
+from textual.widgets import DataTable, Log, Static
+
+from ... import quantities as Q
+from ... import report
+from ..jobs import RunJob
+
+
+def _unit(name: str) -> str:
+    try:
+        return Q.get(name).unit
+    except KeyError:
+        return ""
+
+
+def headline_text(job: RunJob) -> str:
+    r = job.result
+    if r is None:
+        return f"#{job.id} {job.case.name}: {job.status}\n{job.error or ''}".rstrip()
+    lines = [f"#{job.id} {r.case_name}  [{job.case.mode}]",
+             f"status: {r.status}  ({r.message})",
+             f"runs: {r.runs}  trajectories: {r.trajectories}  wall: {r.wall_s:.3f} s  "
+             f"rhs evaluations: {r.rhs_evaluations}"]
+    crit = getattr(r, "criterion", None)
+    if crit:
+        lines.append(f"criterion: {crit['name']} = {report.g(report.shown(crit['name'], crit['value']))} "
+                     f"{_unit(crit['name'])}  ·  points: {len(getattr(r, 'points', []))}")
+    h = r.headline()
+    if h:
+        lines.append(f"payload ratio: {h['payload_ratio']:.7f}  delta-v: {h['delta_v']:.3f} m/s  "
+                     f"final mass: {h['final_mass']:.5f} kg  mass ratio: {h['mass_ratio']:.7f}")
+    return "\n".join(lines)
+
+
+class ResultsPane(VerticalScroll):
+    def compose(self) -> ComposeResult:
+        yield Static("No results yet: run a case (Ctrl+R).", id="result-head", markup=False)
+        values = DataTable(id="values", cursor_type="row", zebra_stripes=True)
+        values.add_columns("Quantity", "Role", "Value", "Target", "Unit")
+        yield values
+        yield Static("History of this case", classes="section-title")
+        hist = DataTable(id="history", cursor_type="row", zebra_stripes=True)
+        hist.add_columns("When", "Status", "Payload ratio", "Delta-v m/s", "Runs", "Trajectories", "Wall s")
+        yield hist
+
+    def show(self, job: RunJob | None, history: list[dict]) -> None:
+        values = self.query_one("#values", DataTable)
+        values.clear()
+        if job is not None:
+            self.query_one("#result-head", Static).update(headline_text(job))
+            r = job.result
+            if r is not None:
+                for name, v in r.solution.items():
+                    values.add_row(*map(Text, (name, "solution", report.g(report.shown(name, v)), "",
+                                               _unit(name))))
+                for name, v in r.achieved.items():
+                    t = r.targets.get(name)
+                    values.add_row(*map(Text, (name, "achieved", report.g(report.shown(name, v)),
+                                               report.g(report.shown(name, t)) if t is not None else "",
+                                               _unit(name))))
+        self.show_history(history)
+
+    def show_history(self, history: list[dict]) -> None:
+        hist = self.query_one("#history", DataTable)
+        hist.clear()
+        for e in reversed(history):  # newest first
+            pr, dv = e.get("payload_ratio"), e.get("delta_v")
+            hist.add_row(*map(Text, (e.get("when", ""), e.get("status", ""),
+                                     f"{pr:.7f}" if pr is not None else "", f"{dv:.3f}" if dv is not None else "",
+                                     str(e.get("runs", "")), str(e.get("trajectories", "")),
+                                     f"{e.get('wall_s', 0):.2f}")))
+
+
+class OutputPane(VerticalScroll):
+    """The printed full output, line for line as ``workbench run`` prints it."""
+
+    def compose(self) -> ComposeResult:
+        yield Log(id="full-output", highlight=False)
+
+    def show(self, job: RunJob | None) -> None:
+        log = self.query_one(Log)
+        log.clear()
+        if job is None or job.result is None:
+            self.lines = ["No full output yet: run a case (Ctrl+R)."]
+        else:
+            self.lines = full_output_lines(job)
+        log.write_lines(self.lines)
+        log.scroll_home(animate=False)
+
+
+def full_output_lines(job: RunJob) -> list[str]:
+    r, case = job.result, job.case
+    body = dict(case.forces[0].options).get("body", "sun")
+    flights = [("FIRST TRAJECTORY", r.first_flight)]
+    if r.final_flight is not None and r.final_flight is not r.first_flight:
+        flights.append(("CONVERGED TRAJECTORY" if r.converged else "BEST TRAJECTORY", r.final_flight))
+    lines: list[str] = []
+    if getattr(r, "points", None) and hasattr(report, "points_table"):
+        lines += ["SOLUTIONS (sweep or level-2 points)", ""] + report.points_table(r.points) + [""]
+    for title, fl in flights:
+        if fl is None:
+            continue
+        lines += [title, ""] + report.full_output(fl, case.output_steps, body)
+    if r.setup:
+        lines += [""] + report.setup_lines(r.setup)
+    return lines

@@ -1,0 +1,126 @@
+"""Runs: the queue, the progress of the running job and its live one-line summary.
+
+The summary table has the CLI's columns (RUN, flag, N, ERROR, TIME, then X and Y by
+quantity name with units) and cells, both from :mod:`workbench.report`.
+"""
+
+from __future__ import annotations
+
+from rich.text import Text
+from textual.app import ComposeResult
+from textual.binding import Binding
+from textual.containers import Horizontal, Vertical
+from textual.widgets import DataTable, Log, ProgressBar, Static
+
+from ... import report
+from ...runners.result import RunRecord
+from ..jobs import RunJob
+
+
+class RunsPane(Vertical):
+    BINDINGS = [Binding("ctrl+g", "app.cancel_run", "Cancel run")]
+
+    def __init__(self, **kw) -> None:
+        super().__init__(**kw)
+        self.shown: RunJob | None = None  # the job whose summary is in the table
+        self.pinned = False  # the user picked a job: do not follow the newest
+
+    def compose(self) -> ComposeResult:
+        jobs = DataTable(id="jobs", cursor_type="row")
+        jobs.add_columns("#", "Status", "Progress", "Error tau", "Wall s", "Case")
+        yield jobs
+        with Horizontal(id="progress-row"):
+            yield ProgressBar(total=1, show_eta=False, id="progress")
+            yield Static("No runs yet: Ctrl+R runs the open case.", id="progress-label", markup=False)
+        yield DataTable(id="summary", zebra_stripes=True)
+        yield Log(id="points-log", highlight=False)  # sweeps and level 2: one line per solution
+
+    def on_mount(self) -> None:
+        self.query_one("#points-log", Log).display = False
+
+    # -- queue ---------------------------------------------------------------------
+    def add_job(self, job: RunJob) -> None:
+        self.query_one("#jobs", DataTable).add_row(*map(Text, self._job_cells(job)), key=str(job.id))
+        if not self.pinned:
+            self.show_job(job)
+
+    def update_job(self, job: RunJob) -> None:
+        table = self.query_one("#jobs", DataTable)
+        for col, value in zip(table.columns, self._job_cells(job)):
+            table.update_cell(str(job.id), col, Text(value), update_width=True)
+        if job is self.shown:
+            self._progress(job)
+
+    @staticmethod
+    def _job_cells(job: RunJob):
+        tau = f"{job.tau:.3g}" if job.tau is not None else ""
+        wall = f"{job.elapsed:.2f}" if job.started else ""
+        done, total, what = job.progress()
+        return (str(job.id), job.status, f"{done} / {total} {what[:4]}.", tau, wall, job.case.name)
+
+    # -- the shown job ---------------------------------------------------------------
+    def show_job(self, job: RunJob) -> None:
+        self.shown = job
+        table = self.query_one("#summary", DataTable)
+        table.clear(columns=True)
+        for rec in job.records:
+            self._add_record(rec)
+        log = self.query_one("#points-log", Log)
+        log.clear()
+        for item in job.points:
+            self._add_point(item)
+        log.display = bool(job.points or job.notes)
+        self._progress(job)
+
+    def add_record(self, job: RunJob, rec) -> None:
+        if job is not self.shown and not self.pinned:
+            self.show_job(job)
+            return
+        if job is self.shown:
+            if isinstance(rec, RunRecord):
+                self._add_record(rec)
+            else:
+                self._add_point(rec)
+            self._progress(job)
+
+    def _add_record(self, rec) -> None:
+        table = self.query_one("#summary", DataTable)
+        if not table.columns:
+            for h in report.summary_header(rec):
+                table.add_column(Text(h or "flag"))
+        cells = report.summary_row(rec)
+        n = len(table.columns)  # the nested solutions of a sweep may vary other quantities
+        table.add_row(*map(Text, (cells + [""] * n)[:n]))  # Text: no markup
+        table.move_cursor(row=table.row_count - 1)  # follow the iteration
+
+    def _add_point(self, item) -> None:
+        log = self.query_one("#points-log", Log)
+        log.display = True
+        if hasattr(item, "parameters") and hasattr(report, "yields_line"):
+            log.write_line(report.yields_line(item))
+        else:
+            log.write_line(getattr(item, "text", str(item)))
+
+    def _progress(self, job: RunJob) -> None:
+        done, total, what = job.progress()
+        self.query_one(ProgressBar).update(total=total, progress=min(done, total))
+        tau = f"  ·  tau {job.tau:.4g}" if job.tau is not None else ""
+        runs = f"  ·  {len(job.records)} runs" if job.records else ""
+        limit = " (MAXNUM)" if what == "trajectories" else ""
+        text = f"#{job.id} {job.status}  ·  {what} {done} / {total}{limit}{runs}{tau}  ·  {job.elapsed:.1f} s"
+        if job.done and job.result is not None:
+            text += f"\n{job.result.message}"
+        elif job.error:
+            text += f"\n{job.error}"
+        self.query_one("#progress-label", Static).update(text)
+
+    def on_data_table_row_selected(self, event: DataTable.RowSelected) -> None:
+        if event.data_table.id == "jobs":
+            event.stop()
+            self.app.select_job(int(event.row_key.value))
+
+    def selected_job_id(self) -> int | None:
+        table = self.query_one("#jobs", DataTable)
+        if not table.row_count:
+            return None
+        return int(table.coordinate_to_cell_key(table.cursor_coordinate).row_key.value)
