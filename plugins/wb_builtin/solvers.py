@@ -74,7 +74,16 @@ class NbodyHybrid:
         except np.linalg.LinAlgError:
             step = np.linalg.lstsq(ev.G, problem.targets - ev.y, rcond=None)[0]
         for _ in range(self.max_cutbacks + 1):
-            trial = problem.evaluate(ev.x + chi * step, partials=True, flag="N")
+            if problem.integrated:
+                trial = problem.evaluate(ev.x + chi * step, partials=True, flag="N")
+            else:
+                # finite differences: fly the trial alone, and pay for the n perturbation
+                # flights only once it has reduced tau (it is then the new reference)
+                trial = problem.evaluate(ev.x + chi * step)
+                if trial.tau < ev.tau:
+                    trial = problem.evaluate(trial.x, partials=True, flag="N")
+                    if trial.record is not None:
+                        trial.record.flag = "N"
             if trial.tau < ev.tau and trial.G is not None:
                 return trial, True
             chi *= 0.5

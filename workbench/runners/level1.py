@@ -237,9 +237,11 @@ class Level1Problem:
         """Eq. (80) with perturbations that adapt to the response (l. 706-708).
 
         The step of x_j is PERTNR x_j (PERTNR = -1e-4; the quantity's typical scale when
-        x_j = 0). A response below 1e-9 in weighted error is noise: the step grows 10 times
-        and the trajectory is repeated; a response above max(0.5 tau, 1e-3) is beyond the
-        linear range: the step shrinks 5 times. At most three repeats per variable.
+        x_j = 0). A response below 1e-7 in weighted error is lost in the integration noise
+        (with an adaptive step the end values jump by about EREF times the truncation
+        error whenever the step sequence changes): the step grows 10 times and the
+        trajectory is repeated. A response above max(tau, 0.02) is beyond the linear range:
+        the step shrinks 5 times. At most three repeats per variable.
         """
         n = len(x)
         G = np.zeros((len(y), n))
@@ -255,9 +257,9 @@ class Level1Problem:
                     continue
                 G[:, j] = (yp - y) / dx
                 resp = float(np.max(np.abs((yp - y) / self.weights)))
-                if attempt < 3 and resp < 1e-9:
+                if attempt < 3 and resp < 1e-7:
                     dx *= 10.0
-                elif attempt < 3 and resp > max(0.5 * tau, 1e-3):
+                elif attempt < 3 and resp > max(tau, 0.02):
                     dx *= 0.2
                 else:
                     break
