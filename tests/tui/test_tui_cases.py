@@ -14,7 +14,7 @@ NAME = "example1_jupiter_rendezvous_start.yaml"
 
 def _names(app):
     table = app.query_one("#case-table", DataTable)
-    return [str(table.get_row_at(i)[0]) for i in range(table.row_count)]
+    return [str(table.get_row_at(i)[3]) for i in range(table.row_count)]
 
 
 async def _answer(pilot, values: dict[int, str]):
@@ -51,7 +51,8 @@ def test_new_copy_rename(case_dir, tui, capsys):
         await pilot.pause()
         await _answer(pilot, {0: "saturn.yaml", 1: "Saturn"})
         assert not (case_dir / "jupiter_500d_copy.yaml").exists()
-        assert sorted(_names(app)) == ["Jupiter in 500 days", "NBODY Example 1, start problem (Jupiter-dis…",
+        assert sorted(_names(app)) == ["Jupiter in 500 days",
+                                       "NBODY Example 1, start problem (Jupiter-distance rendezvous, 500 days)",
                                        "Saturn"]
 
     tui.drive(app, script)

@@ -3,7 +3,6 @@ editor, structural edits that keep comments, and save."""
 
 from __future__ import annotations
 
-from pathlib import Path
 
 from textual.widgets import Input, Static, TextArea
 

@@ -130,7 +130,7 @@ def test_discover_and_history(tmp_path):
     hist.add({"file": str((tmp_path / "a.yaml").resolve()), "status": "converged", "payload_ratio": 0.6285,
               "runs": 3})
     again = store.History(tmp_path / "state" / "history.jsonl")
-    assert store.short_result(again.last(tmp_path / "a.yaml")) == "converged  0.62850  3 runs"
+    assert store.short_result(again.last(tmp_path / "a.yaml")) == "converged 0.62850, 3 runs"
     again.rename(tmp_path / "a.yaml", tmp_path / "b.yaml")
     assert store.History(tmp_path / "state" / "history.jsonl").last(tmp_path / "b.yaml")["runs"] == 3
 

@@ -33,7 +33,7 @@ def test_open_and_run_example1(case_dir, tui):
         rows = _cells(app.query_one("#summary", DataTable))
         assert [r[0] for r in rows] == ["1", "2", "3"]  # RUN, as the manual numbers them
         assert all(r[1] == "N" for r in rows)  # linear correction throughout (flag N)
-        header = [str(c.label) for c in app.query_one("#summary", DataTable).columns.values()]
+        header = [str(c.label).replace("\n", " ") for c in app.query_one("#summary", DataTable).columns.values()]
         assert header[:5] == ["RUN", "flag", "N", "ERROR", "TIME"]
         assert "r [m]" in header and "costate.lambda_v.x [kg s/m]" in header
         assert float(rows[-1][3]) < 1e-4  # converged error tau
@@ -122,3 +122,34 @@ def test_invalid_case_does_not_run(case_dir, tui):
         assert any("vehicle.stages[1].isp: expected a value > 0 s, got '-5 s'" in m for m in messages)
 
     tui.drive(app, script)
+
+
+def test_a_failing_run_shows_its_message_not_a_traceback(case_dir, tui):
+    def broken(case, registry, observer, should_stop):
+        raise RuntimeError("the plugin divided by zero")
+
+    app = make_app([case_dir], history_path=None, runner=broken)
+
+    async def script(pilot):
+        await pilot.press("enter", "ctrl+r")
+        await tui.finish_runs(pilot)
+        assert app.jobs[0].status == "failed"
+        text = str(app.screen.query_one("#error-message", Static).content)
+        assert text == "RuntimeError: the plugin divided by zero"
+        await pilot.press("enter")  # OK closes the modal; the app goes on
+        await pilot.pause()
+        assert app.screen.query_one("#main") is not None
+
+    tui.drive(app, script)
+
+
+def test_commands_in_the_palette(case_dir, tui):
+    app = make_app([case_dir], history_path=None)
+
+    async def script(pilot):
+        return [c.title for c in app.get_system_commands(app.screen)]
+
+    titles = tui.drive(app, script)
+    for title in ("Run the open case", "Cancel the run", "Save the case", "Export plots",
+                  "New case from a template", "Copy the case", "Rename the case", "Show Plots"):
+        assert title in titles

@@ -16,7 +16,8 @@ from workbench.tui.export import MISSING
 BRAILLE = {chr(c) for c in range(0x2801, 0x2900)}
 
 
-SIZES = [(100, 30), (80, 24)]  # the smallest a terminal is expected to be, and a common one
+SMALLEST = (80, 24)  # the smallest terminal the app is laid out for
+SIZES = [(100, 30), SMALLEST]
 
 
 def test_main_screens(case_dir, tui):
@@ -24,12 +25,13 @@ def test_main_screens(case_dir, tui):
     shots = {}
 
     async def script(pilot):
-        shots[SIZES[0], "cases"] = tui.screen_text(app)
         await pilot.press("enter", "ctrl+r")
         await tui.finish_runs(pilot)
         for size in SIZES:  # one session, resized: the same state at both sizes
             await pilot.resize_terminal(*size)
             for i, (tab, _) in enumerate(TABS):
+                if size != SMALLEST and tab in ("output", "plugins"):
+                    continue  # plain text panes: the smallest size is the test (saves time)
                 await pilot.press(str(i + 1))
                 await pilot.pause()
                 shots[size, tab] = tui.screen_text(app)
@@ -43,14 +45,15 @@ def test_main_screens(case_dir, tui):
                                     "6", "Plots", "7", "Plugins"], (size, tab)  # every tab fits
         assert "^p palette" in lines[-1], (size, tab)  # the footer names the command palette
     for size in SIZES:
-        _check_screens(size, {tab: text for (sz, tab), text in shots.items() if sz == size})
+        _check_screens({tab: text for (sz, tab), text in shots.items() if sz == size})
 
 
-def _check_screens(size, shots):
+def _check_screens(shots):
     cases = shots["cases"]
-    assert "NBODY Example 1, start problem" in cases and "level 1" in cases
+    assert "example1_jupiter_rendezvous_start.yaml  level 1" in cases  # file, kind
+    assert "\n NBODY Example 1, start problem" in cases  # the highlighted case's name, in the detail
     assert "⏎ Open" in cases and "n New" in cases and "^r Run" in cases
-    assert "converged  0.62853  3 runs" in cases  # the last result of the case
+    assert "converged 0.62853, 3 runs" in cases  # the last result of the case
     edit = shots["edit"]
     assert "Model" in edit and "integrator" in edit and "nbody-rk4" in edit and "isp [s]" in edit
     assert "✓ cases/example1_jupiter_rendezvous_start.yaml: ok" in edit
@@ -61,12 +64,13 @@ def _check_screens(size, shots):
     results = shots["results"]
     assert "status: converged" in results and "payload ratio: 0.628527" in results
     assert "History of this case" in results
-    assert "FIRST TRAJECTORY" in shots["output"] and "STEP= 0. + 0." in shots["output"]
     plots = shots["plots"]
     assert "Trajectory (x-y plane)" in plots and "Mass" in plots and "time [d]" in plots
     assert sum(ch in BRAILLE for ch in plots) > 100  # curves drawn in braille dots
-    plugins = shots["plugins"]
-    assert "forces" in plugins and "nbody-hybrid" in plugins and "point-mass" in plugins
+    if "output" in shots:
+        assert "FIRST TRAJECTORY" in shots["output"] and "STEP= 0. + 0." in shots["output"]
+        plugins = shots["plugins"]
+        assert "forces" in plugins and "nbody-hybrid" in plugins and "point-mass" in plugins
 
 
 def test_plugins_screen_documents_options(case_dir, tui):

@@ -214,7 +214,8 @@ class Level1Problem:
         if record:
             rec = RunRecord(len(self.records) + 1, flag if partials or flag in ("E", "P") else "",
                             flight.switches, tau, flight.final_t,
-                            dict(zip(self.names, map(float, x))), dict(zip(self.outputs, map(float, y))))
+                            dict(zip(self.names, map(float, x))), dict(zip(self.outputs, map(float, y))),
+                            self.trajectories)
             self.records.append(rec)
             if self.observer:
                 self.observer(rec)

@@ -54,10 +54,12 @@ class RunRecord:
     time: float  # flight time, s
     x: dict[str, float]
     y: dict[str, float]
+    trajectories: int = 0  # trajectories flown so far in this run, perturbations included
 
     def to_json(self) -> dict:
         return {"run": self.run, "flag": self.flag, "switches": self.switches, "error": _num(self.error),
-                "time": self.time, "x": {k: _disp(k, v) for k, v in self.x.items()},
+                "time": self.time, "trajectories": self.trajectories,
+                "x": {k: _disp(k, v) for k, v in self.x.items()},
                 "y": {k: _disp(k, v) for k, v in self.y.items()}}
 
 

@@ -22,6 +22,7 @@ from textual.widgets import DataTable, Footer, Static, TabbedContent, TabPane
 
 from ..errors import WorkbenchError
 from ..registry import default_registry
+from ..runners import run as run_case
 from . import plotdata, store, yamledit
 from .export import MISSING, export, slug
 from .jobs import RunJob, execute
@@ -59,7 +60,7 @@ CaseForm .fgrid { grid-size: 2; grid-columns: 24 1fr; grid-rows: 1; height: auto
 CaseForm .flabel { width: 100%; }
 CaseForm .frow { height: 1; }
 CaseForm .frow Select { width: 1fr; }
-CaseForm Checkbox { width: auto; }
+CaseForm Checkbox { width: 1fr; }
 CaseForm .frow Button { margin-left: 1; }
 CaseForm .-invalid { background: $error 40%; }
 
@@ -110,9 +111,9 @@ class WorkbenchApp(App):
     CSS = CSS
     BINDINGS = [
         Binding("ctrl+r", "run", "Run", priority=True),
-        Binding("ctrl+g", "cancel_run", "Cancel run", priority=True),
+        Binding("ctrl+g", "cancel_run", "Cancel", priority=True),
         Binding("ctrl+s", "save", "Save", priority=True),
-        Binding("ctrl+e", "export_plots", "Export plots", show=False),
+        Binding("ctrl+e", "export_plots", "Export"),
         *[Binding(str(i + 1), f"show_tab('{tab}')", label, show=False) for i, (tab, label) in enumerate(TABS)],
     ]
 
@@ -121,9 +122,7 @@ class WorkbenchApp(App):
         super().__init__()
         self.folders = [Path(p) for p in paths] or [Path("cases")]
         self.registry = registry or default_registry()
-        if runner is None:
-            from ..runners import run as runner
-        self.runner = runner
+        self.runner = runner or run_case  # tests pass a wrapped runner; the app has no other
         self.history = store.History(store.default_history_path() if history_path == "default" else history_path)
         self.entries: list[store.CaseEntry] = []
         self.jobs: list[RunJob] = []
@@ -180,8 +179,9 @@ class WorkbenchApp(App):
         self.query_one("#main", TabbedContent).active = tab
         focus = {"cases": "#case-table", "edit": "#form", "runs": "#summary", "results": "#values",
                  "output": "#full-output", "plugins": "#plugin-tree"}.get(tab)
-        if focus:
-            self.query_one(focus).focus()
+        # move the focus into the shown tab: a focused widget left in a hidden tab pulls
+        # its tab back to the front (the plots have nothing to focus: the tab bar takes it)
+        self.query_one(focus or "#main > ContentTabs").focus()
 
     def _status(self) -> None:
         ed = self.editor
@@ -216,8 +216,8 @@ class WorkbenchApp(App):
         e = self.cases.selected_entry()
         if e is not None:
             return e.path.parent
-        folder = next((f for f in self.folders if f.is_dir()), self.folders[0])
-        return folder if folder.suffix not in (".yaml", ".yml") else folder.parent
+        first = self.folders[0]  # a folder (created on write if new), or a case file given
+        return first.parent if first.is_file() else first
 
     async def action_open_selected(self) -> None:
         e = self.cases.selected_entry()
@@ -236,7 +236,7 @@ class WorkbenchApp(App):
 
     @guarded("Cannot open the case")
     async def _open(self, path: Path) -> None:
-        if self.editor.path != path:
+        if self.editor.path != path or not self.editor.modified:  # (re)read: the file may have changed
             await self.editor.load(path, path.read_text())
         if self.result_job is None:
             self.query_one("#results-pane", ResultsPane).show(None, self.history.for_case(path))

@@ -88,6 +88,7 @@ def execute(job: RunJob, runner: Callable, registry=None,
         # points and notes; sort by shape so a new kind of item cannot break a run
         if isinstance(item, RunRecord):
             job.records.append(item)
+            job.trajectories = max(job.trajectories, item.trajectories)  # exact at each record
         elif hasattr(item, "parameters"):
             job.points.append(item)
         else:

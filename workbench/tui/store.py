@@ -31,6 +31,7 @@ class CaseEntry:
     path: Path
     case: Case | None
     error: str | None
+    rel: str = ""  # the path below the folder it was found in: short and unique
 
     @property
     def name(self) -> str:
@@ -54,14 +55,17 @@ def load_entry(path: Path, registry=None) -> CaseEntry:
 
 def discover(folders, registry=None) -> list[CaseEntry]:
     """Every ``*.yaml``/``*.yml`` under the folders (or the files themselves), sorted."""
-    seen: dict[Path, None] = {}
+    seen: dict[Path, str] = {}
     for folder in map(Path, folders):
         if folder.is_file():
-            seen[folder] = None
+            seen.setdefault(folder, folder.name)
         elif folder.is_dir():
             for p in sorted([*folder.rglob("*.yaml"), *folder.rglob("*.yml")]):
-                seen[p] = None
-    return [load_entry(p, registry) for p in seen]
+                seen.setdefault(p, str(p.relative_to(folder)))
+    entries = [load_entry(p, registry) for p in seen]
+    for e in entries:
+        e.rel = seen[e.path]
+    return entries
 
 
 def default_history_path() -> Path:
@@ -129,7 +133,7 @@ def short_result(entry: dict | None) -> str:
         return ""
     text = entry["status"]
     if entry.get("payload_ratio") is not None:
-        text += f"  {entry['payload_ratio']:.5f}"
+        text += f" {entry['payload_ratio']:.5f}"
     if entry.get("runs"):
-        text += f"  {entry['runs']} runs"
+        text += f", {entry['runs']} runs"
     return text

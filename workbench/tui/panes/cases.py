@@ -27,7 +27,7 @@ class CasesPane(Vertical):
 
     def compose(self) -> ComposeResult:
         table = CaseTable(id="case-table", cursor_type="row", zebra_stripes=True)
-        table.add_columns("Name", "Kind", "Last result", "File")
+        table.add_columns("File", "Kind", "Last result", "Name")
         yield table
         yield Static("", id="case-detail", markup=False)
 
@@ -37,7 +37,7 @@ class CasesPane(Vertical):
         table.clear()
         self._entries = {str(e.path): e for e in entries}
         for e in entries:
-            cells = (_clip(e.name, 44), e.kind, short_result(history.last(e.path)), _short(e.path))
+            cells = (e.rel or e.path.name, e.kind, short_result(history.last(e.path)), e.name)
             table.add_row(*map(Text, cells), key=str(e.path))  # Text: names are not markup
         if current is not None and str(current) in self._entries:
             table.move_cursor(row=table.get_row_index(str(current)))
@@ -71,16 +71,5 @@ class CasesPane(Vertical):
         else:
             c = e.case
             extra = f"  ·  level 1: {len(c.level1.vary)} variables" if c.level1 else ""
-            detail.update(f"{e.path}  ·  {e.kind}  ·  {len(c.stages)} stage(s){extra}\n"
+            detail.update(f"{c.name}\n{e.path}  ·  {e.kind}  ·  {len(c.stages)} stage(s){extra}\n"
                           f"{c.description}\n{c.reference}".rstrip())
-
-
-def _clip(text: str, width: int) -> str:
-    return text if len(text) <= width else text[:width - 1] + "…"
-
-
-def _short(path: Path) -> str:
-    try:
-        return str(path.resolve().relative_to(Path.cwd()))
-    except ValueError:
-        return str(path)

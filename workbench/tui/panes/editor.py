@@ -211,10 +211,6 @@ class EditorPane(Vertical):
         self._title()
         self.app.post_message(DocumentChanged())
 
-    @property
-    def error_text(self) -> str:
-        return str(self.error) if self.error else ""
-
     def _title(self) -> None:
         if self.path is None:
             return
@@ -286,6 +282,7 @@ class EditorPane(Vertical):
     def action_toggle_view(self) -> None:
         tabs = self.query_one("#edit-tabs", TabbedContent)
         tabs.active = "yaml-tab" if tabs.active == "form-tab" else "form-tab"
+        self.query_one("#yaml" if tabs.active == "yaml-tab" else "#form").focus()  # follow the view
 
     def action_goto_error(self) -> None:
         line = getattr(self.error, "line", None)

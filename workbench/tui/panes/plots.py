@@ -5,7 +5,6 @@ The curves come from :mod:`workbench.tui.plotdata`, as the PNG/SVG export's do."
 from __future__ import annotations
 
 from textual.app import ComposeResult
-from textual.binding import Binding
 from textual.containers import Grid
 from textual_plotext import PlotextPlot
 
@@ -15,8 +14,6 @@ _COLORS = {"line": "cyan", "dashed": "orange", "dotted": "gray", "step": "green"
 
 
 class PlotsPane(Grid):
-    BINDINGS = [Binding("ctrl+e", "app.export_plots", "Export plots")]
-
     def compose(self) -> ComposeResult:
         yield PlotextPlot(id="plot-trajectory")
         yield PlotextPlot(id="plot-kappa")

@@ -22,8 +22,21 @@ def describe(registry, kind: str, name: str) -> str:
     lines += [f"  {opt.describe()}" for opt in options]
     doc = (cls.__doc__ or "").strip()
     if doc:
-        lines += ["", *(line.strip() for line in doc.splitlines())]
+        lines += ["", reflow(doc)]
     return "\n".join(lines)
+
+
+def reflow(doc: str) -> str:
+    """A docstring as paragraphs the pane wraps itself; list items keep their own lines."""
+    out: list[str] = []
+    for line in (x.strip() for x in doc.splitlines()):
+        if not line:
+            out.append("")
+        elif out and out[-1] and not line.startswith(("* ", "- ")):
+            out[-1] += " " + line
+        else:
+            out.append(line)
+    return "\n".join(out)
 
 
 class PluginsPane(Horizontal):

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 from rich.text import Text
 from textual.app import ComposeResult
-from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
 from textual.widgets import DataTable, Log, ProgressBar, Static
 
@@ -18,8 +17,6 @@ from ..jobs import RunJob
 
 
 class RunsPane(Vertical):
-    BINDINGS = [Binding("ctrl+g", "app.cancel_run", "Cancel run")]
-
     def __init__(self, **kw) -> None:
         super().__init__(**kw)
         self.shown: RunJob | None = None  # the job whose summary is in the table
@@ -32,7 +29,7 @@ class RunsPane(Vertical):
         with Horizontal(id="progress-row"):
             yield ProgressBar(total=1, show_eta=False, id="progress")
             yield Static("No runs yet: Ctrl+R runs the open case.", id="progress-label", markup=False)
-        yield DataTable(id="summary", zebra_stripes=True)
+        yield DataTable(id="summary", zebra_stripes=True, header_height=2)
         yield Log(id="points-log", highlight=False)  # sweeps and level 2: one line per solution
 
     def on_mount(self) -> None:
@@ -87,7 +84,8 @@ class RunsPane(Vertical):
         table = self.query_one("#summary", DataTable)
         if not table.columns:
             for h in report.summary_header(rec):
-                table.add_column(Text(h or "flag"))
+                # "name [unit]" on two lines: the columns are as wide as their numbers
+                table.add_column(Text((h or "flag").replace(" [", "\n[")))
         cells = report.summary_row(rec)
         n = len(table.columns)  # the nested solutions of a sweep may vary other quantities
         table.add_row(*map(Text, (cells + [""] * n)[:n]))  # Text: no markup
