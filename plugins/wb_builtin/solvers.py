@@ -79,11 +79,17 @@ class NbodyHybrid:
             else:
                 # finite differences: fly the trial alone, and pay for the n perturbation
                 # flights only once it has reduced tau (it is then the new reference)
-                trial = problem.evaluate(ev.x + chi * step)
+                trial = problem.evaluate(ev.x + chi * step, defer=True)
+                if trial.tau < problem.spec.tolerance:
+                    problem.publish(trial)  # converged: no G needed
+                    return trial, True
                 if trial.tau < ev.tau:
-                    trial = problem.evaluate(trial.x, partials=True, flag="N")
                     if trial.record is not None:
-                        trial.record.flag = "N"
+                        trial.record.flag = "N"  # it is the reference of the next G
+                    problem.publish(trial)
+                    trial = problem.evaluate(trial.x, partials=True, flag="N")
+                else:
+                    problem.publish(trial)
             if trial.tau < ev.tau and trial.G is not None:
                 return trial, True
             chi *= 0.5

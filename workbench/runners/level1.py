@@ -185,7 +185,8 @@ class Level1Problem:
             y = np.array([flight.value(n) for n in self.outputs])
         return flight, y
 
-    def evaluate(self, x, partials: bool = False, flag: str = "", record: bool = True) -> Evaluation:
+    def evaluate(self, x, partials: bool = False, flag: str = "", record: bool = True,
+                 defer: bool = False) -> Evaluation:
         """Fly X; with ``partials`` also G (integrated, or by finite differences).
 
         The X of the latest evaluation is not flown again: a sweep's or level 2's probe of a
@@ -217,12 +218,17 @@ class Level1Problem:
                             dict(zip(self.names, map(float, x))), dict(zip(self.outputs, map(float, y))),
                             self.trajectories)
             self.records.append(rec)
-            if self.observer:
+            if self.observer and not defer:
                 self.observer(rec)
         ev = Evaluation(x, y, tau, G, flight, rec)
         self._last = ev
         self._note(ev)
         return ev
+
+    def publish(self, ev: Evaluation) -> None:
+        """Send a record evaluated with ``defer=True`` to the observer (once its flag is known)."""
+        if self.observer and ev.record is not None:
+            self.observer(ev.record)
 
     def _note(self, ev: Evaluation) -> None:
         if self.first is None:
