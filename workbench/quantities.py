@@ -146,7 +146,8 @@ _st("r", tq.Q_R, "m", "m", "distance from the central body", "RADIUS 480, RMAG(1
     aliases=("radius",))
 _st("v", tq.Q_V, "m/s", "m/s", "speed (with an analytic capture, the modified speed of eq. (62))",
     "VEL, 493", 1e4, aliases=("speed",))
-_st("gamma", tq.Q_GAMMA, "rad", "deg", "path angle above the local horizontal", "PATH, 479", 1.0,
+_st("gamma", tq.Q_GAMMA, "rad", "deg", "path angle above the local horizontal (with an analytic capture, "
+    "of the modified velocity of eq. (62))", "PATH, 479", 1.0,
     path_angle=True, aliases=("path_angle",))
 _st("theta", tq.Q_THETA, "rad", "deg", "travel angle from the x axis, counting revolutions",
     "THETA, 485", 1.0)

@@ -140,7 +140,8 @@ def full_output(flight, steps: int = 0, body: str = "SUN") -> list[str]:
     for i in range(len(flight.t)):
         kind = int(flight.info[i, 1])
         step = int(flight.info[i, 3])
-        show = kind in (K.REC_START, K.REC_SWITCH, K.REC_EVENT, K.REC_END, K.REC_PRINT, K.REC_LIFTOFF) or \
+        show = kind in (K.REC_START, K.REC_SWITCH, K.REC_EVENT, K.REC_END, K.REC_PRINT, K.REC_LIFTOFF,
+                        K.REC_ANGLE) or \
             (steps and step % steps == 0 and kind == K.REC_STEP)
         if not show:
             continue
@@ -156,10 +157,14 @@ def full_output(flight, steps: int = 0, body: str = "SUN") -> list[str]:
             out.append("TRAJECTORY INTERRUPT -- engine switch, kappa = 0 (C(LOOKX(5)) = 0)")
         elif kind == K.REC_EVENT:
             out.append("TRAJECTORY INTERRUPT -- " + _event_text(flight, i))
+        elif kind == K.REC_ANGLE:
+            out.append("TRAJECTORY INTERRUPT -- fixed thrust angle switch, eq. (50) (C(LOOKX(3)))")
         out.append("")
         s = stage_end.get(round(float(flight.t[i]), 6))
         if s is not None and kind in (K.REC_END, K.REC_EVENT):
             out.append(stage_line(flight, s))
+            if s is flight.stages[-1] and getattr(flight, "electric", None) is not None:
+                out.extend(electric_lines(flight))
             out.append("")
     return out
 
@@ -189,6 +194,37 @@ def stage_line(flight, s) -> str:
     total_mr = done[-1].m_end / done[0].m_start
     return (f"{line}  ***  TOTAL DELV= {total_dv:.0f}.  TOTAL MASS RATIO= {total_mr:.5f}  "
             f"PAYLOAD RATIO= {flight.payload_ratio:.5f}")
+
+
+def _factor(x: float) -> str:
+    """NBODY's F-format of a factor: ``.030``, ``0.``, ``1.000``."""
+    if x == 0.0:
+        return "0."
+    text = f"{x:.3f}"
+    return text[1:] if text.startswith("0.") else text
+
+
+def electric_lines(flight) -> list[str]:
+    """The electric-spacecraft summary after the last phase (Examples 2 and 3, l. 1924-1926,
+    2498-2501): mass-model factors and power per mass (kW/kg; M0 is m_ref, M1 the initial
+    mass m0); the launch or spiral line; the capture line. CAPSML/M0 (not defined in the
+    manual) is m_n/m_ref with the propulsion system and tankage jettisoned before the retro."""
+    e = flight.electric
+    v = e.values
+    pj = e.jet_power / 1e3  # kW
+    day = 86400.0
+    lines = [f"KE={_factor(v['k_t'])}  STRUCT={_factor(v['k_s'])}  ALFPOW= {v['alpha_ps'] * 1e3:.3f}  "
+             f"PJ/M0= {pj / e.m_ref:.7E}  PJ/M1= {pj / e.m0:.7E}  MPP/M1= {e.budget.m_ps:.3f}  "
+             f"ETAPOW= {e.eta:.3f}  ML/M1= {e.budget.m_n:.5f}"]
+    if "k_l" in v or "v_cl" in v:
+        lines.append(f"K1={_factor(v.get('k_l', 0.0))}  VJET1= {v.get('c_l', 0.0):.1f}  VC1= {v['v_cl']:.1f}  "
+                     f"VB1= {v.get('v_l', 0.0):.3f}  VSPH1= {g(e.v_sd)}  M1/M0= {e.m0_mref:.3f}  "
+                     f"TSPIR= {_factor(e.t_spiral / day) if e.t_spiral else '0.'}  "
+                     f"TMISSION= {e.mission_time / day:.3f}")
+    if "v_r" in v:
+        lines.append(f"K2={_factor(v['k_rt'])}  VJET2= {v['c_r']:.1f}  VC2= {v['v_cr']:.1f}  VB2= {v['v_r']:.3f}  "
+                     f"VSPH2= {g(e.v_sa)}  ECC2={_factor(v['e_r'])}  CAPSML/M0= {e.capsule_ratio:.5f}")
+    return lines
 
 
 def shown(name: str, value: float) -> float:

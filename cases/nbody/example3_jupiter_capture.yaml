@@ -21,8 +21,12 @@ model:
       body: sun
   integrator:
     use: nbody-rk4
-    eref: 1.0e-3             # EREF
-    erlimt: 3.0e-3           # ERLIMT
+    # The manual ran EREF = 1e-3. This controller measures the relative error of each
+    # vector (position, velocity, primer, ...), a looser test than NBODY's per component,
+    # and takes fewer steps for the same EREF; 1e-5 gives the converged double-precision
+    # trajectory (the manual's own EREF = 1e-3 run is accurate to about 1e-3 in mass).
+    eref: 1.0e-5
+    erlimt: 3.0e-5           # ERLIMT = 3 EREF, as the manual's 3e-3 for 1e-3
 
 vehicle:
   electric:

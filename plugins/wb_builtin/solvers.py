@@ -53,13 +53,17 @@ class NbodyHybrid:
                 return SolverOutcome(True, f"converged: tau = {ev.tau:.3g} < {tol:g}", ev)
             if failed_newton and failed_search:
                 return self._last_ditch(problem, ev, tol)
-            if ev.tau > erstar or failed_newton:
+            if (ev.tau > erstar and not failed_search) or failed_newton:
+                flown = problem.trajectories
                 ev, improved_enough = self._search(problem, ev, steps, erstar)
-                failed_search = not improved_enough
+                # a search that could fly nothing new (its increments vanished) has failed too
+                failed_search = not improved_enough or problem.trajectories == flown
                 failed_newton = False
                 if ev.G is None and ev.tau >= tol:
                     ev = problem.evaluate(ev.x, partials=True, flag="N")
                 continue
+            # tau <= tau*, or the search has just failed above tau*: linear correction
+            # (control passes between the schemes, l. 886-888)
             ev, ok = self._newton(problem, ev)
             if not ok:
                 failed_newton = True

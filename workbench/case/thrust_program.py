@@ -12,15 +12,13 @@
 
 from __future__ import annotations
 
-import math
-
 from ..kernels.layout import MACH_TABLE_LEN, MAX_FIXED_ANGLES
 from ..units import UnitError, parse_value
 
 STAGE_KEYS = ("alpha_table", "fixed_angles")
 MAX_INTERVALS = (MACH_TABLE_LEN - 2) // 4  # 12: 49 words of COMMON (1458-1506)
 _FORMAT = "t_1, a10, a11, a12, t_2, ..., t_n (s, deg, deg/s, deg/s^2; l. 1416)"
-_DEG = math.pi / 180.0
+_UNITS = ("s", "deg", "deg/s", "deg/s^2")  # t_i, a10, a11, a12: bare numbers are in these
 
 
 def stage_program(ctx, st, sp, steering, dims) -> tuple[tuple[float, ...], tuple[float, ...]]:
@@ -58,11 +56,13 @@ def _table(ctx, st, path) -> tuple[float, ...]:
     for i, item in enumerate(raw):
         row = item if isinstance(item, list) else [item]
         for j in range(len(row)):
+            unit = _UNITS[len(words) % 4]
             try:
-                words.append(float(parse_value(row[j], "1")))
-            except (UnitError, TypeError, ValueError):
+                words.append(float(parse_value(row[j], unit)))  # SI (rad for the angle terms)
+            except (UnitError, TypeError, ValueError) as exc:
+                why = str(exc) if isinstance(exc, UnitError) else f"expected a number, got {row[j]!r}"
                 ctx.fail(row if isinstance(item, list) else raw, j if isinstance(item, list) else i,
-                         f"{path}[{len(words) + 1}]", f"expected a number, got {row[j]!r}")
+                         f"{path}[{len(words) + 1}]", f"{why} (a table word in {unit}; {_FORMAT})")
             where.append((row, j) if isinstance(item, list) else (raw, i))
     n = (len(words) - 1) // 4
     if len(words) < 5 or (len(words) - 1) % 4:
@@ -75,7 +75,4 @@ def _table(ctx, st, path) -> tuple[float, ...]:
             cont, idx = where[4 * k]
             ctx.fail(cont, idx, f"{path}[{4 * k + 1}]", f"times must increase: got {times[k]:g} s after "
                      f"{times[k - 1]:g} s ({_FORMAT})")
-    out = []
-    for k, w in enumerate(words):
-        out.append(w if k % 4 == 0 else w * _DEG)  # t in s; a10 deg, a11 deg/s, a12 deg/s^2 -> rad
-    return tuple(out)
+    return tuple(words)

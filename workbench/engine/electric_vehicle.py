@@ -103,9 +103,7 @@ class ElectricVehicle:
     """The electric-spacecraft model of a case (``case.electric`` not None)."""
 
     def __init__(self, case):
-        self.case = case
         self.spec = case.electric
-        self.thrust_input = case.stages[0].thrust_input
 
     # -- inputs ----------------------------------------------------------------------------
     @staticmethod

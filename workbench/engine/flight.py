@@ -468,8 +468,9 @@ class FlightModel:
             while True:
                 status = self.integrator.integrate(seg)
                 if status == K.DONE and seg.t_end < t_end:
-                    # a break time of the thrust-angle table: restart there (not a stage end)
-                    rec.info[rec.counters[K.C_NREC] - 1, 1] = K.REC_STEP
+                    # a break time of the thrust-angle table: restart there (not a stage end);
+                    # the restart's own first record holds this point
+                    rec.counters[K.C_NREC] -= 1
                     breaks.pop(0)
                     seg.t_end = breaks[0] if breaks else t_end
                     continue
@@ -513,8 +514,11 @@ class FlightModel:
                         tankage_factor=inputs.get("vehicle.tankage_factor", 0.0), structure_factor=k_s,
                         launch=launch)
         if self.electric is not None and stages:
-            flight.arrival_speed = self.electric.arrival_speed(inputs)
-            flight.electric = self.electric.summary(inputs, flight)
+            try:
+                flight.arrival_speed = self.electric.arrival_speed(inputs)
+                flight.electric = self.electric.summary(inputs, flight)
+            except ValueError as exc:  # e.g. a retro speed below the sphere-of-influence escape
+                flight.ok, flight.message = False, f"arrival: {exc}"
         return flight
 
     # -- sensitivities of the cheap maps (initial state, stage entry) ---------------------

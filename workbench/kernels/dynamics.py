@@ -8,6 +8,12 @@ Equations (TN D-7543):
 * adjoint (46a)-(46c): ``Lambda' = -Lambda_r``,
   ``Lambda_r' = mu/r^3 [Lambda - 3 (Lambda.R) R / r^2] + (eps mdot0 zeta' kappa / r) R``,
   ``lambda_m' = -m' c lambda / m^2``.
+* adjoint of c (46e): ``lambda_c' = mdot lambda / m`` (needed by the transversality
+  condition T_c of eq. (70b); (lambda_c)_0 = 0, eq. (73)).
+* specified angle programs: alpha(t) of eq. (41) from the ALFCOE table (``p[P_ALPHA_TIME]``,
+  written into ``p[P_ALPHA]`` at each evaluation), and the best of a set of fixed angles
+  (ALF, eqs. (50)-(52); the one in use is ``p[P_ALF_ACTIVE]``, switched by the integrator);
+  the adjoint equations stay those of eq. (46).
 * switching function (47): ``kappa = c lambda / m - lambda_m``; its rate (84)
   ``kappa' = -c (Lambda.Lambda_r) / (m lambda)`` does not depend on the engine state.
 * optimal steering (48): ``T = Lambda / lambda``; engine on-off (49a)-(49b) from the sign
@@ -256,10 +262,10 @@ def rhs(t, y, p, eps, k, dy):
 def jacobian(y, p, eps, A):
     """``A = df/dy`` of :func:`rhs` for the state block (``A`` zeroed on entry).
 
-    Analytic for optimal steering with constant or solar power; for specified steering
-    the thrust-direction terms are taken by a central difference of
-    :func:`thrust_direction` (that case is rare in level-1 problems and rarely needs
-    integrated partials).
+    Analytic for optimal steering with constant or solar power (the piece of eq. (8) in
+    ``p[P_POWER_ZONE]``), lambda_c of eq. (46e) included; for specified steering and for a
+    fixed angle of an ALF set the thrust-direction terms are taken by a central difference
+    of :func:`thrust_direction` (:func:`_direction_terms`).
     """
     mu = p[P_MU]
     R = y[IR:IR + 3]

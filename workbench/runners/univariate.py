@@ -36,6 +36,8 @@ def univariate_cycle(trial: Callable, best, steps: np.ndarray, better: Callable[
     """
     for j in range(len(steps)):
         s = steps[j]
+        if s == 0.0 or point(best)[j] + s == point(best)[j]:
+            continue  # the increment has vanished: nothing to try for this variable
         turned = False
         while may_try():
             base = point(best)
