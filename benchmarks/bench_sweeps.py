@@ -24,6 +24,7 @@ from types import MappingProxyType
 ROOT = Path(__file__).resolve().parents[1]
 SWEEP = ROOT / "cases" / "nbody" / "example1_jupiter_rendezvous.yaml"
 START = ROOT / "cases" / "nbody" / "example1_jupiter_rendezvous_start.yaml"
+ISP_SWEEP = ROOT / "cases" / "nbody" / "example2_solar_probe_isp_sweep.yaml"
 GRID = """
 sweep:
   scheme: grid
@@ -78,6 +79,19 @@ def main(repeats: int = 5) -> None:
           f"{res.rhs_evaluations} rhs evaluations")
     print(f"  time per trajectory: {wall / res.trajectories * 1e3:.3f} ms (bookkeeping included)")
     print(f"  payload ratio {h['payload_ratio']:.7f} (printed 0.5226778), final mass {h['final_mass']:.3f} kg")
+
+    isp_sweep = load_case(ISP_SWEEP)
+    run(isp_sweep)
+    walls = []
+    for _ in range(repeats * 2):
+        dt, res = timed(lambda: run(isp_sweep))
+        walls.append(dt)
+    wall = median(walls)
+    print("NBODY Example 2 automatic sweep on Isp, 2600 to 4000 s, warm")
+    print(f"  wall: median {wall * 1e3:.1f} ms, best {min(walls) * 1e3:.1f} ms over {len(walls)} runs")
+    print(f"  {len(res.points)} points, {res.runs} runs, {res.trajectories} trajectories, "
+          f"{res.rhs_evaluations} rhs evaluations")
+    print(f"  time per trajectory: {wall / res.trajectories * 1e3:.3f} ms (bookkeeping included)")
 
     text = START.read_text().split("\noutput:")[0] + GRID
     grid = loads_case(text, "grid.yaml")
