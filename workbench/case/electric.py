@@ -28,9 +28,17 @@ from .model import ElectricSpec
 SECTIONS = ("electric", "launch", "spiral", "capture")
 ELECTRIC_KEYS = ("power", "solar", "tankage", "structure", "alpha_ps", "efficiency", "jettison",
                  "reference_mass")
-LAUNCH_KEYS = ("speed", "soi_ratio", "circular_speed", "exhaust_speed", "k")
-SPIRAL_KEYS = ("circular_speed",)
-CAPTURE_KEYS = ("speed", "soi_ratio", "circular_speed", "exhaust_speed", "tankage_factor", "eccentricity")
+# fields of the departure and capture sections: (key, unit, low, strictly above low, high,
+# required, default); the values become inputs "<section>.<key>" (SI)
+_SPEED = ("m/s", 0.0, True, None, True, None)
+LAUNCH_FIELDS = (("speed",) + _SPEED, ("soi_ratio", "1", 1.0, True, None, True, None),
+                 ("circular_speed",) + _SPEED, ("exhaust_speed",) + _SPEED,
+                 ("k", "1", 0.0, False, None, True, None))
+SPIRAL_FIELDS = (("circular_speed",) + _SPEED,)
+CAPTURE_FIELDS = (("speed",) + _SPEED, ("soi_ratio", "1", 1.0, True, None, True, None),
+                  ("circular_speed",) + _SPEED, ("exhaust_speed",) + _SPEED,
+                  ("tankage_factor", "1", 0.0, False, None, False, 0.0),
+                  ("eccentricity", "1", 0.0, False, 1.0, False, 0.0))
 DEFAULT_B, DEFAULT_D = 0.75, 14350.0  # BE, DE (l. 1313)
 
 #: level1.optimize keys (OPTC, OPTA, OPTVB1, OPTVB2) in NBODY's order (Example 3, l. 2311-2317)
@@ -111,57 +119,43 @@ def _soi(ctx, sec, path, key, v, v_c, rrat, eq):
                  f"got {sec[key]!r}")
 
 
+def _section(ctx, vehicle, name, fields, inputs):
+    """Read ``vehicle.<name>`` by its field table; (mapping, path, values) or None if absent."""
+    if name not in vehicle:
+        return None
+    path = f"vehicle.{name}"
+    sec = ctx.mapping(vehicle, name, path, required=True)
+    ctx.known(sec, tuple(f[0] for f in fields), path)
+    values = {key: ctx.number(sec, key, f"{path}.{key}", unit, low=low, strict_low=strict, high=high,
+                              required=required, default=default)
+              for key, unit, low, strict, high, required, default in fields}
+    inputs.update({f"{name}.{key}": value for key, value in values.items()})
+    return sec, path, values
+
+
 def _launch(ctx, vehicle, inputs) -> bool:
-    if "launch" not in vehicle:
+    read = _section(ctx, vehicle, "launch", LAUNCH_FIELDS, inputs)
+    if read is None:
         return False
-    path = "vehicle.launch"
-    sec = ctx.mapping(vehicle, "launch", path, required=True)
-    ctx.known(sec, LAUNCH_KEYS, path)
-    v = ctx.number(sec, "speed", f"{path}.speed", "m/s", low=0.0, strict_low=True, required=True)
-    rrat = ctx.number(sec, "soi_ratio", f"{path}.soi_ratio", "1", low=1.0, strict_low=True, required=True)
-    vc = ctx.number(sec, "circular_speed", f"{path}.circular_speed", "m/s", low=0.0, strict_low=True,
-                    required=True)
-    cl = ctx.number(sec, "exhaust_speed", f"{path}.exhaust_speed", "m/s", low=0.0, strict_low=True,
-                    required=True)
-    kl = ctx.number(sec, "k", f"{path}.k", "1", low=0.0, required=True)
-    _soi(ctx, sec, path, "speed", v, vc, rrat, 59)
-    inputs.update({"launch.speed": v, "launch.soi_ratio": rrat, "launch.circular_speed": vc,
-                   "launch.exhaust_speed": cl, "launch.k": kl})
+    sec, path, v = read
+    _soi(ctx, sec, path, "speed", v["speed"], v["circular_speed"], v["soi_ratio"], 59)
     return True
 
 
 def _spiral(ctx, vehicle, inputs) -> bool:
-    if "spiral" not in vehicle:
-        return False
-    path = "vehicle.spiral"
-    sec = ctx.mapping(vehicle, "spiral", path, required=True)
-    ctx.known(sec, SPIRAL_KEYS, path)
-    inputs["spiral.circular_speed"] = ctx.number(sec, "circular_speed", f"{path}.circular_speed", "m/s",
-                                                 low=0.0, strict_low=True, required=True)
-    return True
+    return _section(ctx, vehicle, "spiral", SPIRAL_FIELDS, inputs) is not None
 
 
 def _capture(ctx, vehicle, inputs) -> bool:
-    if "capture" not in vehicle:
+    read = _section(ctx, vehicle, "capture", CAPTURE_FIELDS, inputs)
+    if read is None:
         return False
-    path = "vehicle.capture"
-    sec = ctx.mapping(vehicle, "capture", path, required=True)
-    ctx.known(sec, CAPTURE_KEYS, path)
-    v = ctx.number(sec, "speed", f"{path}.speed", "m/s", low=0.0, strict_low=True, required=True)
-    rrat = ctx.number(sec, "soi_ratio", f"{path}.soi_ratio", "1", low=1.0, strict_low=True, required=True)
-    vc = ctx.number(sec, "circular_speed", f"{path}.circular_speed", "m/s", low=0.0, strict_low=True,
-                    required=True)
-    cr = ctx.number(sec, "exhaust_speed", f"{path}.exhaust_speed", "m/s", low=0.0, strict_low=True,
-                    required=True)
-    krt = ctx.number(sec, "tankage_factor", f"{path}.tankage_factor", "1", low=0.0, default=0.0)
-    e_r = ctx.number(sec, "eccentricity", f"{path}.eccentricity", "1", low=0.0, high=1.0, default=0.0)
-    _soi(ctx, sec, path, "speed", v, vc, rrat, 63)
-    v_min = vc * math.sqrt(1.0 + e_r)
-    if v < v_min:
+    sec, path, v = read
+    _soi(ctx, sec, path, "speed", v["speed"], v["circular_speed"], v["soi_ratio"], 63)
+    v_min = v["circular_speed"] * math.sqrt(1.0 + v["eccentricity"])
+    if v["speed"] < v_min:
         ctx.fail(sec, "speed", f"{path}.speed", f"expected a value >= {v_min:.6g} m/s = circular_speed "
                  f"sqrt(1 + eccentricity): the retro brakes into the capture orbit (eq. (14)), got {sec['speed']!r}")
-    inputs.update({"capture.speed": v, "capture.soi_ratio": rrat, "capture.circular_speed": vc,
-                   "capture.exhaust_speed": cr, "capture.tankage_factor": krt, "capture.eccentricity": e_r})
     return True
 
 
