@@ -9,7 +9,7 @@ from workbench.kernels import rk4_nbody as K
 from workbench.kernels import trajectory_quantities as TQ
 from workbench.kernels import electric as E
 from workbench.kernels.dynamics import kappa, rhs
-from workbench.kernels.layout import IR, NY, P_COAST, P_POWER_ZONE, P_SOLAR, P_STEER, STEER_OPTIMAL
+from workbench.kernels.layout import IM, IR, NY, P_COAST, P_POWER_ZONE, P_SOLAR, P_STEER, STEER_OPTIMAL
 from workbench.options import Option
 
 
@@ -117,6 +117,14 @@ class DOP853Reference:
             g.terminal = True
             funcs.append(g)
             user.append(j)
+        m_floor = 1e-4 * y[IM]  # the same stop as NBODY's RK4: all but 1e-4 of the mass burnt
+
+        def mass_floor(t, yy):
+            return yy[IM] - m_floor
+
+        mass_floor.terminal = True
+        mass_floor.direction = -1.0
+        funcs.append(mass_floor)
         scale = np.abs(y) + 1.0
         K._record(rec.t, rec.y, rec.info, rec.counters, seg.t, y, seg.eps, K.REC_START, state["theta"])
         while seg.t < seg.t_end:
@@ -139,6 +147,8 @@ class DOP853Reference:
                 return K.DONE
             fired = [i for i, te in enumerate(sol.t_events) if len(te)]
             i = fired[0]
+            if funcs[i] is mass_floor:
+                return K.NO_MASS
             zf = funcs[i] if funcs[i] in zone_funcs else None
             if zf is not None:
                 fminus = f(seg.t, y)

@@ -117,3 +117,15 @@ def test_integrated_sensitivities_match_finite_differences(example1, integrator)
             fdv = (fu.value(out) - fd.value(out)) / (2 * h)
             scale = max(abs(fdv), abs(G[i, j]))
             assert abs(G[i, j] - fdv) <= 2e-4 * scale + 1e-12, (out, name, G[i, j], fdv)
+
+
+@pytest.mark.parametrize("integrator", ["nbody-rk4", "dop853"])
+def test_burning_all_the_mass_ends_the_flight_with_a_message(example1, integrator):
+    """lambda_1 10 % high keeps the engine on until the propellant is gone (t = 289 d at
+    4e-5 kg/s from 1000 kg); both integrators stop at the same time with a clear message."""
+    inputs = dict(example1.inputs)
+    inputs["costate.lambda_v.x"] *= 1.1
+    f = FlightModel(with_integrator(example1, integrator)).fly(inputs)
+    assert not f.ok
+    assert "mass reached zero" in f.message
+    assert f.final_t == pytest.approx(1000.0 / 4e-5 * (1 - 1e-4), rel=1e-4)

@@ -457,7 +457,7 @@ class FlightModel:
             duration = inputs[f"stage[{i}].duration"]
             t_start = 0.0 if i == 1 else t  # stage 1 includes the vertical rise
             t_end = t_start + duration
-            eps = K.engine_state(y[:NY], p, 1.0)
+            eps = K.engine_state(y[:NY], p)
             seg = Segment(y=y, t=t, t_end=t_end, p=p, eps=eps, k=k, events=ev, records=rec,
                           print_dt=case.output_interval, t_print=_next_print(t, case.output_interval))
             seg.h = st.step or duration / 100.0  # STEP default t_f/100 (l. 954)

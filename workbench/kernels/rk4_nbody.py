@@ -192,7 +192,7 @@ def _locate(j, t0, y0, f0, h, g0, g1, p, eps, theta_ref, codes, targets, scratch
         _rk4(t0, y0, tau, p, eps, 0, NY, yt, f0, k2, k3, k4, tmp)
         gt = _event_value(j, t0 + tau, yt, p, theta_ref, codes, targets)
         if gt == 0.0:
-            return tau, 4
+            return tau
         if (gt > 0.0) == (gb > 0.0):
             b, gb = tau, gt
             if side == 1:
@@ -205,7 +205,7 @@ def _locate(j, t0, y0, f0, h, g0, g1, p, eps, theta_ref, codes, targets, scratch
             side = -1
         if b - a < tol:
             break
-    return b, 4
+    return b
 
 
 @njit(cache=True)
@@ -273,7 +273,7 @@ def _record(rec_t, rec_y, rec_info, counters, t, y, eps, kind, theta, h=0.0):
 
 
 @njit(cache=True)
-def engine_state(y, p, eps_hint):
+def engine_state(y, p):
     """Engine indicator at the start of an optimal arc: eq. (49), and at kappa = 0 the
     sign of kappa' decides (l. 516-517)."""
     if p[P_STEER] != STEER_OPTIMAL or p[P_COAST] == 0.0:
@@ -427,7 +427,7 @@ def integrate(
                 g1 = _event_value(jz, t_new, ynew, p, theta, ev_codes, ev_targets)
                 tau = hs
                 if (g0 > 0.0) != (g1 > 0.0) and g0 != 0.0:
-                    tau, _ = _locate(jz, t, y, fcur, hs, g0, g1, p, eps, theta,
+                    tau = _locate(jz, t, y, fcur, hs, g0, g1, p, eps, theta,
                                      ev_codes, ev_targets, scratch)
                 tau_hit = tau
                 hit = jz
@@ -440,7 +440,7 @@ def integrate(
                 g1 = _event_value(ja, t_new, ynew, p, theta, ev_codes, ev_targets)
                 tau = hs
                 if g0 < 0.0 < g1:
-                    tau, _ = _locate(ja, t, y, fcur, hs, g0, g1, p, eps, theta,
+                    tau = _locate(ja, t, y, fcur, hs, g0, g1, p, eps, theta,
                                      ev_codes, ev_targets, scratch)
                 if hit == EV_NONE or tau < tau_hit:
                     tau_hit = tau
@@ -451,7 +451,7 @@ def integrate(
             if not in_skip and ((eps == 1.0 and knew < 0.0) or (eps == 0.0 and knew > 0.0)):
                 kold = kappa(y)
                 if (kold > 0.0) != (knew > 0.0) and kold != 0.0:
-                    tau, _ = _locate(EV_KAPPA, t, y, fcur, hs, kold, knew, p, eps, theta,
+                    tau = _locate(EV_KAPPA, t, y, fcur, hs, kold, knew, p, eps, theta,
                                      ev_codes, ev_targets, scratch)
                 else:
                     tau = hs  # kappa reached zero at the step start: switch here
@@ -468,7 +468,7 @@ def integrate(
                 continue
             gnew = evaluate(ev_codes[j], t_new, ynew, p, theta_new) - ev_targets[j]
             if (gnew == 0.0) or ((gnew > 0.0) != (g_prev[j] > 0.0) and g_prev[j] != 0.0):
-                tau, _ = _locate(j, t, y, fcur, hs, g_prev[j], gnew, p, eps, theta,
+                tau = _locate(j, t, y, fcur, hs, g_prev[j], gnew, p, eps, theta,
                                  ev_codes, ev_targets, scratch)
                 if tau < tau_hit or hit == EV_NONE:
                     tau_hit = tau
