@@ -93,7 +93,7 @@ def aliases() -> dict[str, str]:
     return dict(_ALIASES)
 
 
-def suggest(name: str, kind: str | None = None) -> str:
+def suggest(kind: str | None = None) -> str:
     """Text listing the valid names, for error messages."""
     return ", ".join(names(kind))
 

@@ -379,7 +379,7 @@ def _state_quantity(ctx, mapping, key, path):
     except KeyError:
         q = None
     if q is None or q.kind != "state":
-        ctx.fail(mapping, key, path, f"unknown trajectory quantity {name!r} (valid: {Q.suggest(None, 'state')})")
+        ctx.fail(mapping, key, path, f"unknown trajectory quantity {name!r} (valid: {Q.suggest('state')})")
     return q.name
 
 
@@ -443,8 +443,6 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spe
     if vary_auto and not first.coast:
         # all-propulsion (COAST=F): the initial flow rate or T/W replaces lambda_1 (Table IV note b)
         vary_auto[0] = f"stage[{first.index}].{first.thrust_input}"
-    if vary_auto and form == "alternative" and nopt in (1, 2):
-        pass  # the alternative set starts the first trajectory; the preset iterates lambdas
     vary = list(vary_auto)
     extra = l1.get("vary", [])
     if not isinstance(extra, list):
@@ -456,7 +454,7 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spe
             q = None
         if q is None or q.kind != "input":
             ctx.fail(extra, i, f"level1.vary[{i + 1}]",
-                     f"unknown input quantity {name!r} (valid: {Q.suggest(None, 'input')}, stage[i].*)")
+                     f"unknown input quantity {name!r} (valid: {Q.suggest('input')}, stage[i].*)")
         if q.name in vary:
             ctx.fail(extra, i, f"level1.vary[{i + 1}]", f"{q.name!r} is varied twice")
         vary.append(q.name)
@@ -476,8 +474,8 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spe
             q = None
         if q is None or q.kind == "input":
             ctx.fail(match_raw, key, f"level1.match.{key}",
-                     f"unknown output quantity {key!r} (valid: {Q.suggest(None, 'state')}, "
-                     f"{Q.suggest(None, 'vehicle')})")
+                     f"unknown output quantity {key!r} (valid: {Q.suggest('state')}, "
+                     f"{Q.suggest('vehicle')})")
         spec = match_raw[key]
         mp = f"level1.match.{key}"
         if isinstance(spec, dict):
@@ -596,8 +594,8 @@ def _output_quantity(ctx, mapping, key, path, default):
     except KeyError:
         q = None
     if q is None or q.kind not in ("state", "vehicle"):
-        ctx.fail(mapping, key, path, f"unknown output quantity {name!r} (valid: {Q.suggest(None, 'vehicle')}, "
-                 f"{Q.suggest(None, 'state')})")
+        ctx.fail(mapping, key, path, f"unknown output quantity {name!r} (valid: {Q.suggest('vehicle')}, "
+                 f"{Q.suggest('state')})")
     return q.name
 
 
