@@ -9,9 +9,10 @@ quantities by name. Plugins add their own with :func:`register`.
 
 Kinds:
 * ``input``: set before a flight (vehicle, initial state, costates);
-* ``state``: a compiled trajectory quantity, evaluated at any point (events) and at the
-  end of the flight (level-1 end conditions), code into
-  :mod:`workbench.kernels.trajectory_quantities`;
+* ``state``: a compiled trajectory quantity (a numba kernel and an optional gradient,
+  :class:`workbench.plugin.QuantityDecl`), evaluated at any point (events) and at the end
+  of the flight (level-1 end conditions). Plugins register them through the entry-point
+  group ``workbench.quantities`` (a tuple of declarations), built-ins included;
 * ``vehicle``: computed from a whole flight (payload ratio, delta-v);
 * ``target``: ``target.<q>``, the level-1 target of the matched quantity ``q`` (DESIRE),
   set by sweeps and level 2 (e.g. ``target.r`` in Example 1's multidimensional sweep).
@@ -20,11 +21,10 @@ Kinds:
 from __future__ import annotations
 
 import re
+import warnings
 from dataclasses import dataclass
+from importlib.metadata import entry_points
 from typing import Callable
-
-from .kernels import earth_forces as ef
-from .kernels import trajectory_quantities as tq
 
 
 @dataclass(frozen=True)
@@ -36,9 +36,14 @@ class Quantity:
     description: str
     nbody: str = ""  # FORTRAN name and COMMON location it replaces
     scale: float = 1.0  # typical magnitude (SI)
-    code: int = -1  # compiled code (state quantities)
+    decl: object = None  # state quantities: the plugin's QuantityDecl (kernels, owner, services)
     path_angle: bool = False  # default weight 360 deg for a zero target, eq. (94)
     evaluate: Callable | None = None  # vehicle quantities: f(flight) -> SI value
+
+    @property
+    def time_like(self) -> bool:
+        """Not a function of the final state alone (no gradient for integrated partials)."""
+        return self.name == "time"
 
 
 _CATALOGUE: dict[str, Quantity] = {}
@@ -61,11 +66,18 @@ def canonical(name: str) -> str:
     return _ALIASES.get(name, name)
 
 
+_FORCE_RE = re.compile(r"^forces\.([\w-]+)(?:\[(\d+)\])?\.(\w+)$")
+
+
 def get(name: str) -> Quantity:
-    """A quantity by name or alias; stage quantities exist for every stage number."""
+    """A quantity by name or alias; stage quantities exist for every stage number, and every
+    float option of an installed force plugin is the input ``forces.<plugin>.<option>``."""
     name = canonical(name)
     if name in _CATALOGUE:
         return _CATALOGUE[name]
+    m = _FORCE_RE.match(name)
+    if m:
+        return _force_option(name, m.group(1), m.group(3))
     m = _STAGE_RE.match(name)
     if m and f"stage[1].{m.group(2)}" in _CATALOGUE:
         base = _CATALOGUE[f"stage[1].{m.group(2)}"]
@@ -79,6 +91,29 @@ def get(name: str) -> Quantity:
                             f"level-1 target (desired value) of {base.name}", "DESIRE(i), 866-875",
                             base.scale, path_angle=base.path_angle)
     raise KeyError(name)
+
+
+def _force_option(name: str, plugin: str, option: str) -> Quantity:
+    """The input quantity of a force plugin's float option (SI; its unit from the option)."""
+    from .registry import default_registry
+    from .errors import PluginError
+    from .units import UnitError, parse_unit, si_unit_of
+
+    try:
+        cls = default_registry().get("forces", plugin)
+    except PluginError:
+        raise KeyError(name) from None
+    opt = next((o for o in getattr(cls, "options", ()) if o.name == option and o.type is float), None)
+    if opt is None:
+        raise KeyError(name)
+    unit = opt.unit or "1"
+    try:
+        si = si_unit_of(unit)
+    except (UnitError, ValueError):
+        si = unit
+    default = opt.default if isinstance(opt.default, (int, float)) else 0.0
+    return Quantity(name, "input", si, unit, f"option {option} of the {plugin} force: {opt.description}",
+                    "", abs(default) or 1.0)
 
 
 def names(kind: str | None = None) -> list[str]:
@@ -102,8 +137,22 @@ def _inp(name, si, unit, text, nbody="", scale=1.0, aliases=()):
     register(Quantity(name, "input", si, unit, text, nbody, scale), aliases)
 
 
-def _st(name, code, si, unit, text, nbody="", scale=1.0, path_angle=False, aliases=()):
-    register(Quantity(name, "state", si, unit, text, nbody, scale, code, path_angle), aliases)
+def register_state(decl) -> Quantity:
+    """A compiled trajectory quantity from a plugin's QuantityDecl."""
+    return register(Quantity(decl.name, "state", decl.si_unit, decl.unit, decl.description, decl.nbody,
+                             decl.scale, decl, decl.path_angle), tuple(decl.aliases))
+
+
+def load_providers() -> None:
+    """Register the quantities of every ``workbench.quantities`` entry point; a broken
+    provider warns and is skipped."""
+    for ep in entry_points(group="workbench.quantities"):
+        try:
+            decls = ep.load()
+            for decl in decls:
+                register_state(decl)
+        except Exception as exc:  # a broken third-party plugin must not stop the program
+            warnings.warn(f"quantity plugin {ep.name!r} ({ep.value}) failed to load: {exc}", stacklevel=2)
 
 
 # --- inputs: vehicle stages (TB, VMASS, ISP, TW, PFLOW) ------------------------------
@@ -140,37 +189,6 @@ _inp("kappa0", "1", "1", "initial switching function, eq. (78)", "KAPPA, 345", 1
 _inp("kappa_dot0", "1/s", "1/s", "initial switching-function rate, eqs. (76)-(77)", "DKAPPA, 346", 1e-6)
 _inp("lambda0", "kg s/m", "kg s/m", "initial primer magnitude (a scale factor)", "LAM, 357", 1.0)
 
-# --- trajectory (state) quantities ---------------------------------------------------
-_st("time", tq.Q_TIME, "s", "s", "flight time", "TIME, 18", 1e6, aliases=("t",))
-_st("r", tq.Q_R, "m", "m", "distance from the central body", "RADIUS 480, RMAG(1) 1255", 1e11,
-    aliases=("radius",))
-_st("v", tq.Q_V, "m/s", "m/s", "speed (with an analytic capture, the modified speed of eq. (62))",
-    "VEL, 493", 1e4, aliases=("speed",))
-_st("gamma", tq.Q_GAMMA, "rad", "deg", "path angle above the local horizontal (with an analytic capture, "
-    "of the modified velocity of eq. (62))", "PATH, 479", 1.0,
-    path_angle=True, aliases=("path_angle",))
-_st("theta", tq.Q_THETA, "rad", "deg", "travel angle from the x axis, counting revolutions",
-    "THETA, 485", 1.0)
-for i, ax in enumerate("xyz"):
-    _st(ax, tq.Q_X + i, "m", "m", f"position, {ax} component", f"{ax.upper()}, {487 + i}", 1e11)
-for i, ax in enumerate("xyz"):
-    _st(f"v{ax}", tq.Q_VX + i, "m/s", "m/s", f"velocity, {ax} component", f"V{ax.upper()}, {490 + i}", 1e4)
-_st("mass", tq.Q_MASS, "kg", "kg", "vehicle mass", "RMASS, 2159", 1e3)
-_st("kappa", tq.Q_KAPPA, "1", "1", "switching function kappa = c lambda/m - lambda_m, eq. (47)",
-    "CAPPA", 10.0)
-_st("kappa_dot", tq.Q_KAPPA_DOT, "1/s", "1/s", "rate of kappa, eq. (84)", "DCAPPA", 1e-6)
-_st("energy", tq.Q_ENERGY, "m^2/s^2", "m^2/s^2", "two-body energy per unit mass", "ENERGY, 462", 1e8)
-_st("lambda", tq.Q_LAMBDA, "kg s/m", "kg s/m", "primer magnitude |Lambda|", "", 1.0)
-_st("lambda_m", tq.Q_LAMBDA_M, "1", "1", "mass adjoint lambda_m", "L7", 10.0)
-_st("psi", tq.Q_PSI, "rad", "deg", "thrust (primer) angle from the x axis", "PSI", 1.0)
-_st("psi_dot", tq.Q_PSI_DOT, "rad/s", "deg/s", "rate of the primer angle", "DPSI, 478", 1e-6)
-_st("altitude", tq.Q_ALTITUDE, "m", "m", "distance above the central body's reference radius",
-    "ALT, 1263", 1e5)
-for i, ax in enumerate("xyz"):
-    _st(f"primer_over_lambda_m.{ax}", tq.Q_LV_OVER_LM_X + i, "kg s/m", "kg s/m",
-        f"(Lambda/lambda_m), {ax} component: the flyby condition of eq. (69)",
-        f"{363 + i}" if i < 2 else "", 0.1)
-
 # --- launch vehicles: Earth-fixed start, stage extras, atmospheric flight -----------------
 _EF = (("latitude", "rad", "deg", "launch-site north latitude phi (geocentric)", "LAT, 45", 1.0),
        ("longitude", "rad", "deg", "launch-site east longitude (Greenwich at t = 0)", "LONG, 46", 1.0),
@@ -195,33 +213,6 @@ _inp("vehicle.tankage_factor", "1", "1", "tankage factor k_t: tank mass per prop
      "KE, 396", 0.1)
 _inp("vehicle.structure_factor", "1", "1", "structure factor k_s: structure over lift-off mass, eq. (10)",
      "STRUCT, 446", 0.1)
-
-
-def _fd(name, index, si, unit, text, nbody="", scale=1.0, path_angle=False):
-    _st(name, tq.Q_FLIGHT0 + index, si, unit, text, nbody, scale, path_angle)
-
-
-_fd("pressure", ef.FD_PRESSURE, "Pa", "Pa", "ambient pressure (atmosphere model)", "PRESS, 1278", 1e4)
-_fd("density", ef.FD_DENSITY, "kg/m^3", "kg/m^3", "atmospheric density rho", "DENSITY, 1277", 1.0)
-_fd("speed_of_sound", ef.FD_SOUND, "m/s", "m/s", "speed of sound (atmosphere model)", "", 300.0)
-_fd("relative_speed", ef.FD_VR, "m/s", "m/s", "speed relative to the rotating atmosphere, eq. (34)",
-    "VQ, 1304", 1e3)
-_fd("relative_path_angle", ef.FD_RGAMMA, "rad", "deg", "path angle of the relative velocity",
-    "R PATH ANGLE", 1.0, path_angle=True)
-_fd("mach", ef.FD_MACH, "1", "1", "Mach number v_r / a", "VMACH, 1306", 1.0)
-_fd("dynamic_pressure", ef.FD_Q, "Pa", "Pa", "dynamic pressure q = rho v_r^2 / 2, eq. (33)", "Q, 1281", 1e4)
-_fd("drag_coefficient", ef.FD_CD, "1", "1", "drag coefficient C_D, eqs. (23)-(25)", "CD, 1275")
-_fd("lift_coefficient", ef.FD_CL, "1", "1", "lift coefficient C_L, eq. (26)", "CL, 1276")
-_fd("drag_acceleration", ef.FD_DRAG, "m/s^2", "m/s^2", "drag acceleration |D|/m, eq. (32)", "TDRAG, 1299")
-_fd("lift_acceleration", ef.FD_LIFT, "m/s^2", "m/s^2", "lift acceleration l/m, eq. (38)", "TLIFT, 1300")
-_fd("heating_rate", ef.FD_HEAT, "W/m^2 kg", "W/m^2 kg", "heating rate per unit mass rho v_r^3 / m",
-    "HEATR, 1293", 1e-3)
-_fd("thrust_acceleration", ef.FD_PUSH, "m/s^2", "m/s^2", "thrust acceleration a, eq. (40)", "PUSH", 10.0)
-_fd("axial_load", ef.FD_GLOAD, "1", "1", "thrust and aerodynamic acceleration along the vehicle axis, "
-    "in g (9.80665 m/s^2)", "G", 1.0)
-_fd("latitude", ef.FD_LATITUDE, "rad", "deg", "geocentric latitude", "", 1.0)
-_fd("longitude", ef.FD_LONGITUDE, "rad", "deg", "east longitude in the rotating (Earth-fixed) frame", "", 1.0)
-_fd("angle_of_attack", ef.FD_ALPHA, "rad", "deg", "angle between the thrust axis and V_r", "", 1.0)
 
 
 # --- vehicle quantities (from a whole flight) ----------------------------------------
@@ -309,3 +300,6 @@ for _key, _text, _nbody in (
         ("retro_speed", "optimum retro speed v_r, T_vr of eq. (70d)", "TRAVB2, 362")):
     _veh(f"transversality.{_key}", "1", "1", f"transversality condition for the {_text}: 0 at the optimum",
          _nbody, _el(lambda e, k=_key: e.transversality[k]))
+
+
+load_providers()

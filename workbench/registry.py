@@ -19,12 +19,15 @@ from importlib.metadata import entry_points
 from .errors import PluginError
 
 KINDS = {
-    "forces": "force models (gravity, perturbations, aerodynamics)",
+    "forces": "force terms with their compiled kernels (gravity, perturbations, aerodynamics)",
+    "controls": "control laws: steering and engine switching (primer, specified angles, ...)",
+    "propulsion": "propulsion models: thrust and flow rate (constant or solar power, chemical)",
+    "formulations": "formulations of the equations of motion (Cowell)",
     "integrators": "trajectory integrators",
     "solvers": "level-1 boundary-value solvers",
     "optimizers": "level-2 parameter optimizers",
     "modes": "analysis modes (runners: trajectory, level 1, ...)",
-    "atmospheres": "atmosphere models for the aerodynamics force (compiled model code, Python state)",
+    "atmospheres": "atmosphere models: a compiled service for the aerodynamics force, and a Python state",
 }
 
 

@@ -11,16 +11,18 @@ import math
 import numpy as np
 
 from . import quantities as Q
-from .kernels import rk4_nbody as K
-from .kernels import trajectory_quantities as TQ
-from .kernels import earth_forces as EF
-from .kernels.dynamics import kappa, kappa_dot
-from .kernels.layout import (IC, ILM, ILR, ILV, IM, IMD, IR, IV, P_AEXIT, P_ALPHA, P_ATMOS,
-                             P_BETA, P_MU, P_RBODY, P_REFA, P_STEER, STEER_OPTIMAL, STEER_SPECIFIED)
+from .constants import G0
+from .kernels import layout as L
+from .kernels.layout import P_MU
 from .orbit import elements
 from .units import from_si
 
 DEG = 180.0 / math.pi
+_BLOCK = ("x", "y", "z", "vx", "vy", "vz", "mass", "theta", "lambda", "lambda_v.x", "lambda_v.y", "lambda_v.z",
+          "lambda_r.x", "lambda_r.y", "lambda_r.z", "lambda_m", "psi", "psi_dot", "kappa", "kappa_dot",
+          "thrust_angle", "engine")
+_AIR = ("relative_path_angle", "drag_acceleration", "relative_speed", "axial_load", "thrust_acceleration",
+        "altitude", "mach", "lift_acceleration", "drag_coefficient", "dynamic_pressure", "heating_rate")
 
 
 def g(x: float) -> str:
@@ -36,61 +38,65 @@ def g(x: float) -> str:
     return f"{x:.7E}"
 
 
+def _has_air(flight, i) -> bool:
+    dyn = flight.dynamics[min(int(flight.stage_of[i]), len(flight.dynamics) - 1)]
+    return ("forces", "aerodynamics") in dyn.owners
+
+
 def block(flight, i: int, body: str = "SUN") -> list[str]:
-    """The full-output block of record i of a flight."""
-    t = float(flight.t[i])
-    y = flight.y[i]
-    info = flight.info[i]
-    if int(info[1]) == K.REC_LIFTOFF:
+    """The full-output block of record i of a flight (quantities by name)."""
+    if int(flight.kind[i]) == L.REC_LIFTOFF:
         return liftoff_block(flight, i)
-    p = flight.params[min(_stage_of(flight, t, int(info[1]) == K.REC_START), len(flight.params) - 1)]
-    R, V = y[IR:IR + 3], y[IV:IV + 3]
+    t = float(flight.t[i])
+    q = flight.values_at(i, _BLOCK)
+    p = flight.params[min(int(flight.stage_of[i]), len(flight.params) - 1)]
+    R = np.array([q["x"], q["y"], q["z"]])
+    V = np.array([q["vx"], q["vy"], q["vz"]])
     el = elements(R, V, p[P_MU])
     r, v = float(np.linalg.norm(R)), float(np.linalg.norm(V))
     gamma = math.asin(max(-1.0, min(1.0, float(R @ V) / (r * v))))
-    theta = float(info[2])
-    L = y[ILV:ILV + 3]
-    lam = float(np.linalg.norm(L))
+    Lv = np.array([q["lambda_v.x"], q["lambda_v.y"], q["lambda_v.z"]])
+    lam = q["lambda"]
     alfa = math.nan
     if lam > 0:
         # angle from the thrust (primer) to the velocity, signed in the x-y plane as the
         # manual prints it (Example 3 starts at -11.63 deg: thrust 103 deg, velocity 91.37 deg)
-        alfa = math.acos(max(-1.0, min(1.0, float(L @ V) / (lam * v)))) * DEG
-        if L[0] * V[1] - L[1] * V[0] < 0:
+        alfa = math.acos(max(-1.0, min(1.0, float(Lv @ V) / (lam * v)))) * DEG
+        if Lv[0] * V[1] - Lv[1] * V[0] < 0:
             alfa = -alfa
-    elif p[P_STEER] == STEER_SPECIFIED:
-        alfa = p[P_ALPHA] * DEG  # the programmed angle (from V_r, or alpha_c with ALPHAC)
+    elif q["engine"]:
+        alfa = q["thrust_angle"] * DEG  # the programmed angle, from V_r
     lines = [
-        f"STEP= {int(info[3])}. + {int(info[4])}.  ECCENTRICITY= {g(el['e'])}  OMEGA= {g(el['omega'])}  "
-        f"V= {g(v)}  R= {g(r)}  REFER={body[:4].upper()}  RECT {2 if abs(R[2]) + abs(V[2]) == 0 else 3}",
+        f"STEP= {int(flight.step[i])}. + {int(flight.cuts[i])}.  ECCENTRICITY= {g(el['e'])}  "
+        f"OMEGA= {g(el['omega'])}  V= {g(v)}  R= {g(r)}  REFER={body[:4].upper()}  "
+        f"RECT {2 if abs(R[2]) + abs(V[2]) == 0 else 3}",
         f"TIME= {g(t)}  SEMILATUS R.= {g(el['p'])}  TRU A= {g(el['nu'])}  VX= {g(V[0])}  X= {g(R[0])}  "
-        f"RMASS= {g(y[IM])}",
+        f"RMASS= {g(q['mass'])}",
         f"DAYS= {t / 86400.0:.4f}  MEAN ANOMALY= {g(el['M'])}  NODE= {g(el['node'])}  VY= {g(V[1])}  "
-        f"Y= {g(R[1])}  REVS.= {g(theta / (2 * math.pi))}",
+        f"Y= {g(R[1])}  REVS.= {g(q['theta'] / (2 * math.pi))}",
         f"ALFA= {g(alfa)}  PATH ANGLE= {g(gamma * DEG)}  INCL= {g(el['incl'])}  VZ= {g(V[2])}  Z= {g(R[2])}  "
-        f"DELT= {g(float(info[5]))}",
+        f"DELT= {g(float(flight.h[i]))}",
     ]
-    if p[P_ATMOS]:
-        lines.extend(atmosphere_lines(t, y, p, float(info[0])))
+    if _has_air(flight, i):
+        lines.extend(atmosphere_lines(flight, i))
     if lam > 0:
-        psi = TQ.evaluate(TQ.Q_PSI, t, y, p, theta) * DEG
-        dpsi = TQ.evaluate(TQ.Q_PSI_DOT, t, y, p, theta) * DEG
-        lines.append(f"PSI= {g(psi)}  DPSI= {g(dpsi)}  THETA= {g(theta * DEG)}  DK= {g(kappa_dot(y))}  "
-                     f"K= {g(kappa(y))}  L7= {g(y[ILM])}")
-        lines.append("  ".join(f"L{j + 1}= {g(y[ILV + j])}" for j in range(3)) + "  " +
-                     "  ".join(f"L{j + 4}= {g(y[ILR + j])}" for j in range(3)))
+        lines.append(f"PSI= {g(q['psi'] * DEG)}  DPSI= {g(q['psi_dot'] * DEG)}  THETA= {g(q['theta'] * DEG)}  "
+                     f"DK= {g(q['kappa_dot'])}  K= {g(q['kappa'])}  L7= {g(q['lambda_m'])}")
+        lines.append("  ".join(f"L{j + 1}= {g(Lv[j])}" for j in range(3)) + "  " +
+                     "  ".join(f"L{j + 4}= {g(q['lambda_r.' + ax])}" for j, ax in enumerate("xyz")))
     return lines
 
 
-def atmosphere_lines(t, y, p, eps) -> list[str]:
+def atmosphere_lines(flight, i) -> list[str]:
     """The two lines of atmospheric flight (l. 1579-1594): BETA, R PATH ANGLE, DRAG, VR, G,
-    PUSH / ALT., MACH NUMBER, LIFT, CD, Q, HEAT (earth_forces.flight_data)."""
-    d = np.empty(EF.N_FLIGHT_DATA)
-    TQ.flight_values(t, y, p, eps, d)
-    return [f"BETA= {g(p[P_BETA] * DEG)}  R PATH ANGLE= {g(d[EF.FD_RGAMMA] * DEG)}  DRAG= {g(d[EF.FD_DRAG])}  "
-            f"VR= {g(d[EF.FD_VR])}  G= {g(d[EF.FD_GLOAD])}  PUSH= {g(d[EF.FD_PUSH])}",
-            f"ALT.= {g(d[EF.FD_ALT])}  MACH NUMBER= {g(d[EF.FD_MACH])}  LIFT= {g(d[EF.FD_LIFT])}  "
-            f"CD= {g(d[EF.FD_CD])}  Q= {g(d[EF.FD_Q])}  HEAT= {g(d[EF.FD_HEAT])}"]
+    PUSH / ALT., MACH NUMBER, LIFT, CD, Q, HEAT."""
+    d = flight.values_at(i, _AIR)
+    beta = flight.stages[min(int(flight.stage_of[i]), len(flight.stages) - 1)].beta if flight.stages else 0.0
+    return [f"BETA= {g(beta * DEG)}  R PATH ANGLE= {g(d['relative_path_angle'] * DEG)}  "
+            f"DRAG= {g(d['drag_acceleration'])}  VR= {g(d['relative_speed'])}  G= {g(d['axial_load'])}  "
+            f"PUSH= {g(d['thrust_acceleration'])}",
+            f"ALT.= {g(d['altitude'])}  MACH NUMBER= {g(d['mach'])}  LIFT= {g(d['lift_acceleration'])}  "
+            f"CD= {g(d['drag_coefficient'])}  Q= {g(d['dynamic_pressure'])}  HEAT= {g(d['heating_rate'])}"]
 
 
 def liftoff_block(flight, i) -> list[str]:
@@ -100,35 +106,33 @@ def liftoff_block(flight, i) -> list[str]:
     a = lambda k: g(site.get(k, 0.0) * DEG)  # noqa: E731
     return [f"STEP= 0. + 0.  LAT.= {a('latitude')}  LONG.= {a('longitude')}  AZI.= {a('azimuth')}  "
             f"ELEV.= {a('elevation')}  ALT.= {g(site.get('altitude', 0.0))}",
-            f"TIME= {g(float(flight.t[i]))}  VEL.= {g(site.get('speed', 0.0))}  RMASS= {g(y[IM])}  "
-            f"X= {g(y[IR])}  Y= {g(y[IR + 1])}  Z= {g(y[IR + 2])}"]
+            f"TIME= {g(float(flight.t[i]))}  VEL.= {g(site.get('speed', 0.0))}  RMASS= {g(y[L.IM])}  "
+            f"X= {g(y[L.IR])}  Y= {g(y[L.IR + 1])}  Z= {g(y[L.IR + 2])}"]
 
 
-def stage_header(flight, k: int, y) -> str:
+def stage_header(flight, k: int, i: int) -> str:
     """``2 DIMENSIONS 7 DIFF.EQNS. T/W= ISP= PFLOW= REFA= AEXIT=`` at the start of stage k + 1
-    (l. 2592, 2775); T/W is the thrust-to-weight ratio of eq. (22) at the stage start, at
-    sea level for an Earth-fixed lift-off."""
-    p, s = flight.params[k], flight.stages[k]
-    dims = 3 if any(abs(v) > 0 for v in flight.y[:, IR + 2]) or any(abs(v) > 0 for v in flight.y[:, IV + 2]) else 2
-    neq = 14 if p[P_STEER] == STEER_OPTIMAL else 7
-    c, md0 = float(y[IC]), float(y[IMD])
+    (record i; l. 2592, 2775); T/W is the thrust-to-weight ratio of eq. (22) at the stage
+    start, at sea level for an Earth-fixed lift-off."""
+    s = flight.stages[k]
+    y = flight.y[i]
+    dims = 3 if np.any(flight.y[:, L.IR + 2] != 0) or np.any(flight.y[:, L.IV + 2] != 0) else 2
+    neq = 14 if flight.dynamics[k].costates else 7
+    c, md0 = float(y[L.IC]), float(y[L.IMD])
+    refa = flight.inputs.get(f"stage[{s.index}].reference_area", 0.0)
+    aexit = flight.inputs.get(f"stage[{s.index}].exit_area", 0.0)
     p_ae = 0.0
-    if p[P_ATMOS] and p[P_AEXIT]:
-        alt = 0.0 if (k == 0 and flight.launch) else float(np.linalg.norm(y[IR:IR + 3])) - p[P_RBODY]
-        p_ae = EF.atmosphere(int(p[P_ATMOS]), alt)[1] * p[P_AEXIT]
-    tw = (-md0 * c - p_ae) / (s.m_start * EF.G0) if md0 else 0.0
-    return (f"{dims} DIMENSIONS  {neq} DIFF.EQNS.  T/W= {g(tw)}  ISP= {g(c / EF.G0)}  PFLOW= {g(-md0)}  "
-            f"REFA= {g(p[P_REFA])}  AEXIT= {g(p[P_AEXIT])}")
+    if aexit and ("forces", "aerodynamics") in flight.dynamics[k].owners:
+        lift = flight.launch is not None and k == 0
+        p_ae = (flight.liftoff_pressure if lift else flight.value_at(i, "pressure")) * aexit
+    tw = (-md0 * c - p_ae) / (s.m_start * G0) if md0 else 0.0
+    return (f"{dims} DIMENSIONS  {neq} DIFF.EQNS.  T/W= {g(tw)}  ISP= {g(c / G0)}  PFLOW= {g(-md0)}  "
+            f"REFA= {g(refa)}  AEXIT= {g(aexit)}")
 
 
-def _stage_of(flight, t, start: bool = False) -> int:
-    """Index of the stage of a record at time t; ``start``: the stage that starts there."""
-    if start:
-        return max([k for k, s in enumerate(flight.stages) if s.t_start <= t * (1 + 1e-12)] or [0])
-    for k, s in enumerate(flight.stages):
-        if t <= s.t_end * (1 + 1e-12):
-            return k
-    return len(flight.stages) - 1
+_INTERRUPT = {"engine-switch": "engine switch, kappa = 0 (C(LOOKX(5)) = 0)",
+              "fixed-angle": "fixed thrust angle switch, eq. (50) (C(LOOKX(3)))"}
+_SHOWN_EVENTS = ("engine-switch", "fixed-angle", "user")
 
 
 def full_output(flight, steps: int = 0, body: str = "SUN") -> list[str]:
@@ -138,30 +142,28 @@ def full_output(flight, steps: int = 0, body: str = "SUN") -> list[str]:
     stage_end = {round(s.t_end, 6): s for s in flight.stages}
     headed: set[int] = set()
     for i in range(len(flight.t)):
-        kind = int(flight.info[i, 1])
-        step = int(flight.info[i, 3])
-        show = kind in (K.REC_START, K.REC_SWITCH, K.REC_EVENT, K.REC_END, K.REC_PRINT, K.REC_LIFTOFF,
-                        K.REC_ANGLE) or \
-            (steps and step % steps == 0 and kind == K.REC_STEP)
+        kind = int(flight.kind[i])
+        step = int(flight.step[i])
+        slot = flight.event_slot(i)
+        interrupt = slot is not None and slot.tag in _SHOWN_EVENTS
+        show = kind in (L.REC_START, L.REC_END, L.REC_PRINT, L.REC_LIFTOFF) or interrupt or \
+            (steps and step % steps == 0 and kind == L.REC_STEP)
         if not show:
             continue
-        if kind == K.REC_START and flight.params:
-            k = min(_stage_of(flight, float(flight.t[i]), True), len(flight.params) - 1)
+        if kind == L.REC_START and flight.params:
+            k = min(int(flight.stage_of[i]), len(flight.params) - 1)
             if k not in headed and (k > 0 or flight.launch is not None):
                 headed.add(k)
-                out.append(stage_header(flight, k, flight.y[i]))
+                out.append(stage_header(flight, k, i))
         out.extend(block(flight, i, body))
-        if kind == K.REC_LIFTOFF:
+        if kind == L.REC_LIFTOFF:
             continue
-        if kind == K.REC_SWITCH:
-            out.append("TRAJECTORY INTERRUPT -- engine switch, kappa = 0 (C(LOOKX(5)) = 0)")
-        elif kind == K.REC_EVENT:
-            out.append("TRAJECTORY INTERRUPT -- " + _event_text(flight, i))
-        elif kind == K.REC_ANGLE:
-            out.append("TRAJECTORY INTERRUPT -- fixed thrust angle switch, eq. (50) (C(LOOKX(3)))")
+        if interrupt:
+            out.append("TRAJECTORY INTERRUPT -- " + _INTERRUPT.get(slot.tag) if slot.tag in _INTERRUPT
+                       else "TRAJECTORY INTERRUPT -- " + _event_text(flight, i, slot))
         out.append("")
         s = stage_end.get(round(float(flight.t[i]), 6))
-        if s is not None and kind in (K.REC_END, K.REC_EVENT):
+        if s is not None and (kind == L.REC_END or (slot is not None and slot.tag == "user")):
             out.append(stage_line(flight, s))
             if s is flight.stages[-1] and getattr(flight, "electric", None) is not None:
                 out.extend(electric_lines(flight))
@@ -169,17 +171,16 @@ def full_output(flight, steps: int = 0, body: str = "SUN") -> list[str]:
     return out
 
 
-def _event_text(flight, i) -> str:
+def _event_text(flight, i, slot) -> str:
     """``gamma = -1.8491502E-07 deg`` for the user event at record i (NBODY prints
     ``C(LOOKX(1)) = -1.8491502E-07``, l. 2839)."""
-    t = float(flight.t[i])
-    name = next((q for te, q in flight.events if abs(te - t) <= 1e-9 * max(1.0, abs(t))), None)
-    if name is None:
-        return "user event"
-    q = Q.get(name)
-    p = flight.params[min(_stage_of(flight, t), len(flight.params) - 1)]
-    value = TQ.evaluate(q.code, t, flight.y[i], p, float(flight.info[i, 2]))
-    unit = "" if q.unit in ("", "1") else f" {q.unit}"
+    name = slot.name
+    try:
+        value = flight.value_at(i, name)
+    except KeyError:
+        return name
+    unit = Q.get(name).unit
+    unit = "" if unit in ("", "1") else f" {unit}"
     return f"{name} = {g(shown(name, value))}{unit}"
 
 

@@ -112,3 +112,10 @@ def parse_value(raw, unit: str) -> float:
     if d_given != d_want:
         raise UnitError(f"unit {given!r} does not fit a quantity in {unit or 'no unit'!r}")
     return number * f_given
+
+
+def si_unit_of(unit: str) -> str:
+    """The SI unit of ``unit``'s dimension, e.g. ``m^3 s^-2`` for ``km^3/s^2``, ``1`` for none."""
+    dim = parse_unit(unit)[1]
+    parts = [f"{sym}^{n}" if n != 1 else sym for sym, n in zip(("m", "kg", "s", "rad"), dim) if n]
+    return " ".join(parts) or "1"

@@ -19,8 +19,8 @@ model:
       body: sun
   integrator:
     use: nbody-rk4
-    eref: 1.0e-4        # EREF, NBODY default
-    erlimt: 3.0e-4      # ERLIMT, NBODY default
+    error_test: all     # NBODY's rule: the partials take part in the step-size test too
+    eref: 1.0e-4        # EREF, NBODY default; ERLIMT = 3 EREF = 3e-4, NBODY's default
 
 vehicle:
   stages:

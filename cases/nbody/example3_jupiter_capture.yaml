@@ -21,10 +21,10 @@ model:
       body: sun
   integrator:
     use: nbody-rk4
-    # The manual ran EREF = 1e-3. This controller measures the relative error of each
-    # vector (position, velocity, primer, ...), a looser test than NBODY's per component,
-    # and takes fewer steps for the same EREF; 1e-5 gives the converged double-precision
-    # trajectory (the manual's own EREF = 1e-3 run is accurate to about 1e-3 in mass).
+    error_test: all     # NBODY's rule: the partials take part in the step-size test too
+    # The manual ran EREF = 1e-3. This controller measures the relative error of each vector
+    # (position, velocity, primer, ...), looser than NBODY's per component: fewer steps for the same
+    # EREF; 1e-5 gives the converged trajectory (the manual's 1e-3 run is good to 1e-3 in mass).
     eref: 1.0e-5
     erlimt: 3.0e-5           # ERLIMT = 3 EREF, as the manual's 3e-3 for 1e-3
 

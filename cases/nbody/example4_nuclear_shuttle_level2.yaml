@@ -23,9 +23,9 @@ model:
       atmosphere: us1962
   integrator:
     use: nbody-rk4
-    # EREF 1e-6, not NBODY's 1e-4: the near-vertical zero-lift turn of phase 1 magnifies
-    # integration error (at 1e-4 the turn is lofted by 0.5 deg at 200 s and level 1 ends at
-    # psi0 = 63.4 deg); 1e-6 is within 0.1 deg of the converged 60.80 deg
+    error_test: all     # NBODY's rule: the partials take part in the step-size test too
+    # EREF 1e-6, not NBODY's 1e-4: the near-vertical zero-lift turn of phase 1 magnifies integration
+    # error (at 1e-4 it is lofted by 0.5 deg at 200 s, level 1 ends at psi0 = 63.4 deg); 1e-6: 60.80 deg
     eref: 1.0e-6
 
 vehicle:

@@ -1,23 +1,28 @@
-"""Built-in integrators: NBODY's compiled RK4 and a DOP853 reference."""
+"""Built-in integrators: NBODY's RK4, DOP853 and Prince-Dormand RK8(7), all compiled.
+
+None knows any physics: each calls the stage's generated right-hand side and event
+functions (:mod:`workbench.kernels.signatures`) and shares the event locator and the jump
+routine of :mod:`workbench.kernels.events`. ``dp87`` is the accurate default wherever
+NBODY compatibility is not asked for; ``nbody-rk4`` reproduces the manual's runs.
+"""
 
 from __future__ import annotations
 
-import numpy as np
-from scipy.integrate import solve_ivp
-
-from workbench.kernels import rk4_nbody as K
-from workbench.kernels import trajectory_quantities as TQ
-from workbench.kernels import electric as E
-from workbench.kernels.dynamics import kappa, rhs
-from workbench.kernels.layout import IM, IR, NY, P_COAST, P_POWER_ZONE, P_SOLAR, P_STEER, STEER_OPTIMAL
+from workbench.kernels import erk, rk4_nbody
+from workbench.kernels import tableaus as T
 from workbench.options import Option
+
+_SENS = Option("error_test", str, "state", choices=("state", "all"),
+               description="what the step-size test measures: the state block (the sensitivity columns "
+                           "ride on its steps, so a flight with partials takes the steps of the same flight "
+                           "without), or all integrated variables, partials included (NBODY's rule, l. 892)")
 
 
 class NbodyRK4:
     """NBODY's fourth-order Runge-Kutta with its step-size controller, eqs. (99)-(108).
 
-    Compiled (numba): a whole stage runs in one call; engine switches at kappa = 0 are
-    located and applied inside, user events return to the engine.
+    Compiled (numba): a whole stage runs in one call, events included; the initial step
+    is the stage's STEP (default t_f/100, l. 954).
     """
 
     description = "NBODY RK4 with the eqs. (101)-(108) step controller (compiled)"
@@ -26,160 +31,52 @@ class NbodyRK4:
         Option("erlimt", float, None, low=1e-14, high=1.0,
                description="limit relative error ERLIMT; default 3 EREF (3e-4 in NBODY)"),
         Option("max_steps", int, 100000, low=1, description="step limit per flight (STPMX)"),
+        _SENS,
     )
+    uses_stage_step = True
 
-    def __init__(self, eref=1e-4, erlimt=None, max_steps=100000):
+    def __init__(self, eref=1e-4, erlimt=None, max_steps=100000, error_test="state"):
         self.eref = eref
         self.erlimt = erlimt if erlimt is not None else 3.0 * eref
         self.max_steps = max_steps
+        self.sens = int(error_test == "all")
 
     def integrate(self, seg):
-        ev = seg.events
-        rec = seg.records
-        status, t, eps = K.integrate(
-            seg.y, seg.t, seg.t_end, seg.p, seg.eps, seg.k, self.eref, self.erlimt,
-            self.max_steps, ev.codes, ev.targets, ev.arm_codes, ev.arm_values, ev.active,
-            seg.print_dt, seg.t_print, rec.t, rec.y, rec.info, rec.counters, rec.floats)
-        seg.t, seg.eps = t, eps
-        return status
+        return rk4_nbody.integrate(*seg.args(), self.sens, self.eref, self.erlimt, self.max_steps,
+                                   seg.print_dt, seg.t_print, *seg.buffers())
 
 
-class DOP853Reference:
-    """scipy's DOP853 at tight tolerances: a truth propagator for tests and checks.
+class _EmbeddedRK:
+    """An adaptive embedded Runge-Kutta pair of :mod:`workbench.kernels.erk`."""
 
-    Slow (the compiled right-hand side is called from Python), exact event location by
-    scipy's root finder, the same switch and sensitivity-jump logic as NBODY's RK4.
-    """
-
-    description = "scipy DOP853 reference integrator (tests, accuracy checks)"
     options = (
-        Option("rtol", float, 1e-12, low=1e-14, high=1e-3, description="relative tolerance"),
-        Option("atol", float, 1e-12, low=0.0, description="absolute tolerance (scaled states)"),
+        Option("rtol", float, 1e-10, low=1e-15, high=1e-2, description="relative tolerance (per vector)"),
+        Option("atol", float, 1e-10, low=0.0, description="absolute tolerance, in the state's units"),
+        Option("max_steps", int, 100000, low=1, description="step limit per flight"),
+        _SENS,
     )
+    uses_stage_step = False
+    tableau: tuple = ()
 
-    def __init__(self, rtol=1e-12, atol=1e-12):
-        self.rtol, self.atol = rtol, atol
+    def __init__(self, rtol=1e-10, atol=1e-10, max_steps=100000, error_test="state"):
+        self.rtol, self.atol, self.max_steps = rtol, atol, max_steps
+        self.sens = int(error_test == "all")
 
     def integrate(self, seg):
-        y, p, k = seg.y, seg.p, seg.k
-        n = NY * (1 + k)
-        rec = seg.records
-        ev = seg.events
-        out = np.empty(n)
-        state = {"eps": seg.eps, "theta": seg.theta}
+        A, c, b, e5, e3, expo = self.tableau
+        return erk.integrate(*seg.args(), self.sens, A, c, b, e5, e3, expo, self.rtol, self.atol,
+                             self.max_steps, seg.print_dt, seg.t_print, *seg.buffers())
 
-        def f(t, yy):
-            rhs(t, yy, p, state["eps"], k, out)
-            return out.copy()
 
-        def kap(t, yy):
-            return kappa(yy[:NY])
+class DOP853(_EmbeddedRK):
+    """Dormand and Prince's 8th-order method with Hairer's 5(3) error estimator, compiled."""
 
-        # a switch off is kappa falling through zero, a switch on kappa rising (eq. 49);
-        # the direction keeps a root at the restart time from being found again
-        kap.terminal = True
-        kap.direction = -1.0 if seg.eps == 1.0 else 1.0
-        funcs = []
-        optimal_coast = p[P_STEER] == STEER_OPTIMAL and p[P_COAST] != 0.0
-        if optimal_coast:
-            funcs.append(kap)
-        # the break radii of the solar power curve, eq. (8): the piece in use (p[P_POWER_ZONE])
-        # switches there, with the sensitivity jump, as in the compiled RK4
-        zone_funcs = []
-        if p[P_SOLAR] != 0.0:
-            if p[P_POWER_ZONE] == E.ZONE_FROM_R:
-                p[P_POWER_ZONE] = E.solar_power_zone(float(np.linalg.norm(y[IR:IR + 3])))
-            for low in (E.ZONE_CUT, E.ZONE_PLATEAU):
-                rb = E.solar_power_zone_boundary(low, low + 1)
+    description = "DOP853 (Hairer's Dormand-Prince 8(5,3)), compiled"
+    tableau = (T.DOP853_A, T.DOP853_C, T.DOP853_B, T.DOP853_E5, T.DOP853_E3, 1.0 / 8.0)
 
-                def zf(t, yy, rb=rb):
-                    return float(np.linalg.norm(yy[IR:IR + 3])) - rb
 
-                zf.terminal = True
-                zf.low = low
-                zone_funcs.append(zf)
-                funcs.append(zf)
+class RK87(_EmbeddedRK):
+    """Prince and Dormand's RK8(7)13M: 8th order with a 7th-order embedded error estimate."""
 
-        def zone_directions():
-            z = int(p[P_POWER_ZONE])
-            for zf in zone_funcs:  # falling out of the upper piece, rising out of the lower
-                zf.direction = -1.0 if z == zf.low + 1 else 1.0 if z == zf.low else 0.0
-
-        zone_directions()
-        user = []
-        for j in range(len(ev.codes)):
-            if not ev.active[j]:
-                continue
-
-            def g(t, yy, j=j):
-                return TQ.evaluate(ev.codes[j], t, yy[:NY], p, state["theta"]) - ev.targets[j]
-
-            g.terminal = True
-            funcs.append(g)
-            user.append(j)
-        m_floor = 1e-4 * y[IM]  # the same stop as NBODY's RK4: all but 1e-4 of the mass burnt
-
-        def mass_floor(t, yy):
-            return yy[IM] - m_floor
-
-        mass_floor.terminal = True
-        mass_floor.direction = -1.0
-        funcs.append(mass_floor)
-        scale = np.abs(y) + 1.0
-        K._record(rec.t, rec.y, rec.info, rec.counters, seg.t, y, seg.eps, K.REC_START, state["theta"])
-        while seg.t < seg.t_end:
-            sol = solve_ivp(f, (seg.t, seg.t_end), y.copy(), method="DOP853", rtol=self.rtol,
-                            atol=self.atol * scale, events=funcs or None)
-            rec.counters[K.C_FEV] += sol.nfev
-            for i in range(1, len(sol.t)):
-                th = TQ.evaluate(TQ.Q_THETA, sol.t[i], sol.y[:, i], p, state["theta"])
-                state["theta"] = th
-                rec.counters[K.C_STEPS] += 1
-                K._record(rec.t, rec.y, rec.info, rec.counters, sol.t[i], sol.y[:, i], state["eps"],
-                          K.REC_STEP, th, sol.t[i] - sol.t[i - 1])
-            y[:] = sol.y[:, -1]
-            seg.t = float(sol.t[-1])
-            rec.floats[K.F_THETA] = state["theta"]
-            if sol.status != 1:
-                if sol.status < 0:
-                    return K.FAILED
-                rec.info[rec.counters[K.C_NREC] - 1, 1] = K.REC_END
-                return K.DONE
-            fired = [i for i, te in enumerate(sol.t_events) if len(te)]
-            i = fired[0]
-            if funcs[i] is mass_floor:
-                return K.NO_MASS
-            zf = funcs[i] if funcs[i] in zone_funcs else None
-            if zf is not None:
-                fminus = f(seg.t, y)
-                p[P_POWER_ZONE] = zf.low if zf.direction < 0 else zf.low + 1
-                if k:
-                    grad = np.zeros(NY)
-                    grad[IR:IR + 3] = y[IR:IR + 3] / np.linalg.norm(y[IR:IR + 3])
-                    fplus = np.empty(NY)
-                    rhs(seg.t, y[:NY].copy(), p, state["eps"], 0, fplus)
-                    K._saltation(y, k, grad, fminus[:NY], fplus, float(grad @ fminus[:NY]))
-                zone_directions()
-                continue
-            if optimal_coast and i == 0:
-                fminus = f(seg.t, y)
-                eps_new = 0.0 if state["eps"] == 1.0 else 1.0
-                if k:
-                    grad = np.empty(NY)
-                    K._event_gradient(-1, seg.t, y, p, state["theta"], ev.codes, ev.targets, grad)
-                    fplus = np.empty(NY)
-                    rhs(seg.t, y[:NY].copy(), p, eps_new, 0, fplus)
-                    K._saltation(y, k, grad, fminus[:NY], fplus, float(grad @ fminus[:NY]))
-                state["eps"] = eps_new
-                seg.eps = eps_new
-                rec.counters[K.C_SWITCHES] += 1
-                rec.info[rec.counters[K.C_NREC] - 1, 0] = eps_new
-                rec.info[rec.counters[K.C_NREC] - 1, 1] = K.REC_SWITCH
-                kap.direction = -1.0 if eps_new == 1.0 else 1.0
-                continue
-            j = user[i - (1 if optimal_coast else 0) - len(zone_funcs)]
-            rec.info[rec.counters[K.C_NREC] - 1, 1] = K.REC_EVENT
-            rec.counters[K.C_EVENT] = j
-            return K.EVENT
-        return K.DONE
-
+    description = "Prince-Dormand RK8(7)13M, compiled: the accurate default"
+    tableau = (T.RK87_A, T.RK87_C, T.RK87_B, T.RK87_E, T.DOP853_E3[:0], 1.0 / 8.0)

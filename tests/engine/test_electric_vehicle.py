@@ -21,9 +21,10 @@ from workbench.case import load_case, loads_case
 from workbench.case.model import PluginUse
 from workbench.constants import AU, G0, MU_SUN
 from workbench.engine.flight import FlightModel
-from workbench.kernels.dynamics import power_ratio, rhs
-from workbench.kernels.layout import (IC, ILC, ILM, ILR, ILV, IM, IMD, IR, IV, NP, NY, P_COAST, P_MU,
-                                      P_SOLAR)
+from workbench.dynamics.compose import Composer
+from workbench.kernels.electric import solar_power_ratio
+from workbench.kernels.layout import IC, ILC, ILM, ILR, ILV, IM, IMD, IR, IV, NY
+from workbench.registry import default_registry
 from workbench.report import electric_lines
 
 CASES = Path(__file__).resolve().parents[2] / "cases" / "nbody"
@@ -103,6 +104,26 @@ def test_sensitivities_jump_across_power_breaks(ex2):
         assert G[:, j] == pytest.approx(fd, rel=2e-3), name
 
 
+LAMBDA_C = """
+name: lambda_c
+vehicle:
+  ELECTRIC
+  stages:
+    - duration: 100 d
+      mass: 812 kg
+      isp: 3100 s
+      flow_rate: 1.2e-5 kg/s
+      steering: optimal
+initial_state:
+  position: [1.0e11 m, 0, 0]
+  velocity: [0, 30000 m/s, 0]
+costates:
+  lambda_v: [-0.2, 0.97, 0]
+  lambda_r: [1.7e-7, -4.4e-8, 0]
+  lambda_m: 8.1
+"""
+
+
 def test_lambda_c_is_minus_dH_dc():
     """Eq. (46e): lambda_c' = mdot lambda / m = -dH/dc with H's thrust terms
     eps (c |mdot0| zeta / m) lambda + lambda_m eps mdot0 zeta (constant or solar power)."""
@@ -113,19 +134,23 @@ def test_lambda_c_is_minus_dH_dc():
     y[ILV:ILV + 3] = [-0.2, 0.97, 0.0]
     y[ILR:ILR + 3] = [1.7e-7, -4.4e-8, 0.0]
     y[ILM] = 8.1
-    for solar, scale in ((0.0, 1.0), (1.0, 1.0), (1.0, 2.5)):
+    for solar, scale in ((False, 1.0), (True, 1.0), (True, 2.5)):
         yy = y.copy()
         yy[IR:IR + 3] *= scale
-        p = np.zeros(NP)
-        p[P_MU], p[P_COAST], p[P_SOLAR] = MU_SUN, 1.0, solar
+        electric = "  electric:\n    solar: true\n" if solar else "  electric:\n    solar: false\n"
+        case = loads_case(LAMBDA_C.replace("  ELECTRIC\n", electric), "lc.yaml")
+        sd = Composer(case, default_registry()).stage(case.stages[0])
+        p, d = sd.pack(dict(case.inputs), yy), sd.discrete()
+        sd.module.initialize(0.0, yy, p, d)
+        d[sd.structure.control.od] = 1  # engine on
 
         def H(c):
             lam = np.linalg.norm(yy[ILV:ILV + 3])
-            zeta = power_ratio(np.linalg.norm(yy[IR:IR + 3]), p)[0]
+            zeta = solar_power_ratio(np.linalg.norm(yy[IR:IR + 3])) if solar else 1.0
             return -c * yy[IMD] * zeta / yy[IM] * lam + yy[ILM] * yy[IMD] * zeta
 
         dy = np.zeros(NY)
-        rhs(0.0, yy, p, 1.0, 0, dy)
+        sd.module.compiled("rhs")(0.0, yy, p, d, 0, dy, np.zeros(sd.module.WORK))
         h = 1e-3 * yy[IC]
         assert dy[ILC] == pytest.approx(-(H(yy[IC] + h) - H(yy[IC] - h)) / (2 * h), rel=1e-9)
         assert dy[ILC] < 0.0
@@ -250,10 +275,10 @@ def test_escape_spiral_with_the_printed_fit():
     assert "TSPIR= " in lines[1] and _numbers(lines)["TSPIR"] == pytest.approx(t_s / 86400, abs=5e-4)
 
 
-def test_dop853_reference_agrees_through_the_power_breaks(ex2):
-    """scipy's DOP853 (its own event location of the break radii and the same jumps of the
-    sensitivities) against the compiled RK4 at tight tolerances: arrival mass, radius and
-    the sensitivity column of psi0."""
+def test_dop853_agrees_through_the_power_breaks(ex2):
+    """The compiled DOP853 (another tableau, error estimate and step control through the
+    same event locator and jumps) against the compiled RK4 at tight tolerances: arrival
+    mass, radius and the sensitivity column of psi0."""
     flights = []
     for name, opts in (("dop853", {"rtol": 1e-11, "atol": 1e-11}), ("nbody-rk4", {"eref": 1e-9})):
         case = replace(ex2, integrator=PluginUse(name, MappingProxyType(opts)))

@@ -78,7 +78,7 @@ def test_end_stage_event_moves_to_next_stage():
     f = FlightModel(case).fly(dict(case.inputs))
     assert len(f.stages) == 2
     i_end = int(np.argmin(np.abs(f.t - f.stages[0].t_end)))
-    assert math.degrees(f.info[i_end, 2]) == pytest.approx(90.0, abs=1e-9)
+    assert math.degrees(f.value_at(i_end, "theta")) == pytest.approx(90.0, abs=1e-9)
     assert f.final_t == pytest.approx(f.stages[0].t_end + 100 * 86400, rel=1e-12)
     assert f.stages[1].m_end == f.stages[1].m_start  # no thrust in the coast stage
 

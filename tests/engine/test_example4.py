@@ -32,7 +32,11 @@ def example4(request):
 def test_level1_converges_to_the_injection_conditions(example4):
     case, res = example4
     assert res.status == "converged"
-    assert res.setup["partials"] == "finite-difference"  # NOPT 7 with atmospheric terms
+    # NOPT 7 with atmospheric terms: NBODY used finite differences; every term now supplies
+    # its Jacobian, so level 1 carries the sensitivity columns (stage 2 only: the unknowns
+    # enter at its start)
+    assert res.setup["partials"] == "integrated"
+    assert res.trajectories == res.runs  # no perturbation flights
     assert res.runs <= 8
     a = res.achieved
     assert a["altitude"] == pytest.approx(444165.0, abs=50.0)

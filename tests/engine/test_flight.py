@@ -47,8 +47,9 @@ def test_rk4_converges_to_the_dop853_reference(example1, reference):
         assert abs(got["r"] - ref["r"]) < tol_r * ref["r"]  # m
         assert abs(got["theta"] - ref["theta"]) < 20 * tol_r  # rad
     # switch times agree with the reference to 0.05 s at EREF = 1e-9
-    sw_ref = [t for t, k in zip(reference.t, reference.info[:, 1]) if k == 2]
-    sw = [t for t, k in zip(f.t, f.info[:, 1]) if k == 2]
+    sw_ref = reference.event_times("engine-switch")
+    sw = f.event_times("engine-switch")
+    assert len(sw) == 2
     assert np.allclose(sw, sw_ref, atol=0.05)
 
 

@@ -15,7 +15,7 @@ import pytest
 from workbench.case import loads_case
 from workbench.engine.flight import FlightModel
 from workbench.errors import CaseError
-from workbench.kernels.layout import IM, IR, IV
+from workbench.kernels.layout import IM, IR, IV, REC_EVENT, REC_START
 from workbench.kernels.oblate_earth import AE, OMEGA_EARTH, inertial_to_earth_fixed
 
 EX4 = (Path(__file__).resolve().parents[2] / "cases" / "nbody" / "example4_nuclear_shuttle.yaml").read_text()
@@ -138,7 +138,7 @@ def test_costates_start_with_the_first_optimal_stage():
     holds at that point."""
     c = case()
     f = FlightModel(c, optimum_angle=True).fly(dict(c.inputs))
-    k = next(i for i in range(len(f.t)) if f.t[i] == f.stages[1].t_start and f.info[i, 1] == 1)
+    k = next(i for i in range(len(f.t)) if f.t[i] == f.stages[1].t_start and f.kind[i] == REC_START)
     y = f.y[k]
     assert math.degrees(math.atan2(y[8], y[7])) == pytest.approx(54.0)
     assert y[13] == pytest.approx(1200 * 9.80665 / y[IM], rel=1e-12)
@@ -183,15 +183,36 @@ def test_bad_launch_input_messages(old, new, message):
     assert error(EX4.replace(old, new)) == message
 
 
-def test_integrated_partials_are_refused_with_earth_terms():
-    from workbench.errors import WorkbenchError
+@pytest.mark.parametrize("integrator,options", [("nbody-rk4", {"eref": 1e-10}),
+                                                ("dp87", {"rtol": 1e-12, "atol": 1e-12})])
+def test_integrated_partials_with_earth_terms_match_finite_differences(integrator, options):
+    """With every force term supplying its Jacobian (rotation, drag through the 1962
+    atmosphere, the p A_e loss), Example 4's level 1 gets integrated partials (NBODY used
+    finite differences for NOPT 7, l. 706-708): d(altitude, v, gamma)/d(psi0, psi_dot0,
+    (t_f)_2) agree with central differences of whole flights to 1e-7 of each column
+    (measured: 1.7e-8 with RK4 at EREF 1e-10, 1.8e-9 with dp87 at 1e-12)."""
+    from dataclasses import replace
+    from types import MappingProxyType
+
+    from workbench.case.model import PluginUse
     from workbench.runners.level1 import Level1Problem
 
-    c = case(EX4.replace("  tolerance: 1.0e-4", "  tolerance: 1.0e-4\n  partials: integrated"))
-    with pytest.raises(WorkbenchError, match="integrated partials are not available"):
-        Level1Problem(c, FlightModel(c, optimum_angle=True))
-    c = case()
-    assert not Level1Problem(c, FlightModel(c, optimum_angle=True)).integrated
+    c = replace(case(), integrator=PluginUse(integrator, MappingProxyType(options)))
+    model = FlightModel(c, optimum_angle=True)
+    problem = Level1Problem(c, model)
+    assert problem.integrated
+    x = problem.x0()
+    f = model.fly(problem.inputs(x), problem.names)
+    G = np.array([f.gradient(n) @ f.sens for n in problem.outputs])
+    fd = np.zeros_like(G)
+    for j in range(len(x)):
+        h = 1e-6 * abs(x[j])
+        up, dn = x.copy(), x.copy()
+        up[j] += h
+        dn[j] -= h
+        fu, fm = model.fly(problem.inputs(up)), model.fly(problem.inputs(dn))
+        fd[:, j] = [(fu.value(n) - fm.value(n)) / (2 * h) for n in problem.outputs]
+    assert (np.abs(G - fd).max(axis=0) <= 1e-7 * np.abs(fd).max(axis=0)).all()
 
 
 def test_integrated_partials_through_a_stage2_costate_start():
@@ -218,9 +239,6 @@ def test_integrated_partials_through_a_stage2_costate_start():
 def test_events_on_atmospheric_quantities():
     """Events (LOOKX) on compiled flight quantities: Mach 1 and a dynamic pressure of 20 kPa
     on the way up are located exactly."""
-    from workbench.kernels import earth_forces as EF
-    from workbench.kernels import trajectory_quantities as TQ
-
     text = EX4.replace("""events:                      # LOOKX = -479: one printout when the path angle reaches zero
 """, """events:
   - {quantity: mach, equals: 1, once: true}
@@ -230,7 +248,5 @@ def test_events_on_atmospheric_quantities():
     f = FlightModel(c, optimum_angle=True).fly(dict(c.inputs))
     assert [q for _, q in f.events] == ["dynamic_pressure", "mach"]  # q = 22.4 kPa at Mach 0.93 (l. 2750)
     for t, q in f.events:
-        i = next(j for j in range(len(f.t)) if f.t[j] == t and f.info[j, 1] == 3)
-        code = TQ.Q_FLIGHT0 + (EF.FD_MACH if q == "mach" else EF.FD_Q)
-        value = TQ.evaluate(code, t, f.y[i], f.params[0], 0.0)
-        assert value == pytest.approx(1.0 if q == "mach" else 20000.0, rel=1e-9)
+        i = next(j for j in range(len(f.t)) if f.t[j] == t and f.kind[j] == REC_EVENT)
+        assert f.value_at(i, q) == pytest.approx(1.0 if q == "mach" else 20000.0, rel=1e-9)

@@ -15,9 +15,8 @@ from workbench.case import loads_case
 from workbench.constants import MU_SUN
 from workbench.engine.flight import FlightModel
 from workbench.errors import CaseError
-from workbench.kernels import rk4_nbody as K
-from workbench.kernels.dynamics import best_fixed_angle, fixed_angle_score, rhs
-from workbench.kernels.layout import IR, IV, NY, P_ALF_ACTIVE
+from workbench.kernels.layout import IR, IV
+from wb_builtin.controls.angles import best_fixed, fixed_score
 
 TABLE = """
 name: programmed
@@ -36,11 +35,13 @@ initial_state:
 """
 
 
-def _thrust_angle(t, y, p, reference):
+def _thrust_angle(flight, i, reference):
     """The programmed angle as the flight flew it: alpha from the velocity, or alpha_c from
-    the local horizontal (eq. (44)), in the x-y plane (eq. (52))."""
-    f = np.zeros(NY)
-    rhs(t, y, p, 1.0, 0, f)
+    the local horizontal (eq. (44)), in the x-y plane (eq. (52)), from the thrust
+    acceleration of the generated right-hand side less gravity."""
+    t, y, p, d, view = flight._point(i)
+    f = np.zeros(17)
+    view.module.compiled("rhs")(t, y, p, d, 0, f, np.zeros(view.module.WORK))
     R, V = y[IR:IR + 3], y[IV:IV + 3]
     a = f[IV:IV + 3] + MU_SUN * R / np.linalg.norm(R) ** 3
     psi = math.atan2(a[1], a[0])
@@ -61,15 +62,17 @@ def test_alpha_table_is_flown_piece_by_piece(reference):
     # the integration stops at the table's break times (alpha jumps there): a record each
     for tb in (50 * day, 100 * day):
         assert np.min(np.abs(f.t - tb)) < 1e-6
-    p = f.params[0].copy()
-    for t, y in zip(f.t, f.y):
-        if t < 50 * day:
+    breaks = f.event_records("table-break")
+    assert len(breaks) == 2
+    for i, t in enumerate(f.t):
+        # the piece of a break record is the new one (the event has been applied)
+        if t < 50 * day and i < breaks[0]:
             expect = 10.0
-        elif t < 100 * day:
+        elif t < 100 * day and i < breaks[1]:
             expect = 90.0
         else:
             expect = -30.0 + 2.0e-6 * t  # a10 + a11 t (deg, t in s from departure), eq. (41)
-        assert math.degrees(_thrust_angle(t, y, p, reference)) == pytest.approx(expect, abs=1e-9)
+        assert math.degrees(_thrust_angle(f, i, reference)) == pytest.approx(expect, abs=1e-9)
 
 
 def test_alpha_table_needs_specified_steering_and_increasing_times():
@@ -111,21 +114,23 @@ def test_fixed_angles_follow_the_best_of_the_set():
     case = loads_case(FIXED, "alf.yaml")
     f = FlightModel(case).fly(dict(case.inputs))
     assert f.ok
-    p = f.params[0].copy()
+    p = f.params[0]
+    o, od = f.dynamics[0].owners[("controls", "fixed-angles")]
     angles = np.radians([0.0, 60.0, -60.0, 180.0])
-    changes = np.flatnonzero(f.info[:, 1] == K.REC_ANGLE)
+    changes = f.event_records("fixed-angle")
     assert len(changes) >= 2
-    for i, (t, y) in enumerate(zip(f.t, f.y)):
-        best = best_fixed_angle(y, p)
-        scores = [fixed_angle_score(y, p, j) for j in range(4)]
+    for i, y in enumerate(f.y):
+        y = np.ascontiguousarray(y)
+        best = best_fixed(y, p, o)
+        scores = [fixed_score(y, p, o, j) for j in range(4)]
         if i in changes:  # a tie of the old and the new best angle
             top = sorted(scores)[-2:]
             assert top[1] - top[0] <= 1e-7 * abs(top[1])
             continue
-        if f.info[i, 0] == 0.0:
+        assert f.d[i, od + 1] == best  # the angle in use is the best one, eq. (50)
+        if f.value_at(i, "engine") == 0.0:
             continue  # coasting
-        p[P_ALF_ACTIVE] = best
-        ang = _thrust_angle(t, y, p, "circumferential")
+        ang = _thrust_angle(f, i, "circumferential")
         assert abs((ang - angles[best] + math.pi) % (2 * math.pi) - math.pi) < 1e-9
 
 

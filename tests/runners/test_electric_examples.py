@@ -87,7 +87,7 @@ def test_example3_seven_variable_level1(ex3):
     # coast from 690.87 d to arrival (l. 2467-2474)
     f = ex3.final_flight
     assert f.switches == 1
-    t_coast = [t for t, k in zip(f.t, f.info[:, 1]) if k == 2][0]
+    t_coast = f.event_times("engine-switch")[0]
     assert t_coast / 86400 == pytest.approx(690.8666, abs=0.1)
     assert f.electric.capsule_ratio == pytest.approx(0.05213, abs=1e-5)  # CAPSML/M0, l. 2501
     assert f.electric.v_sa == pytest.approx(3699.0572, abs=0.5)  # VSPH2 (v_r to 0.01 m/s)

@@ -94,8 +94,10 @@ def test_form_fields_come_from_declared_options():
                    Option("scheme", str, "a", choices=("a", "b"), description="tableau"))
 
     reg = Registry(extra={"integrators": {"thirdparty-rk": ThirdPartyIntegrator}})
-    text = TEXT.replace("use: nbody-rk4\n    eref: 1.0e-4        # EREF, NBODY default\n"
-                        "    erlimt: 3.0e-4      # ERLIMT, NBODY default\n", "use: thirdparty-rk\n")
+    text = TEXT.replace("use: nbody-rk4\n    error_test: all     # NBODY's rule: the partials take part in "
+                        "the step-size test too\n    eref: 1.0e-4        # EREF, NBODY default; ERLIMT = "
+                        "3 EREF = 3e-4, NBODY's default\n", "use: thirdparty-rk\n")
+    assert "thirdparty-rk" in text
     fields = {f.key: f for s in formspec.build(text, reg) for f in s.fields}
     assert fields["model.integrator.order"].kind == "text" and fields["model.integrator.order"].default == "8"
     assert fields["model.integrator.dense"].kind == "bool"

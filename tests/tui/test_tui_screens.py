@@ -55,7 +55,7 @@ def _check_screens(shots):
     assert "⏎ Open" in cases and "n New" in cases and "^r Run" in cases
     assert "converged 0.62853, 3 runs" in cases  # the last result of the case
     edit = shots["edit"]
-    assert "Model" in edit and "integrator" in edit and "nbody-rk4" in edit and "isp [s]" in edit
+    assert "Model" in edit and "integrator" in edit and "nbody-rk4" in edit and "error_test" in edit
     assert "✓ cases/example1_jupiter_rendezvous_start.yaml: ok" in edit
     runs = shots["runs"]
     assert "RUN  flag  N  ERROR" in runs and "#1 converged" in runs and "trajectories 3 / 500" in runs
@@ -70,7 +70,7 @@ def _check_screens(shots):
     if "output" in shots:
         assert "FIRST TRAJECTORY" in shots["output"] and "STEP= 0. + 0." in shots["output"]
         plugins = shots["plugins"]
-        assert "forces" in plugins and "nbody-hybrid" in plugins and "point-mass" in plugins
+        assert "forces" in plugins and "point-mass" in plugins and "controls" in plugins and "primer" in plugins
 
 
 def test_plugins_screen_documents_options(case_dir, tui):

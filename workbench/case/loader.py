@@ -174,7 +174,7 @@ def loads_case(text: str, file: str | None = None, registry: Registry | None = N
 
     # --- model -------------------------------------------------------------------
     model = ctx.mapping(data, "model", "model")
-    ctx.known(model, ("dimensions", "forces", "integrator"), "model")
+    ctx.known(model, ("dimensions", "forces", "integrator", "formulation", "adjoints"), "model")
     dims = model.get("dimensions", 2)
     if dims not in (2, 3):
         ctx.fail(model, "dimensions", "model.dimensions", f"expected 2 or 3, got {dims!r}")
@@ -183,13 +183,22 @@ def loads_case(text: str, file: str | None = None, registry: Registry | None = N
         ctx.fail(model, "forces", "model.forces", "expected a list of 'use:' blocks")
     forces = tuple(ctx.use(forces_raw, i, f"model.forces[{i + 1}]", "forces", registry)
                    for i in range(len(forces_raw)))
-    central = [f for f in forces if "body" in f.options]
+    # the central body: the force plugin that declares itself central (point-mass)
+    central = [f for f in forces if getattr(registry.get("forces", f.name), "central", False)]
     if len(central) != 1:
         ctx.fail(model, "forces", "model.forces",
                  "exactly one central-body force (point-mass) is needed")
     central_body = central[0].options["body"]
+    # the accurate compiled RK8(7) unless the case asks for NBODY's RK4
     integrator = ctx.use(model, "integrator", "model.integrator", "integrators", registry,
-                         default={"use": "nbody-rk4"})
+                         default={"use": "dp87"})
+    formulation = ctx.use(model, "formulation", "model.formulation", "formulations", registry,
+                          default={"use": "cowell"})
+    adjoints = model.get("adjoints", "full")
+    if adjoints not in ("full", "nbody"):
+        ctx.fail(model, "adjoints", "model.adjoints",
+                 f"expected full (the adjoints of every force term) or nbody (NBODY's reduced set without "
+                 f"the Earth and air terms, l. 462), got {adjoints!r}")
 
     # --- vehicle -------------------------------------------------------------------
     vehicle = ctx.mapping(data, "vehicle", "vehicle", required=True)
@@ -365,6 +374,7 @@ def loads_case(text: str, file: str | None = None, registry: Registry | None = N
 
     return Case(name=name, description=str(data.get("description", "")).strip(), file=file,
                 dimensions=dims, central_body=central_body, forces=forces, integrator=integrator,
+                formulation=formulation, adjoints=adjoints,
                 stages=tuple(stages), inputs=MappingProxyType(inputs), costate_form=form,
                 events=tuple(events), level1=level1, level2=level2, sweep=sweep,
                 output_steps=steps, output_interval=interval,

@@ -199,6 +199,8 @@ class Case(_Picklable):
     # Mach tables CD0C, CDIC, CLC of eqs. (24)-(26), NBODY word order M1, a, b, c, M2, ...
     mach_tables: tuple[tuple[float, ...], ...] = ((), (), ())
     electric: ElectricSpec | None = None  # the electric-spacecraft model, if any
+    formulation: PluginUse = field(default_factory=lambda: PluginUse("cowell"))
+    adjoints: str = "full"  # or "nbody": NBODY's reduced adjoint equations (l. 462)
 
     @property
     def mode(self) -> str:

@@ -12,11 +12,11 @@
 
 from __future__ import annotations
 
-from ..kernels.layout import MACH_TABLE_LEN, MAX_FIXED_ANGLES
 from ..units import UnitError, parse_value
 
 STAGE_KEYS = ("alpha_table", "fixed_angles")
-MAX_INTERVALS = (MACH_TABLE_LEN - 2) // 4  # 12: 49 words of COMMON (1458-1506)
+MAX_INTERVALS = 12  # 49 words of COMMON (1458-1506): t_1, (a10, a11, a12)_1, ..., t_13
+MAX_FIXED_ANGLES = 5  # ALF(1..5), l. 1418
 _FORMAT = "t_1, a10, a11, a12, t_2, ..., t_n (s, deg, deg/s, deg/s^2; l. 1416)"
 _UNITS = ("s", "deg", "deg/s", "deg/s^2")  # t_i, a10, a11, a12: bare numbers are in these
 

@@ -26,12 +26,25 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import WorkbenchError
-from ..kernels.earth_forces import atmosphere
 from ..kernels.launch_site import centrifugal_latitude_correction, geodetic_latitude, vertical_rise
-from ..kernels.layout import P_AE, P_AEXIT, P_ATMOS, P_J2, P_MU, P_OBLATE, P_OMEGA, P_RBODY
 from ..kernels.oblate_earth import earth_fixed_to_inertial
 
 KEYS = ("latitude", "longitude", "altitude", "speed", "elevation", "azimuth", "vertical_rise")
+
+
+@dataclass(frozen=True)
+class Environment:
+    """What the launch site needs of the case's model (SI): the central body's mu, reference
+    radius and rotation rate; the oblateness (J2 and a_e, or None); the ambient pressure
+    (a function of altitude, None in vacuum) and the first stage's exit area."""
+
+    mu: float
+    radius: float
+    omega: float
+    j2: float | None = None
+    ae: float = 0.0
+    pressure: object = None
+    exit_area: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -52,12 +65,12 @@ def site_inputs(inputs) -> dict:
     return {k: inputs[f"earth_fixed.{k}"] for k in KEYS}
 
 
-def direction_latitude(phi: float, r: float, p: np.ndarray) -> float:
+def direction_latitude(phi: float, r: float, env: Environment) -> float:
     """Latitude used for the velocity direction: phi* (132) if oblate, plus dphi (133) if
     rotating (g = mu/r^2)."""
-    lat = geodetic_latitude(phi, r, p[P_AE], p[P_J2]) if p[P_OBLATE] else phi
-    if p[P_OMEGA]:
-        lat += centrifugal_latitude_correction(phi, r, p[P_OMEGA], p[P_MU] / r**2)
+    lat = geodetic_latitude(phi, r, env.ae, env.j2) if env.j2 is not None else phi
+    if env.omega:
+        lat += centrifugal_latitude_correction(phi, r, env.omega, env.mu / r**2)
     return lat
 
 
@@ -71,29 +84,29 @@ def _state(phi, phi_v, lon, r, speed, elev, azi, omega, a_ref):
     return R, Vr + omega * np.array([-R[1], R[0], 0.0])
 
 
-def departure(inputs, p: np.ndarray, m0: float, c: float, mdot0: float) -> Departure:
+def departure(inputs, env: Environment, m0: float, c: float, mdot0: float) -> Departure:
     """Lift-off and start-of-integration states for the ``earth_fixed.*`` inputs.
 
-    ``p`` is stage 1's parameter vector (mu, reference radius, rotation, oblateness,
-    atmosphere, exit area), ``m0`` the lift-off mass (kg), ``c`` (m/s) and ``mdot0``
-    (kg/s, < 0) the first stage's exhaust speed and flow rate.
+    ``env`` is the central body and atmosphere (:class:`Environment`), ``m0`` the lift-off
+    mass (kg), ``c`` (m/s) and ``mdot0`` (kg/s, < 0) the first stage's exhaust speed and
+    flow rate.
     """
     s = site_inputs(inputs)
-    a_ref, omega = p[P_RBODY], p[P_OMEGA]
+    a_ref, omega = env.radius, env.omega
     phi, lon = s["latitude"], s["longitude"]
     r0 = a_ref + s["altitude"]
-    phi_v = direction_latitude(phi, r0, p)
+    phi_v = direction_latitude(phi, r0, env)
     R0, V0 = _state(phi, phi_v, lon, r0, s["speed"], math.pi / 2, 0.0, omega, a_ref)
     t_v = s["vertical_rise"]
-    p_ae = atmosphere(int(p[P_ATMOS]), s["altitude"])[1] * p[P_AEXIT]
-    dv, dr, m = vertical_rise(m0, mdot0, c, p_ae, s["speed"], t_v, p[P_MU] / r0**2)
+    p_ae = env.pressure(s["altitude"]) * env.exit_area if env.pressure is not None else 0.0
+    dv, dr, m = vertical_rise(m0, mdot0, c, p_ae, s["speed"], t_v, env.mu / r0**2)
     if t_v > 0.0 and not (m > 0.0 and dv > 0.0):
         raise WorkbenchError(
             f"earth_fixed.vertical_rise: the vehicle does not rise in {t_v:g} s (eq. (128) gives "
             f"a speed gain of {dv:.4g} m/s and a mass of {m:.6g} kg): it needs more thrust than "
             "weight at lift-off and propellant for the rise")
     r1 = r0 + dr
-    R, V = _state(phi, direction_latitude(phi, r1, p), lon + omega * t_v, r1, s["speed"] + dv,
+    R, V = _state(phi, direction_latitude(phi, r1, env), lon + omega * t_v, r1, s["speed"] + dv,
                   s["elevation"], s["azimuth"], omega, a_ref)
     if t_v == 0.0:
         R0, V0 = R, V

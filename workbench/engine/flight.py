@@ -1,10 +1,11 @@
 """Flying a case: initial state from the inputs, stages, events, sensitivities.
 
-:class:`FlightModel` is built once from a case; :meth:`FlightModel.fly` integrates one
-trajectory for a set of input values (quantity name -> SI value), optionally with the
-sensitivity columns d y / d x_j of chosen inputs (NBODY's integrated partials). The
-integration itself runs in the integrator plugin (compiled for ``nbody-rk4``); Python
-is re-entered at stage ends and user events only.
+:class:`FlightModel` is built once from a case: the plugins are asked for their
+contributions and each stage's dynamics is generated and compiled
+(:mod:`workbench.dynamics.compose`). :meth:`FlightModel.fly` integrates one trajectory for
+a set of input values (quantity name -> SI value), optionally with the sensitivity columns
+d y / d x_j of chosen inputs (NBODY's integrated partials). The integration runs in the
+integrator plugin (compiled); Python is re-entered at stage ends and stop events only.
 """
 
 from __future__ import annotations
@@ -18,25 +19,14 @@ import numpy as np
 from .. import quantities as Q
 from ..case.model import Case
 from ..constants import G0
+from ..dynamics.compose import Composer, StageView
 from ..errors import WorkbenchError
-from ..kernels import rk4_nbody as K
-from ..kernels import trajectory_quantities as TQ
-from ..kernels.dynamics import rhs
-from ..kernels.earth_forces import atmosphere as air_state
-from ..kernels.layout import (
-    IC, ILC, ILM, ILR, ILV, IM, IMD, IR, IV, MACH_TABLE_LEN, NP, NY, P_AEXIT, P_ALF0, P_ALF_N, P_ALPHA,
-    P_ALPHA_TABLE, P_ALPHA_TIME, P_ALPHAC, P_ATMOS,
-    P_BETA, P_COAST, P_EARTH, P_MACH_TABLES, P_MU, P_RBODY, P_REFA, P_SOLAR, P_STEER, P_TSKIP0,
-    P_TSKIP1, STEER_NONE, STEER_OPTIMAL, STEER_SPECIFIED,
-)
+from ..kernels import layout as L
+from ..kernels.events import record as write_record
+from ..kernels.layout import IC, ILC, ILM, ILR, ILV, IM, IMD, IR, IV, NY
 from ..registry import Registry, default_registry
 from . import earth_fixed, electric_vehicle, vehicle_mass
-from .segment import EventArrays, RecordBuffer, Segment
-
-STATUS_TEXT = {K.DONE: "ok", K.EVENT: "event", K.MAX_STEPS: "step limit reached",
-               K.FAILED: "integration failed (non-finite state or vanishing step)",
-               K.NO_MASS: "the vehicle mass reached zero (thrust too long or too strong)"}
-
+from .segment import STATUS_TEXT, RecordBuffer, Segment
 
 @dataclass
 class StageSummary:
@@ -46,6 +36,7 @@ class StageSummary:
     m_start: float
     m_end: float
     c: float
+    beta: float = 0.0  # the stage's out-of-plane thrust angle, rad (printed BETA)
 
     @property
     def delta_v(self) -> float:
@@ -59,27 +50,40 @@ class StageSummary:
 
 @dataclass
 class Flight:
-    """One integrated trajectory."""
+    """One integrated trajectory: the records of every stage with their discrete states.
+
+    Quantities are read by name (:meth:`value` at the end, :meth:`series` over the records,
+    :meth:`value_at` at one record), through the compiled kernels of the catalogue and the
+    stage whose record it is."""
 
     ok: bool
     message: str
     t: np.ndarray  # record times, s
     y: np.ndarray  # record states (n, NY)
-    info: np.ndarray  # eps, kind, theta, step, cutbacks
+    d: np.ndarray  # record discrete states (n, nd), each in its stage's layout
+    kind: np.ndarray  # record kinds, kernels.layout.REC_*
+    event: np.ndarray  # the stage event of a REC_EVENT record (index into its stage's events)
+    step: np.ndarray  # accepted steps at the record
+    cuts: np.ndarray  # rejected steps at the record
+    h: np.ndarray  # the step that ended at the record, s
+    stage_of: np.ndarray  # index (0-based) of the stage of each record
     stages: list[StageSummary]
     params: list[np.ndarray]  # parameter vector per stage
+    dynamics: list[StageView]  # the stages' dynamics as the records need them
     sens: np.ndarray | None  # (NY, k) d y_final / d x at the end of the flight
     sens_names: tuple[str, ...]
     switches: int
     steps: int
     cutbacks: int
     rhs_evaluations: int
-    events: list[tuple[float, str]] = field(default_factory=list)
+    events: list[tuple[float, str]] = field(default_factory=list)  # the case's events: (t, quantity)
     tankage_factor: float = 0.0  # k_t, eq. (9)
     structure_factor: float = 0.0  # k_s, eq. (10), engine specific weights included
     launch: dict | None = None  # earth_fixed.* inputs (SI) of an Earth-fixed start
     electric: "electric_vehicle.ElectricSummary | None" = None  # the electric-spacecraft numbers
     arrival_speed: float = 0.0  # v_s,a of an analytic capture (eq. (63)): V~ of eq. (62) at arrival
+    inputs: dict = field(default_factory=dict)  # the inputs flown (SI, by quantity name)
+    liftoff_pressure: float = 0.0  # sea-level pressure of an Earth-fixed start (T/W of eq. (22)), Pa
 
     @property
     def final_t(self) -> float:
@@ -91,7 +95,7 @@ class Flight:
 
     @property
     def final_theta(self) -> float:
-        return float(self.info[-1, 2])
+        return self.value("theta")
 
     @property
     def initial_mass(self) -> float:
@@ -115,6 +119,56 @@ class Flight:
         return vehicle_mass.payload_ratio(self.initial_mass, self.final_mass, burnt,
                                           self.tankage_factor, self.structure_factor)
 
+    # -- quantities by name ---------------------------------------------------------------
+    def _point(self, i: int):
+        """(t, y, p, d, dynamics) of record i in its stage's layout."""
+        k = min(int(self.stage_of[i]), len(self.dynamics) - 1)
+        dyn = self.dynamics[k]
+        return float(self.t[i]), np.ascontiguousarray(self.y[i]), self.params[k], \
+            np.ascontiguousarray(self.d[i, :dyn.n_d]), dyn
+
+    def value_at(self, i: int, name: str) -> float:
+        """A trajectory quantity at record i (SI; NaN where its plugin is not in the stage)."""
+        q = Q.get(name)
+        if q.kind != "state":
+            raise KeyError(f"{name} is not a trajectory quantity")
+        t, y, p, d, dyn = self._point(i)
+        return dyn.quantity(q, t, y, p, d)
+
+    def values_at(self, i: int, names) -> dict[str, float]:
+        """Several trajectory quantities at record i (one stage summary for all)."""
+        t, y, p, d, dyn = self._point(i)
+        c = dyn.summary(t, y, p, d)
+        return {n: dyn.quantity(Q.get(n), t, y, p, d, c) for n in names}
+
+    def series(self, name: str) -> np.ndarray:
+        """A trajectory quantity at every record (SI)."""
+        q = Q.get(name)
+        if q.kind != "state":
+            raise KeyError(f"{name} is not a trajectory quantity")
+        out = np.empty(len(self.t))
+        for i in range(len(self.t)):
+            t, y, p, d, dyn = self._point(i)
+            out[i] = dyn.quantity(q, t, y, p, d)
+        return out
+
+    def event_slot(self, i: int):
+        """The stage event of record i (its name, tag, kind), None if it is not an event."""
+        if int(self.kind[i]) != L.REC_EVENT or not self.dynamics:
+            return None
+        k = min(int(self.stage_of[i]), len(self.dynamics) - 1)
+        return self.dynamics[k].events[int(self.event[i])]
+
+    def event_records(self, tag: str) -> np.ndarray:
+        """Indices of the records of the located events with ``tag`` (``engine-switch``,
+        ``fixed-angle``, ``power-zone``, ``table-break``, ``user``, ...)."""
+        return np.array([i for i in np.flatnonzero(self.kind == L.REC_EVENT)
+                         if self.event_slot(i).tag == tag], dtype=np.int64)
+
+    def event_times(self, tag: str) -> np.ndarray:
+        """Times (s) of the located events with ``tag``."""
+        return self.t[self.event_records(tag)]
+
     def value(self, name: str) -> float:
         """An output quantity at the end of the flight (SI)."""
         q = Q.get(name)
@@ -122,8 +176,8 @@ class Flight:
             return float(q.evaluate(self))
         if q.kind != "state":
             raise KeyError(f"{name} is not an output quantity")
-        return float(TQ.evaluate(q.code, self.final_t, self._arrival_y(q.name, self.final_y),
-                                 self.params[-1], self.final_theta))
+        t, y, p, d, dyn = self._point(len(self.t) - 1)
+        return dyn.quantity(q, t, self._arrival_y(q.name, y), p, d)
 
     def _arrival_y(self, name: str, y: np.ndarray) -> np.ndarray:
         """The final state as quantity ``name`` sees it: with an analytic capture, v, gamma
@@ -133,23 +187,29 @@ class Flight:
         return y
 
     def gradient(self, name: str) -> np.ndarray | None:
-        """d(quantity)/d(final state) by central differences of the compiled quantity,
-        or None for quantities that are not functions of the final state alone."""
+        """d(quantity)/d(final state): the quantity's own gradient kernel, or central
+        differences of its value; None for quantities that are not functions of the final
+        state alone (vehicle quantities, the flight time)."""
         q = Q.get(name)
-        if q.kind != "state" or q.code == TQ.Q_TIME:
+        if q.kind != "state" or q.time_like:
             return None
-        y = self.final_y.copy()
-        p, th, t = self.params[-1], self.final_theta, self.final_t
+        t, y, p, d, dyn = self._point(len(self.t) - 1)
+        if q.decl.gradient is not None and not (self.arrival_speed and name in electric_vehicle.MODIFIED_AT_ARRIVAL):
+            c = dyn.summary(t, y, p, d)
+            o, od = dyn.offsets(q.decl)
+            svc = [dyn.service_value(q.decl, n, t, y, p) for n in q.decl.services]
+            g = np.zeros(NY)
+            q.decl.gradient(t, y, c, p, o, d, od, *svc, g)
+            return g
+        y = y.copy()
         g = np.zeros(NY)
         for i in range(NY):
             h = 1e-7 * max(abs(y[i]), _group_norm(y, i), 1e-300)
-            if h == 0.0:
-                continue
             y0 = y[i]
             y[i] = y0 + h
-            fp = TQ.evaluate(q.code, t, self._arrival_y(q.name, y), p, th)
+            fp = dyn.quantity(q, t, self._arrival_y(q.name, y), p, d)
             y[i] = y0 - h
-            fm = TQ.evaluate(q.code, t, self._arrival_y(q.name, y), p, th)
+            fm = dyn.quantity(q, t, self._arrival_y(q.name, y), p, d)
             y[i] = y0
             g[i] = (fp - fm) / (2 * h)
         return g
@@ -157,9 +217,10 @@ class Flight:
 
 def _failed(message: str) -> Flight:
     """A flight that could not start (no records beyond an empty state)."""
-    return Flight(ok=False, message=message, t=np.zeros(1), y=np.zeros((1, NY)), info=np.zeros((1, 6)),
-                  stages=[], params=[], sens=None, sens_names=(), switches=0, steps=0, cutbacks=0,
-                  rhs_evaluations=0)
+    z = np.zeros(1, dtype=np.int64)
+    return Flight(ok=False, message=message, t=np.zeros(1), y=np.zeros((1, NY)), d=np.zeros((1, 2), dtype=np.int64),
+                  kind=z, event=z - 1, step=z, cuts=z, h=np.zeros(1), stage_of=z, stages=[], params=[],
+                  dynamics=[], sens=None, sens_names=(), switches=0, steps=0, cutbacks=0, rhs_evaluations=0)
 
 
 def travel_angle_3d(y: np.ndarray) -> None:
@@ -196,25 +257,17 @@ def _group_norm(y, i):
 
 
 class FlightModel:
-    """A case made ready to fly: plugins instantiated, parameter vectors built."""
+    """A case made ready to fly: plugins instantiated, each stage's dynamics compiled."""
 
     def __init__(self, case: Case, registry: Registry | None = None, optimum_angle: bool = False):
         registry = registry or default_registry()
         self.case = case
         self.optimum_angle = optimum_angle  # NOPT 3, 5, 7: eq. (68a)/(79) at departure
-        self.base = np.zeros(NP)
-        self.base[P_TSKIP0] = self.base[P_TSKIP1] = -1.0
-        for use in case.forces:
-            plugin = registry.get("forces", use.name)(**use.options)
-            plugin.configure(self.base)
+        self.composer = Composer(case, registry)
+        self.dynamics = [self.composer.stage(st) for st in case.stages]
         integ_cls = registry.get("integrators", case.integrator.name)
         self.integrator = integ_cls(**case.integrator.options)
-        self.records = RecordBuffer()
-        self.events = self._event_arrays()
-        for k, words in enumerate(case.mach_tables):  # CD0C, CDIC, CLC (eqs. (24)-(26))
-            base = P_MACH_TABLES + k * MACH_TABLE_LEN
-            self.base[base] = (len(words) - 1) // 4 if words else 0
-            self.base[base + 1:base + 1 + len(words)] = words
+        self.records = RecordBuffer(nd=max(d.n_d for d in self.dynamics))
         # NBVP: the costates (LAMDA or the alternative set) start with the first optimal stage,
         # or at the stage level1.nbvp names (l. 1500)
         self.costate_stage = next((s.index for s in case.stages if s.steering == "optimal"), 1)
@@ -222,46 +275,32 @@ class FlightModel:
             self.costate_stage = case.level1.nbvp
         # NBODY's electric spacecraft (power, launch, spiral, capture, mass budget)
         self.electric = electric_vehicle.ElectricVehicle(case) if case.electric is not None else None
-        self.earth_terms = bool(self.base[P_EARTH])  # no analytic Jacobian terms for them
+        self._atmosphere = self.composer.atmosphere_plugin()
 
     # -- inputs -> compiled data ------------------------------------------------------
-    def _event_arrays(self) -> EventArrays:
-        evs = self.case.events
-        if not evs:
-            return EventArrays.empty()
-        return EventArrays(
-            codes=np.array([Q.get(e.quantity).code for e in evs], dtype=np.int64),
-            targets=np.array([e.target for e in evs], dtype=float),
-            arm_codes=np.array([Q.get(e.armed_quantity).code if e.armed_quantity else TQ.Q_TIME
-                                for e in evs], dtype=np.int64),
-            arm_values=np.array([e.armed_above if e.armed_quantity else 0.0 for e in evs]),
-            active=np.ones(len(evs), dtype=np.int64))
-
-    def stage_params(self, i: int, inputs: Mapping[str, float] | None = None) -> np.ndarray:
-        st = self.case.stages[i - 1]
+    def stage_params(self, i: int, inputs: Mapping[str, float] | None = None,
+                     y0: np.ndarray | None = None) -> np.ndarray:
+        """Stage i's parameter vector for these inputs (its entry state fixes the mass floor)."""
         inputs = self.case.inputs if inputs is None else inputs
-        p = self.base.copy()
-        p[P_REFA] = inputs.get(f"stage[{i}].reference_area", 0.0)
-        p[P_AEXIT] = inputs.get(f"stage[{i}].exit_area", 0.0)
-        p[P_STEER] = {"optimal": STEER_OPTIMAL, "specified": STEER_SPECIFIED, "none": STEER_NONE}[st.steering]
-        p[P_COAST] = 1.0 if st.coast else 0.0
-        p[P_ALPHA], p[P_BETA] = st.alpha, st.beta
-        p[P_ALPHAC] = 1.0 if st.alpha_reference == "circumferential" else 0.0
-        p[P_SOLAR] = 1.0 if self.electric is not None and self.electric.spec.solar else 0.0  # eq. (8)
-        if st.alpha_table:  # ALFCOE, eq. (41)
-            p[P_ALPHA_TIME] = 1.0
-            p[P_ALPHA_TABLE] = (len(st.alpha_table) - 1) // 4
-            p[P_ALPHA_TABLE + 1:P_ALPHA_TABLE + 1 + len(st.alpha_table)] = st.alpha_table
-        if st.fixed_angles:  # ALF, eqs. (50)-(52)
-            p[P_ALF_N] = len(st.fixed_angles)
-            p[P_ALF0:P_ALF0 + len(st.fixed_angles)] = st.fixed_angles
-        return p
+        y0 = np.zeros(NY) if y0 is None else y0
+        return self.dynamics[i - 1].pack(inputs, y0)
 
-    def _time_breaks(self, i: int, t: float, t_end: float) -> list[float]:
-        """Times inside (t, t_end) where stage i's programmed angle may jump (the ALFCOE
-        table's t_i, eq. (41)): the integration stops and restarts there."""
-        table = self.case.stages[i - 1].alpha_table
-        return [b for b in table[0::4] if t < b < t_end * (1.0 - 1e-12)]
+    def pressure(self, altitude: float) -> float:
+        """Ambient pressure of the case's atmosphere (Pa; 0 without one)."""
+        if self._atmosphere is None:
+            return 0.0
+        return float(self._atmosphere.state(altitude)[1])
+
+    def environment(self, inputs: Mapping[str, float]) -> earth_fixed.Environment:
+        """The central body, oblateness and atmosphere for the launch-site formulas."""
+        head = {"mu": 0.0, "radius": 0.0, "omega": 0.0}
+        for c in self.dynamics[0].header_from:
+            head.update(c.header(inputs) or {})
+        j2 = self.composer.force_option("oblate-earth", "j2", inputs)
+        ae = self.composer.force_option("oblate-earth", "radius", inputs) or 0.0
+        return earth_fixed.Environment(head["mu"], head["radius"], head["omega"], j2, ae,
+                                       self.pressure if self._atmosphere is not None else None,
+                                       inputs.get("stage[1].exit_area", 0.0))
 
     def _thrust(self, i: int, inputs: Mapping[str, float], m_start: float,
                 y: np.ndarray | None = None) -> tuple[float, float]:
@@ -280,9 +319,9 @@ class FlightModel:
         elif st.thrust_input == "thrust_to_weight":
             area = inputs.get(f"stage[{i}].exit_area", 0.0)
             p_ae = 0.0
-            if area and self.base[P_ATMOS]:
-                alt = 0.0 if y is None else float(np.linalg.norm(y[IR:IR + 3])) - self.base[P_RBODY]
-                p_ae = air_state(int(self.base[P_ATMOS]), alt)[1] * area
+            if area and self._atmosphere is not None:
+                alt = 0.0 if y is None else float(np.linalg.norm(y[IR:IR + 3])) - self.environment(inputs).radius
+                p_ae = self.pressure(alt) * area
             md0 = -(inputs[f"stage[{i}].thrust_to_weight"] * m_start * G0 + p_ae) / c  # eqs. (6), (22)
         else:
             md0 = 0.0
@@ -356,7 +395,7 @@ class FlightModel:
         m0 = inputs["stage[1].mass"]
         if c is None:
             c, md0 = self._thrust(1, inputs, m0)
-        d = earth_fixed.departure(inputs, self.stage_params(1, inputs), m0, c, md0)
+        d = earth_fixed.departure(inputs, self.environment(inputs), m0, c, md0)
         if self.case.dimensions == 2:  # an equatorial east/west launch: z = 0 up to round-off
             for v in (d.R, d.V, d.R_liftoff, d.V_liftoff):
                 v[2] = 0.0
@@ -427,92 +466,90 @@ class FlightModel:
         if k:
             S = self._input_sensitivity(lambda inp: self.initial_state(inp), inputs, sens)
             y[NY:] = S.T.reshape(-1)
-        ev = self.events
-        ev.active[:] = 1
         t = 0.0
         launch = None
+        stage_starts = [0]
+        d_prev = np.zeros(2, dtype=np.int64)
         if case.initial_form == "earth-fixed":
-            d = self.departure(inputs, y[IC], y[IMD])
+            dep = self.departure(inputs, y[IC], y[IMD])
             y_lift = y[:NY].copy()
-            y_lift[IR:IR + 3], y_lift[IV:IV + 3], y_lift[IM] = d.R_liftoff, d.V_liftoff, inputs["stage[1].mass"]
-            theta = math.atan2(d.R_liftoff[1], d.R_liftoff[0])
-            K._record(rec.t, rec.y, rec.info, rec.counters, 0.0, y_lift, 1.0, K.REC_LIFTOFF, theta, 0.0)
-            rec.floats[K.F_THETA] = theta
-            t, launch = d.t0, d.site
+            y_lift[IR:IR + 3], y_lift[IV:IV + 3], y_lift[IM] = dep.R_liftoff, dep.V_liftoff, inputs["stage[1].mass"]
+            write_record(rec.t, rec.y, rec.d, rec.i, rec.h, rec.counters, 0.0, y_lift, d_prev, L.REC_LIFTOFF, -1, 0.0)
+            t, launch = dep.t0, dep.site
         stages: list[StageSummary] = []
         params: list[np.ndarray] = []
-        events: list[tuple[float, str]] = []
         ok, message = True, "ok"
-        n_st = len(case.stages)
-        i = 1
-        while i <= n_st:
-            st = case.stages[i - 1]
+        for i, st in enumerate(case.stages, start=1):
+            dyn = self.dynamics[i - 1]
             if i > 1:
                 y_prev = y[:NY].copy()
                 y[:NY] = self.stage_entry(i, y_prev, inputs)
                 if k:
                     self._map_stage_entry(i, y, y_prev, inputs, sens)
-            p = self.stage_params(i, inputs)
+            p = dyn.pack(inputs, y[:NY])
             params.append(p)
             duration = inputs[f"stage[{i}].duration"]
             t_start = 0.0 if i == 1 else t  # stage 1 includes the vertical rise
             t_end = t_start + duration
-            eps = K.engine_state(y[:NY], p)
-            seg = Segment(y=y, t=t, t_end=t_end, p=p, eps=eps, k=k, events=ev, records=rec,
-                          print_dt=case.output_interval, t_print=_next_print(t, case.output_interval))
-            seg.h = st.step or duration / 100.0  # STEP default t_f/100 (l. 954)
+            d = dyn.discrete(d_prev)
+            dyn.module.initialize(t, y, p, d)
+            stage_starts.append(rec.n)
+            # all-zero sensitivity columns stay zero (S' = A S, and every jump is linear in S)
+            ks = k if (k and np.any(y[NY:])) else 0
+            ys = y if ks == k else np.ascontiguousarray(y[:NY])
+            seg = Segment(dyn, ys, t, t_end, p, d, ks, rec, print_dt=case.output_interval,
+                          t_print=_next_print(t, case.output_interval))
+            seg.h = (st.step or duration / 100.0) if getattr(self.integrator, "uses_stage_step", True) else 0.0
             m_start = inputs["stage[1].mass"] if i == 1 else y[IM]
+            status = self.integrator.integrate(seg)
+            if ys is not y:
+                y[:NY] = ys
+            t = float(rec.floats[L.F_T])
             end_flight = False
-            breaks = self._time_breaks(i, t, t_end)
-            seg.t_end = breaks[0] if breaks else t_end
-            while True:
-                status = self.integrator.integrate(seg)
-                if status == K.DONE and seg.t_end < t_end:
-                    # a break time of the thrust-angle table: restart there (not a stage end);
-                    # the restart's own first record holds this point
-                    rec.counters[K.C_NREC] -= 1
-                    breaks.pop(0)
-                    seg.t_end = breaks[0] if breaks else t_end
-                    continue
-                if status == K.EVENT:
-                    j = int(rec.counters[K.C_EVENT])
-                    e = case.events[j]
-                    events.append((seg.t, e.quantity))
-                    if e.once:
-                        ev.active[j] = 0
-                    if e.action == "continue":
-                        seg.t_print = _next_print(seg.t, case.output_interval)
-                        continue
-                    if k:
-                        f = np.zeros(NY * (1 + k))
-                        rhs(seg.t, y, p, seg.eps, 0, f)
-                        K.free_time_correction(j, seg.t, y, p, seg.theta, ev.codes, ev.targets, k, f[:NY])
-                    end_flight = e.action == "end-flight"
-                    break
-                if status != K.DONE:
-                    ok, message = False, f"stage {i}: {STATUS_TEXT[status]} at t = {seg.t:.6g} s"
-                break
-            t = seg.t
-            stages.append(StageSummary(i, t_start, t, m_start, y[IM], y[IC]))
-            if k and f"stage[{i}].duration" in sens and status == K.DONE:
+            if status == L.EVENT:
+                slot = dyn.structure.events[int(rec.counters[L.C_EVENT])]
+                if slot.user >= 0:
+                    end_flight = case.events[slot.user].action == "end-flight"
+                else:
+                    ok, message = False, f"stage {i}: {slot.message or slot.name} at t = {t:.6g} s"
+            elif status != L.DONE:
+                ok, message = False, f"stage {i}: {STATUS_TEXT[status]} at t = {t:.6g} s"
+            stages.append(StageSummary(i, t_start, t, m_start, y[IM], y[IC], st.beta))
+            if k and f"stage[{i}].duration" in sens and status == L.DONE:
                 # a later end of stage i moves its end state along f (and the stages after it)
                 f = np.zeros(NY)
-                rhs(t, y[:NY], p, seg.eps, 0, f)
+                dyn.module.compiled("rhs")(t, np.ascontiguousarray(y[:NY]), p, d, 0, f, seg.work)
                 j = sens.index(f"stage[{i}].duration")
                 y[NY + j * NY: NY + (j + 1) * NY] += f
+            d_prev = d
             if not ok or end_flight:
                 break
-            i += 1
-        n = int(rec.counters[K.C_NREC])
+        n = rec.n
+        stage_of = np.zeros(n, dtype=np.int64)
+        for s_i, first in enumerate(stage_starts[1:]):
+            stage_of[first:] = s_i
+        kinds = rec.i[:n, L.RI_KIND].copy()
+        evs = rec.i[:n, L.RI_EVENT].copy()
+        events, switches = [], 0
+        for r in np.flatnonzero(kinds == L.REC_EVENT):
+            slot = self.dynamics[min(int(stage_of[r]), len(self.dynamics) - 1)].structure.events[int(evs[r])]
+            if slot.user >= 0:
+                events.append((float(rec.t[r]), case.events[slot.user].quantity))
+            if slot.tag == "engine-switch":
+                switches += 1
         S_final = y[NY:].reshape(k, NY).T.copy() if k else None
         k_s = vehicle_mass.structure_factor(inputs, stages, [s.thrust_input for s in case.stages])
-        flight = Flight(ok=ok, message=message, t=rec.t[:n].copy(), y=rec.y[:n].copy(),
-                        info=rec.info[:n].copy(), stages=stages, params=params, sens=S_final,
-                        sens_names=sens, switches=int(rec.counters[K.C_SWITCHES]),
-                        steps=int(rec.counters[K.C_STEPS]), cutbacks=int(rec.counters[K.C_CUTS]),
-                        rhs_evaluations=int(rec.counters[K.C_FEV]), events=events,
+        flight = Flight(ok=ok, message=message, t=rec.t[:n].copy(), y=rec.y[:n].copy(), d=rec.d[:n].copy(),
+                        kind=kinds, event=evs, step=rec.i[:n, L.RI_STEP].copy(), cuts=rec.i[:n, L.RI_CUTS].copy(),
+                        h=rec.h[:n].copy(), stage_of=stage_of, stages=stages, params=params,
+                        dynamics=[d.view for d in self.dynamics[:len(params)]], sens=S_final, sens_names=sens, switches=switches,
+                        steps=int(rec.counters[L.C_STEPS]), cutbacks=int(rec.counters[L.C_CUTS]),
+                        rhs_evaluations=int(rec.counters[L.C_FEV]), events=events,
                         tankage_factor=inputs.get("vehicle.tankage_factor", 0.0), structure_factor=k_s,
-                        launch=launch)
+                        launch=launch, inputs=dict(inputs),
+                        liftoff_pressure=self.pressure(0.0) if launch is not None else 0.0)
+        if rec.counters[L.C_OVERFLOW]:
+            flight.ok, flight.message = False, f"more than {rec.t.shape[0]} records: the step size collapsed"
         if self.electric is not None and stages:
             try:
                 flight.arrival_speed = self.electric.arrival_speed(inputs)

@@ -2,9 +2,12 @@
 the project.
 
 numba's disk cache checks only the source file of each cached function, not the modules
-it calls: after an edit of ``dynamics.py`` the cached ``rk4_nbody.integrate`` would still
-run the old right-hand side. So the cache is stamped with a digest of all kernel sources
-and cleared when they change (a cheap check at import; a recompile takes about 20 s).
+it calls: after an edit of one kernel file, a cached kernel of another file that calls it
+would still run the old code. So a package's cache is stamped with a digest of all its
+kernel sources and cleared when they change (a cheap check at import). This package
+stamps itself; a plugin package whose kernels call each other across files calls
+:func:`stamp_cache` on its own folder (the built-in plugins do). Generated dynamics
+modules need none of this: their file names are digests of every source they import.
 """
 
 import hashlib
@@ -13,23 +16,27 @@ from pathlib import Path
 _HERE = Path(__file__).resolve().parent
 
 
-def _stamp_cache() -> None:
+def stamp_cache(root, depends=()) -> None:
+    """Clear the numba cache files under ``root`` when any ``.py`` file under ``root`` or
+    in the folders ``depends`` changed since the last stamp."""
+    root = Path(root).resolve()
     digest = hashlib.sha256()
-    for src in sorted(_HERE.glob("*.py")):
-        digest.update(src.name.encode())
+    sources = sorted(root.rglob("*.py")) + sorted(p for d in depends for p in Path(d).glob("*.py"))
+    for src in sources:
+        digest.update(str(src.relative_to(src.parents[1])).encode())
         digest.update(src.read_bytes())
     stamp = digest.hexdigest()
-    cache = _HERE / "__pycache__"
-    mark = cache / "kernels.sources.sha256"
+    mark = root / "__pycache__" / "kernels.sources.sha256"
     try:
         if mark.exists() and mark.read_text() == stamp:
             return
-        cache.mkdir(exist_ok=True)
-        for f in list(cache.glob("*.nbi")) + list(cache.glob("*.nbc")):
-            f.unlink(missing_ok=True)
+        mark.parent.mkdir(exist_ok=True)
+        for cache in [root / "__pycache__", *root.rglob("__pycache__")]:
+            for f in list(cache.glob("*.nbi")) + list(cache.glob("*.nbc")):
+                f.unlink(missing_ok=True)
         mark.write_text(stamp)
     except OSError:
         pass  # a read-only installation: numba then caches elsewhere or not at all
 
 
-_stamp_cache()
+stamp_cache(_HERE)

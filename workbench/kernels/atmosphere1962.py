@@ -194,6 +194,42 @@ def atmosphere(alt_m):
 
 
 @njit(cache=True)
+def atmosphere_derivatives(alt_m):
+    """``(T, p, rho, a, dT/dZ, dp/dZ, drho/dZ, da/dZ)`` at geometric altitude ``alt_m`` (m),
+    the derivatives per metre of geometric altitude, from the model's own equations:
+    dT/dZ = l_b dH/dZ below 90 km (dH/dZ = (r0/(r0+Z))^2) and l_b above; the hydrostatic
+    dp/dZ = -p (g0 M0/R*) (r0/(r0+Z))^2 / T_M; drho/rho = dp/p - dT/T; da/a = dT/(2T).
+    Zero derivatives above 700 km (vacuum), NaN below -5 km."""
+    t, p, rho, a = atmosphere(alt_m)
+    z = alt_m
+    if not (z >= Z_MIN):
+        nan = math.nan
+        return t, p, rho, a, nan, nan, nan, nan
+    if z > Z_MAX:
+        return t, p, rho, a, 0.0, 0.0, 0.0, 0.0
+    g_ratio = (R0 / (R0 + z)) ** 2
+    if z < Z_90:
+        h = R0 * z / (R0 + z)
+        i = 0
+        for k in range(_H_LOW.size - 1, 0, -1):
+            if h >= _H_LOW[k]:
+                i = k
+                break
+        dt = _L_LOW[i] * g_ratio
+    else:
+        i = 0
+        for k in range(_Z_UP.size - 1, 0, -1):
+            if z >= _Z_UP[k]:
+                i = k
+                break
+        dt = _L_UP[i]
+    dp = -p * _GMR * g_ratio / t
+    drho = rho * (dp / p - dt / t) if p > 0.0 else 0.0
+    da = a * dt / (2.0 * t)
+    return t, p, rho, a, dt, dp, drho, da
+
+
+@njit(cache=True)
 def _atmosphere_many(alt_m, out):
     """Fill ``out[4, n]`` with atmosphere(alt_m[k]) for a flat array of altitudes."""
     for k in range(alt_m.size):

@@ -1,8 +1,13 @@
-"""Layout of the integrated vector and of the parameter vector shared by the kernels.
+"""The fixed slots every kernel agrees on: the Cartesian state block, the parameter
+header, the discrete-state header, record kinds and integrator status codes.
 
-NBODY integrates "all the state equations, adjoint equations, and partial derivative
-equations ... simultaneously" (TN D-7543, l. 892). The compiled kernels work on one
-flat float64 vector ``y``:
+Everything else about a flight's vectors is laid out per case by the engine
+(:mod:`workbench.dynamics.compose`): each plugin instance gets its own block of the
+parameter vector ``p`` and of the discrete vector ``d``, at offsets its kernels receive as
+arguments (``o``, ``od``), so no plugin owns a global slot number.
+
+The state block (Cowell formulation; NBODY integrates "all the state equations, adjoint
+equations, and partial derivative equations ... simultaneously", TN D-7543, l. 892):
 
 ====  =========  ===========================================  ==========
 slot  symbol     meaning                                      unit
@@ -18,21 +23,16 @@ slot  symbol     meaning                                      unit
 16    lambda_c   adjoint of c, eq. (46e), (lambda_c)_0 = 0    kg s/m
 ====  =========  ===========================================  ==========
 
-Slots 14 and 15 are NBODY's eqs. (45d)-(45e): treating c and mdot0 as state variables
-with zero rate lets one state-transition matrix carry the partial derivatives with
-respect to them, the same trick the manual uses for its analytic partials (eqs. (81)).
-
-Slot 16 is NBODY's 15th differential equation (Example 3 prints "15 DIFF.EQNS."):
-lambda_c' = mdot lambda / m, a quadrature needed only by the exhaust-speed transversality
-condition T_c of eq. (70b); it feeds back into nothing and stays out of the step-size test.
+Slots 14 and 15 are NBODY's eqs. (45d)-(45e): treating c and mdot0 as states with zero
+rate lets one state-transition matrix carry the partial derivatives with respect to
+them (eqs. (81)). Slot 16 is NBODY's 15th differential equation (Example 3 prints "15
+DIFF.EQNS."), needed only by the exhaust-speed transversality condition of eq. (70b).
 
 After the NY state slots come ``k`` sensitivity columns, column j occupying
 ``y[NY + j*NY : NY + (j+1)*NY]``: d y / d x_j for the level-1 independent variables.
-
-The parameter vector ``p`` holds what is constant over a stage.
 """
 
-# --- state slots -------------------------------------------------------------------
+# --- the state block ---------------------------------------------------------------
 IR = 0  # position x, y, z
 IV = 3  # velocity
 IM = 6  # mass
@@ -43,56 +43,72 @@ IC = 14  # exhaust speed c
 IMD = 15  # mass flow rate at 1 AU (negative)
 ILC = 16  # adjoint of the exhaust speed lambda_c, eq. (46e) (kg s/m)
 NY = 17  # length of the state block
-NERR = 14  # slots that enter the step-size controller (c and mdot0 are constant)
 
-# --- parameter slots ---------------------------------------------------------------
-P_MU = 0  # gravitational parameter of the central body, m^3/s^2
-P_STEER = 1  # 0: optimal (primer) steering, 1: specified angles, 2: no thrust
-P_COAST = 2  # 1: coast arcs allowed (eq. 49), 0: all-propulsion
-P_ALPHA = 3  # specified thrust angle alpha, rad (eq. 43)
-P_BETA = 4  # out-of-plane angle beta, rad (eq. 43)
-P_ALPHAC = 5  # 1: alpha measured from the circumferential direction (eq. 44)
-P_SOLAR = 6  # 1: power ratio zeta(r) of eq. (8); 0: constant power
-P_TSKIP0 = 8  # engine switches are ignored for TSKIP0 < t < TSKIP1 (l. 1505)
-P_TSKIP1 = 9
-P_RBODY = 10  # reference radius of the central body, m (altitude)
-# slots 16-39: Earth environment and aerodynamics (oblateness, rotation, atmosphere,
-#              drag and lift tables, exit-area thrust loss); the Mach tables follow NP0
-# slots 40-63: specified thrust programs and electric-vehicle terms
-P_EARTH0 = 16
-P_EARTH = 16  # 1: any term of workbench.kernels.earth_forces is on (the one guard in rhs)
-P_OBLATE = 17  # 1: zonal harmonics J2-J4 of eqs. (29)-(31) (OBLATE)
-P_AE = 18  # equatorial radius a_e of the zonal harmonics, m (Table I: 6 378 160)
-P_J2 = 19  # zonal coefficients (Table I)
-P_J3 = 20
-P_J4 = 21
-P_OMEGA = 22  # rotation rate of the central body and its atmosphere about +z, rad/s (ROTATE)
-P_ATMOS = 23  # atmosphere model code, earth_forces.ATM_* (0: none, vacuum)
-P_REFA = 24  # aerodynamic reference area S_ref of the stage, m^2 (REFA(i))
-P_AEXIT = 25  # engine exit area A_e of the stage, m^2 (AEXIT(i)), thrust loss p A_e
-P_THRUST0 = 40
-# electric vehicle (workbench.engine.electric_vehicle) and specified thrust programs
-P_POWER_ZONE = 40  # piece of eq. (8) in use, held over a step and switched at the located
-#                    crossings of 0.13 and 0.652 AU: 0 from r, 1 cut-off (r < 0.13 AU),
-#                    2 plateau (1.33), 3 the curve 2.825/r^2 - 1.825/r^2.5
-P_ALF_N = 41  # number of fixed thrust angles (ALF, eqs. (50)-(52), 2-D); 0: none
-P_ALF_ACTIVE = 42  # index 0..n-1 of the fixed angle in use, switched at located events
-P_ALF0 = 43  # 43-47: the fixed angles alpha_i (rad), referenced as P_ALPHAC says
-MAX_FIXED_ANGLES = 5
-P_ALPHA_TIME = 48  # 1: alpha(t) from the ALFCOE table at P_ALPHA_TABLE (eq. (41))
-NP0 = 64  # end of the scalar slots
-# slots 64-213: Mach tables of eqs. (24)-(26), NBODY's CD0C, CDIC, CLC (l. 1325-1327):
-# table k at P_MACH_TABLES + k*MACH_TABLE_LEN holds the number of Mach intervals n (0: no
-# table), then the NBODY words M_1, (a, b, c)_1, M_2, ..., (a, b, c)_n, M_(n+1)
-P_MACH_TABLES = 64
-MACH_TABLE_LEN = 50  # 1 + 49 words: at most 12 intervals (Table III, 1308-1356)
-TABLE_CD0, TABLE_CDI, TABLE_CL = 0, 1, 2
-# slots 214-263: the ALFCOE thrust-angle table of eq. (41) (l. 1416), same form as a Mach
-# table with time for Mach number: n, t_1, (a10, a11, a12)_1, t_2, ..., t_(n+1); angles in
-# rad, alpha = a10 + a11 (t - 0) + a12 t^2 on (t_i, t_(i+1)) (t from departure, s)
-P_ALPHA_TABLE = P_MACH_TABLES + 3 * MACH_TABLE_LEN
-NP = P_ALPHA_TABLE + MACH_TABLE_LEN
+# variables a force term may depend on, as the columns of its Jacobian (3 x NZ):
+# R (0-2), V (3-5), m (6) and the unit thrust direction u (7-9)
+NZ = 10
+Z_U = 7
+# variables of a propulsion model's thrust f = F/m and flow rate mdot (gradients 2 x NQ):
+# R (0-2), V (3-5), m (6), c (7), mdot0 (8)
+NQ = 9
 
-STEER_OPTIMAL = 0
-STEER_SPECIFIED = 1
-STEER_NONE = 2
+# --- the summary a quantity kernel receives with the state (``c``, from the generated
+# ``summary``): the thrust direction u times the engine flag, the thrust acceleration f
+# at full throttle, the flow rate eps mdot, and the accelerations of the thrust-related
+# terms (f u and the back-pressure loss) and of the surface forces (drag, lift, pressure)
+C_U = 0
+C_F = 3
+C_MDOT = 4
+C_THRUST = 5
+C_SURFACE = 8
+N_C = 11
+
+# --- the parameter header: constants of the central body ----------------------------
+P_MU = 0  # gravitational parameter, m^3/s^2
+P_RADIUS = 1  # reference radius (altitude is r - P_RADIUS), m
+P_OMEGA = 2  # rotation rate of the body and its atmosphere about +z, rad/s
+P_HEADER = 8  # the first plugin block starts here
+
+# --- the discrete header ------------------------------------------------------------
+D_REVS = 0  # completed revolutions of the travel angle theta about +z (see quantities)
+D_HEADER = 2
+
+# --- records written by the integrators ----------------------------------------------
+REC_STEP = 0
+REC_START = 1
+REC_EVENT = 2  # a located event; its index is in the record's event column
+REC_END = 3
+REC_PRINT = 4  # a point of the printout grid (NBODY's DELMAX)
+REC_LIFTOFF = 5  # Earth-fixed lift-off point, written by the engine before the vertical rise
+# record integer columns
+RI_KIND = 0
+RI_EVENT = 1
+RI_STEP = 2
+RI_CUTS = 3
+N_RI = 4
+
+# --- event kinds (declared by the plugins that own the events) -------------------------
+EV_SWITCH = 0  # g > 0 at a step end means the discrete state is wrong: located, then the
+#                action changes d (the right-hand side jumps; sensitivities jump, eq. (82))
+EV_RECORD = 1  # g changes sign: located and recorded, the flight continues
+EV_STOP = 2  # g changes sign: located; the segment ends there
+EV_COUNTER = 3  # g changes sign: the action runs at the step end, no location
+
+# --- integrator status codes ---------------------------------------------------------
+DONE = 0  # reached t_end
+EVENT = 1  # a stop event fired; its index in counters[C_EVENT]
+MAX_STEPS = 2  # step limit reached
+FAILED = 3  # non-finite state or step-size underflow
+
+# counters (int64, shared with the caller, carried across the segments of a flight)
+C_STEPS = 0  # accepted steps
+C_CUTS = 1  # rejected steps (NBODY's cutback count k in "STEP= n. + k.")
+C_FEV = 2  # right-hand-side evaluations
+C_NREC = 3  # records written
+C_EVENT = 4  # index of the stop event that ended the segment
+C_OVERFLOW = 5  # 1 if the record buffer filled up
+N_COUNTERS = 8
+# float scratch shared with the caller
+F_H = 0  # step size to use next
+F_T = 1  # time reached by the integrator
+N_FLOATS = 2

@@ -1,4 +1,4 @@
-"""NBODY's fourth-order Runge-Kutta integrator with its step-size controller.
+"""NBODY's fourth-order Runge-Kutta integrator with its step-size controller, physics-free.
 
 TN D-7543, "Integration Method" (l. 892-960):
 
@@ -17,292 +17,111 @@ TN D-7543, "Integration Method" (l. 892-960):
 * A step may not exceed 3 times the previous one (l. 956).
 
 Normalisation of eq. (107): the manual divides by ``y_n``. A component that passes
-through zero (``y`` on a heliocentric orbit starting on the x axis, a primer component)
-would then force tiny steps, so each component is divided by the magnitude of the vector
-it belongs to (position, velocity, primer, position adjoint) or by its own magnitude
-(mass, lambda_m). This is the relative error of each physical vector, which is what the
-manual's tests ("three or four figures") measure.
+through zero would then force tiny steps, so each component is divided by the magnitude
+of the group it belongs to (``grp_start``, ``grp_len``: the formulation's vectors, e.g.
+position, velocity, primer, position adjoint, mass, lambda_m). This is the relative error
+of each physical vector, which is what the manual's tests ("three or four figures")
+measure.
 
-The sensitivity columns are advanced with the state in every step and enter the error
-test like every other integrated variable, as NBODY's 150 equations of Example 1 did:
-with them in the test, Example 1's first trajectory takes 63 steps at EREF = 1e-4
-(the manual prints 62, l. 1725) and is accurate to 6e-5 in final mass; without them it
-takes 48 steps and is 4 times less accurate.
+The sensitivity columns are advanced with the state in every step. NBODY's 150 equations
+of Example 1 all entered its error test; here they do only with ``sens_in_error`` (the
+manual's run counts), and by default ride on the state's steps outside the test, so that
+a flight with partials takes the same steps as the same flight without them and Y(X) is
+one function.
 
-Events are located exactly: the root in ``tau`` of ``g(RK4 step of size tau)`` on the
-bracketing step, by the Illinois variant of regula falsi; engine switches (kappa = 0) are
-handled here, with the jump of the sensitivities (eq. (82)); user events (LOOKX) and the
-stage end return to the caller.
-
-Two more discontinuities of the right-hand side are located and crossed the same way, so
-that no step straddles them: the break radii of the solar power curve, eq. (8) (the cut
-to zero power below 0.13 AU and the jump at 0.652 AU; the piece in use is
-``p[P_POWER_ZONE]``), and the changes of the best angle of a fixed-angle set (ALF,
-eq. (50); the angle in use is ``p[P_ALF_ACTIVE]``). Each restarts the integrator and
-jumps the sensitivities by eq. (82) in matrix form.
+The integrator knows no physics: it calls the generated right-hand side and the event
+functions (:mod:`workbench.kernels.signatures`) and handles events through
+:mod:`workbench.kernels.events`. After every located event it restarts (two equal steps
+before the next error test), as NBODY does after each trajectory interrupt (l. 962-977).
 """
 
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, types
 
-from .dynamics import best_fixed_angle, fixed_angle_score, kappa, kappa_dot, rhs
-from .electric import ZONE_CUT, ZONE_FROM_R, solar_power_zone, solar_power_zone_boundary
-from .layout import (IC, ILV, IM, IR, NERR, NY, P_ALF_ACTIVE, P_ALF_N, P_COAST, P_POWER_ZONE,
-                     P_SOLAR, P_STEER, P_TSKIP0, P_TSKIP1, STEER_OPTIMAL)
-from .trajectory_quantities import Q_THETA, evaluate
+from . import events as E
+from .layout import (C_CUTS, C_EVENT, C_FEV, C_NREC, C_STEPS, DONE, EV_RECORD, EV_STOP, EV_SWITCH,
+                     EVENT, F_H, F_T, FAILED, MAX_STEPS, NY, REC_END, REC_EVENT, REC_PRINT, REC_START,
+                     REC_STEP, RI_KIND)
+from .signatures import APPLY_T, EVENT_GRADIENT_T, EVENT_T, RHS_T
 
-# return codes
-DONE = 0  # reached t_end
-EVENT = 1  # a user event fired; index in counters[C_EVENT]
-MAX_STEPS = 2  # step limit reached
-FAILED = 3  # non-finite state or step size underflow
-NO_MASS = 4  # the vehicle mass fell below 1e-4 of its value at the segment start
-
-# record kinds
-REC_STEP = 0
-REC_START = 1
-REC_SWITCH = 2
-REC_EVENT = 3
-REC_END = 4
-REC_PRINT = 5
-REC_LIFTOFF = 6  # Earth-fixed lift-off point, written by the engine before the vertical rise
-REC_ANGLE = 7  # the best angle of a fixed-angle set changed (ALF, eq. (50); LOOKX(3))
-
-# internal event codes (user events are 0, 1, ...)
-EV_NONE = -1000
-EV_KAPPA = -1  # engine switch, kappa = 0 (eq. (49))
-EV_CUTOFF = -2  # r = 0.13 AU, eq. (8)
-EV_PLATEAU = -3  # r = 0.652 AU, eq. (8)
-EV_ANGLE0 = -10  # -10 - i: fixed angle i becomes the best of the set (eq. (50))
-
-# counters (int64 array shared with the caller)
-C_STEPS = 0  # accepted steps
-C_CUTS = 1  # rejected steps (NBODY's cutback count k in "STEP= n. + k.")
-C_FEV = 2  # right-hand-side evaluations
-C_NREC = 3  # records written
-C_EVENT = 4  # index of the user event that fired
-C_SWITCHES = 5  # engine switches
-C_OVERFLOW = 6  # 1 if the record buffer filled up
-N_COUNTERS = 8
-
-# float scratch shared with the caller
-F_H = 0  # step size to use next
-F_THETA = 1  # unwrapped travel angle at the current point
-N_FLOATS = 4
-
-_GROUPS = (0, 0, 0, 3, 3, 3, 6, 7, 7, 7, 10, 10, 10, 13)
+# the classical RK4 tableau, for the event locator
+RK4_A = np.array([[0.0, 0.0, 0.0, 0.0], [0.5, 0.0, 0.0, 0.0], [0.0, 0.5, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]])
+RK4_C = np.array([0.0, 0.5, 0.5, 1.0])
+RK4_B = np.array([1.0, 2.0, 2.0, 1.0]) / 6.0
 
 
-@njit(cache=True)
-def _rk4(t, y, h, p, eps, k, n, out, k1, k2, k3, k4, tmp):
+@njit(cache=True, error_model="numpy")
+def _rk4(rhs, t, y, h, p, d, k, w, n, out, k1, k2, k3, k4, tmp):
     """One RK4 step (99)-(100) of size h from (t, y) with k1 = f(t, y) given."""
     for i in range(n):
         tmp[i] = y[i] + 0.5 * h * k1[i]
-    rhs(t + 0.5 * h, tmp, p, eps, k, k2)
+    rhs(t + 0.5 * h, tmp, p, d, k, k2, w)
     for i in range(n):
         tmp[i] = y[i] + 0.5 * h * k2[i]
-    rhs(t + 0.5 * h, tmp, p, eps, k, k3)
+    rhs(t + 0.5 * h, tmp, p, d, k, k3, w)
     for i in range(n):
         tmp[i] = y[i] + h * k3[i]
-    rhs(t + h, tmp, p, eps, k, k4)
+    rhs(t + h, tmp, p, d, k, k4, w)
     for i in range(n):
         out[i] = y[i] + h * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0
 
 
-@njit(cache=True)
-def _scale(y, i):
-    """Normaliser of component i in eq. (107): the magnitude of the vector it belongs to
-    (its own magnitude for m and lambda_m); 0 for the constant slots c and mdot0. The
-    same grouping applies inside each sensitivity column."""
-    base = NY * (i // NY)
-    j = i - base
-    if j >= 14:
-        return 0.0
-    g = _GROUPS[j]
-    if g == 6 or g == 13:
-        return abs(y[base + g])
-    g += base
-    return math.sqrt(y[g] ** 2 + y[g + 1] ** 2 + y[g + 2] ** 2)
-
-
-@njit(cache=True)
-def _error_lagrange(y0, y1, f0, f1, f2, h0, h1):
-    """Relative error (107) of the last step (size h1) against eq. (106)."""
+@njit(cache=True, error_model="numpy")
+def _error(y0, y1, f0, f1, f2, h0, h1, simpson, n, grp_start, grp_len):
+    """Relative error (107) of the last step (size h1): against eq. (106) (Lagrange
+    quadratic through three derivative points), or against Simpson's rule over two equal
+    steps of size h1 from y0 (eq. (108)). Components grouped as (grp_start, grp_len),
+    repeated in every column of the n-long vector."""
     e = 0.0
-    for i in range(y0.shape[0]):
-        low = (
-            -h1**3 * f0[i] / (h0 * (h0 + h1))
-            + h1 * (h1 + 3.0 * h0) * f1[i] / h0
-            + (2.0 * h1 + h0 * h1 / (h0 + h1)) * f2[i]
-        ) / 6.0
-        s = _scale(y1, i)
-        if s > 0.0:
-            d = abs((y1[i] - y0[i]) - low) / s
-            if d > e:
-                e = d
+    for base in range(0, n, NY):
+        for g in range(grp_start.shape[0]):
+            s0 = base + grp_start[g]
+            m = grp_len[g]
+            s = 0.0
+            for i in range(s0, s0 + m):
+                s += y1[i] * y1[i]
+            s = math.sqrt(s)
+            if not s > 0.0:
+                continue
+            for i in range(s0, s0 + m):
+                if simpson:
+                    low = h1 / 3.0 * (f0[i] + 4.0 * f1[i] + f2[i])
+                else:
+                    low = (-h1**3 * f0[i] / (h0 * (h0 + h1))
+                           + h1 * (h1 + 3.0 * h0) * f1[i] / h0
+                           + (2.0 * h1 + h0 * h1 / (h0 + h1)) * f2[i]) / 6.0
+                dd = abs((y1[i] - y0[i]) - low) / s
+                if dd > e:
+                    e = dd
     return e
 
 
-@njit(cache=True)
-def _error_simpson(y0, y2, f0, f1, f2, h):
-    """Relative error over two equal steps against Simpson's rule, eq. (108)."""
-    e = 0.0
-    for i in range(y0.shape[0]):
-        low = h / 3.0 * (f0[i] + 4.0 * f1[i] + f2[i])
-        s = _scale(y2, i)
-        if s > 0.0:
-            d = abs((y2[i] - y0[i]) - low) / s
-            if d > e:
-                e = d
-    return e
+_SIG = types.int64(
+    RHS_T, EVENT_T, APPLY_T, EVENT_GRADIENT_T,
+    types.int64[::1], types.int64[::1], types.int64[::1],  # ev_kind, ev_dir, ev_enable
+    types.float64[::1], types.float64, types.float64, types.float64[::1], types.int64[::1],  # y t t_end p d
+    types.int64, types.float64[::1], types.int64[::1], types.int64[::1], types.int64,  # k w groups sens
+    types.float64, types.float64, types.int64, types.float64, types.float64,  # eref erlimt steps print
+    types.float64[::1], types.float64[:, ::1], types.int64[:, ::1], types.int64[:, ::1],
+    types.float64[::1], types.int64[::1], types.float64[::1])
 
 
-@njit(cache=True)
-def _event_value(j, t, y, p, theta_ref, codes, targets):
-    if j >= 0:
-        return evaluate(codes[j], t, y, p, theta_ref) - targets[j]
-    if j == EV_KAPPA:
-        return kappa(y)
-    if j == EV_CUTOFF or j == EV_PLATEAU:
-        r = math.sqrt(y[IR] ** 2 + y[IR + 1] ** 2 + y[IR + 2] ** 2)
-        zone = ZONE_CUT if j == EV_CUTOFF else ZONE_CUT + 1
-        return r - solar_power_zone_boundary(zone, zone + 1)
-    # fixed angle i against the one in use
-    return fixed_angle_score(y, p, EV_ANGLE0 - j) - fixed_angle_score(y, p, int(p[P_ALF_ACTIVE]))
+def _integrate(rhs, event, apply, event_gradient, ev_kind, ev_dir, ev_enable,
+              y, t, t_end, p, d, k, w, grp_start, grp_len, sens_in_error,
+              eref, erlimt, max_steps, print_dt, t_print,
+              rec_t, rec_y, rec_d, rec_i, rec_h, counters, floats):
+    """Integrate from t to t_end, or to the first stop event.
 
-
-@njit(cache=True)
-def _locate(j, t0, y0, f0, h, g0, g1, p, eps, theta_ref, codes, targets, scratch):
-    """Root tau in (0, h] of g(Phi_tau(y0)) by Illinois regula falsi (state only)."""
-    k1, k2, k3, k4, tmp, yt = scratch
-    a, b = 0.0, h
-    ga, gb = g0, g1
-    side = 0
-    tau = b
-    tol = 1e-12 * (abs(t0) + h) + 1e-9 * h
-    for _ in range(80):
-        if gb == ga:
-            tau = 0.5 * (a + b)
-        else:
-            tau = b - gb * (b - a) / (gb - ga)
-        if not (a < tau < b):
-            tau = 0.5 * (a + b)
-        _rk4(t0, y0, tau, p, eps, 0, NY, yt, f0, k2, k3, k4, tmp)
-        gt = _event_value(j, t0 + tau, yt, p, theta_ref, codes, targets)
-        if gt == 0.0:
-            return tau
-        if (gt > 0.0) == (gb > 0.0):
-            b, gb = tau, gt
-            if side == 1:
-                ga *= 0.5
-            side = 1
-        else:
-            a, ga = tau, gt
-            if side == -1:
-                gb *= 0.5
-            side = -1
-        if b - a < tol:
-            break
-    return b
-
-
-@njit(cache=True)
-def _event_gradient(j, t, y, p, theta_ref, codes, targets, grad):
-    """Gradient of event function j over the state block by central differences."""
-    yp = y[:NY].copy()
-    for i in range(NY):
-        if i < 14:
-            s = _scale(y, i)
-        else:
-            s = abs(y[i])
-        hstep = 1e-7 * max(abs(y[i]), s, 1e-30)
-        yp[i] = y[i] + hstep
-        gp = _event_value(j, t, yp, p, theta_ref, codes, targets)
-        yp[i] = y[i] - hstep
-        gm = _event_value(j, t, yp, p, theta_ref, codes, targets)
-        yp[i] = y[i]
-        grad[i] = (gp - gm) / (2.0 * hstep)
-
-
-@njit(cache=True)
-def _saltation(y, k, grad, fminus, fplus, gdot):
-    """Jump of the sensitivities at an event where the right-hand side changes:
-    S+ = S- + (f+ - f-) (grad g . S-) / g' (eq. (82) in matrix form)."""
-    for j in range(k):
-        base = NY + j * NY
-        dg = 0.0
-        for i in range(NY):
-            dg += grad[i] * y[base + i]
-        c = dg / gdot
-        for i in range(NY):
-            y[base + i] += (fplus[i] - fminus[i]) * c
-
-
-@njit(cache=True)
-def free_time_correction(j, t, y, p, theta, codes, targets, k, f):
-    """Sensitivities at a point fixed by event j instead of a fixed time:
-    S <- S - f (grad g . S) / g' (the end time moves by -grad g . S / g')."""
-    grad = np.empty(NY)
-    _event_gradient(j, t, y, p, theta, codes, targets, grad)
-    gdot = 0.0
-    for i in range(NY):
-        gdot += grad[i] * f[i]
-    zero = np.zeros(NY)
-    _saltation(y, k, grad, f, zero, gdot)
-    return gdot
-
-
-@njit(cache=True)
-def _record(rec_t, rec_y, rec_info, counters, t, y, eps, kind, theta, h=0.0):
-    n = counters[C_NREC]
-    if n >= rec_t.shape[0]:
-        counters[C_OVERFLOW] = 1
-        return
-    rec_t[n] = t
-    for i in range(NY):
-        rec_y[n, i] = y[i]
-    rec_info[n, 0] = eps
-    rec_info[n, 1] = kind
-    rec_info[n, 2] = theta
-    rec_info[n, 3] = counters[C_STEPS]
-    rec_info[n, 4] = counters[C_CUTS]
-    rec_info[n, 5] = h
-    counters[C_NREC] = n + 1
-
-
-@njit(cache=True)
-def engine_state(y, p):
-    """Engine indicator at the start of an optimal arc: eq. (49), and at kappa = 0 the
-    sign of kappa' decides (l. 516-517)."""
-    if p[P_STEER] != STEER_OPTIMAL or p[P_COAST] == 0.0:
-        return 1.0
-    kap = kappa(y)
-    if kap > 0.0:
-        return 1.0
-    if kap < 0.0:
-        return 0.0
-    return 1.0 if kappa_dot(y) > 0.0 else 0.0
-
-
-@njit(cache=True)
-def integrate(
-    y, t, t_end, p, eps, k, eref, erlimt, max_steps,
-    ev_codes, ev_targets, ev_arm_codes, ev_arm_values, ev_active,
-    print_dt, t_print,
-    rec_t, rec_y, rec_info, counters, floats,
-):
-    """Integrate from t to t_end, or to the first user event.
-
-    ``y`` (state block plus k sensitivity columns) is updated in place. Returns
-    ``(status, t, eps)``. ``floats[F_H]`` carries the step size in and out;
-    ``floats[F_THETA]`` the unwrapped travel angle. ``ev_*`` describe the user events
-    (quantity code, target, arming quantity code or -1, arming threshold, 1 if
-    searching). ``print_dt > 0`` forces a recorded point every print_dt seconds, at
-    ``t_print`` first (NBODY's DELMAX).
+    ``y`` (state block plus k sensitivity columns) and ``d`` are updated in place; ``p``
+    is only read. Returns a status (layout.DONE, EVENT, MAX_STEPS, FAILED); the time
+    reached is ``floats[F_T]``, the step size to go on with ``floats[F_H]`` (in and out).
+    ``print_dt > 0`` forces a record every print_dt seconds, at ``t_print`` first
+    (NBODY's DELMAX).
     """
     n = NY * (1 + k)
+    n_err = n if sens_in_error else NY
     k1 = np.empty(n)
     k2 = np.empty(n)
     k3 = np.empty(n)
@@ -310,34 +129,23 @@ def integrate(
     tmp = np.empty(n)
     ynew = np.empty(n)
     yprev = np.empty(n)
-    yprev2 = np.empty(n)
     fprev = np.empty(n)
-    fprev2 = np.empty(n)
     fcur = np.empty(n)
-    scratch = (np.empty(NY), np.empty(NY), np.empty(NY), np.empty(NY), np.empty(NY), np.empty(NY))
+    nev = ev_kind.shape[0]
+    g_prev = np.zeros(max(nev, 1))
+    g_new = np.zeros(max(nev, 1))
+    K = np.empty((4, NY))
+    ytmp = np.empty(NY)
+    yt = np.empty(NY)
     grad = np.empty(NY)
     fplus = np.empty(NY)
-    nev = ev_codes.shape[0]
-    g_prev = np.empty(max(nev, 1))
-    armed = np.zeros(max(nev, 1), dtype=np.bool_)
+    dprev = d.copy()  # d before the last accepted step (its counters may be undone)
 
-    optimal_coast = p[P_STEER] == STEER_OPTIMAL and p[P_COAST] != 0.0
-    solar = p[P_SOLAR] != 0.0
-    if solar and p[P_POWER_ZONE] == ZONE_FROM_R:
-        p[P_POWER_ZONE] = solar_power_zone(math.sqrt(y[IR] ** 2 + y[IR + 1] ** 2 + y[IR + 2] ** 2))
-    fixed_angles = p[P_STEER] == STEER_OPTIMAL and p[P_ALF_N] > 0.0
-    if fixed_angles:
-        p[P_ALF_ACTIVE] = best_fixed_angle(y, p)
-    m_floor = 1e-4 * y[IM]
-    zone_next = 0
     h = floats[F_H]
-    theta = evaluate(Q_THETA, t, y, p, floats[F_THETA])
-    rhs(t, y, p, eps, k, fcur)
+    rhs(t, y, p, d, k, fcur, w)
     counters[C_FEV] += 1
-    _record(rec_t, rec_y, rec_info, counters, t, y, eps, REC_START, theta, h)
-    for j in range(nev):
-        armed[j] = ev_arm_codes[j] < 0 or evaluate(ev_arm_codes[j], t, y, p, theta) > ev_arm_values[j]
-        g_prev[j] = evaluate(ev_codes[j], t, y, p, theta) - ev_targets[j]
+    E.record(rec_t, rec_y, rec_d, rec_i, rec_h, counters, t, y, d, REC_START, E.NO_EVENT, h)
+    E.refresh(event, t, y, p, d, w, nev, ev_enable, g_prev)
 
     # controller memory: phase 0/1 = first/second step of a (re)start
     phase = 0
@@ -349,11 +157,12 @@ def integrate(
     t_prev = t
     lneref = math.log(eref)
     while True:
+        floats[F_T] = t
         remaining = t_end - t
         if remaining <= 1e-12 * max(abs(t_end), 1.0):
-            return DONE, t, eps
+            return DONE
         if counters[C_STEPS] >= max_steps:
-            return MAX_STEPS, t, eps
+            return MAX_STEPS
         hs = h
         kind = REC_STEP
         if phase == 0 and hs >= 0.5 * remaining * (1.0 - 1e-12):
@@ -368,25 +177,22 @@ def integrate(
                 hs = t_print - t
                 kind = REC_PRINT
         if not (hs > 1e-9 * max(abs(t), 1.0)) or not math.isfinite(hs):
-            return FAILED, t, eps
-        # one RK4 step from (t, y) with k1 = fcur
-        _rk4(t, y, hs, p, eps, k, n, ynew, fcur, k2, k3, k4, tmp)
-        rhs(t + hs, ynew, p, eps, k, k1)  # f at the new point (next step's k1)
+            return FAILED
+        _rk4(rhs, t, y, hs, p, d, k, w, n, ynew, fcur, k2, k3, k4, tmp)
+        rhs(t + hs, ynew, p, d, k, k1, w)  # f at the new point (next step's k1)
         counters[C_FEV] += 4
-        if not math.isfinite(ynew[0] + ynew[3] + ynew[6] + ynew[7] + ynew[13]):
-            return FAILED, t, eps
-        if ynew[IM] <= m_floor:
-            # all but 1e-4 of the mass burnt: the acceleration is unbounded from here
-            return NO_MASS, t, eps
+        total = 0.0
+        for i in range(NY):
+            total += ynew[i]
+        if not math.isfinite(total):
+            return FAILED
         # error test
         if phase == 0:
-            # first step after a (re)start: no test yet (two equal steps, l. 945)
-            delta = -1.0
-        elif phase == 1:
-            delta = _error_simpson(yprev, ynew, fprev, fcur, k1, hs) if abs(hs - h1) <= 1e-9 * hs else \
-                _error_lagrange(y, ynew, fprev, fcur, k1, h1, hs)
+            delta = -1.0  # first step after a (re)start: no test yet (two equal steps, l. 945)
+        elif phase == 1 and abs(hs - h1) <= 1e-9 * hs:
+            delta = _error(yprev, ynew, fprev, fcur, k1, h1, hs, True, n_err, grp_start, grp_len)
         else:
-            delta = _error_lagrange(y, ynew, fprev, fcur, k1, h1, hs)
+            delta = _error(y, ynew, fprev, fcur, k1, h1, hs, False, n_err, grp_start, grp_len)
         if delta > erlimt:
             counters[C_CUTS] += 1
             fails += 1
@@ -398,9 +204,12 @@ def integrate(
                     y[i] = yprev[i]
                     fcur[i] = fprev[i]
                 t = t_prev
+                for i in range(d.shape[0]):
+                    d[i] = dprev[i]
                 counters[C_STEPS] -= 1
-                if counters[C_NREC] > 0 and rec_info[counters[C_NREC] - 1, 1] == REC_STEP:
+                if counters[C_NREC] > 0 and rec_i[counters[C_NREC] - 1, RI_KIND] == REC_STEP:
                     counters[C_NREC] -= 1  # drop the record of the discarded first step
+                E.refresh(event, t, y, p, d, w, nev, ev_enable, g_prev)
                 phase = 0
                 h = 0.5 * hnew
             elif fails >= 2:
@@ -410,133 +219,56 @@ def integrate(
                 h = hnew
             continue
         fails = 0
-        # accepted: look for events on (t, t + hs]
+        # accepted: the first event on (t, t + hs]
         t_new = t + hs
-        theta_new = evaluate(Q_THETA, t_new, ynew, p, theta)
-        hit = EV_NONE
-        tau_hit = hs
-        if solar:
-            # a crossing of a break radius of eq. (8): the piece in use ends there
-            zone = int(p[P_POWER_ZONE])
-            rnew = math.sqrt(ynew[IR] ** 2 + ynew[IR + 1] ** 2 + ynew[IR + 2] ** 2)
-            znew = solar_power_zone(rnew)
-            if znew != zone:
-                zone_next = zone + 1 if znew > zone else zone - 1  # the neighbouring piece
-                jz = EV_CUTOFF if min(zone, zone_next) == ZONE_CUT else EV_PLATEAU
-                g0 = _event_value(jz, t, y, p, theta, ev_codes, ev_targets)
-                g1 = _event_value(jz, t_new, ynew, p, theta, ev_codes, ev_targets)
-                tau = hs
-                if (g0 > 0.0) != (g1 > 0.0) and g0 != 0.0:
-                    tau = _locate(jz, t, y, fcur, hs, g0, g1, p, eps, theta,
-                                     ev_codes, ev_targets, scratch)
-                tau_hit = tau
-                hit = jz
-        if fixed_angles:
-            cur = int(p[P_ALF_ACTIVE])
-            best = best_fixed_angle(ynew, p)
-            if best != cur:
-                ja = EV_ANGLE0 - best
-                g0 = _event_value(ja, t, y, p, theta, ev_codes, ev_targets)
-                g1 = _event_value(ja, t_new, ynew, p, theta, ev_codes, ev_targets)
-                tau = hs
-                if g0 < 0.0 < g1:
-                    tau = _locate(ja, t, y, fcur, hs, g0, g1, p, eps, theta,
-                                     ev_codes, ev_targets, scratch)
-                if hit == EV_NONE or tau < tau_hit:
-                    tau_hit = tau
-                    hit = ja
-        if optimal_coast:
-            knew = kappa(ynew)
-            in_skip = p[P_TSKIP0] < t_new and t < p[P_TSKIP1]
-            if not in_skip and ((eps == 1.0 and knew < 0.0) or (eps == 0.0 and knew > 0.0)):
-                kold = kappa(y)
-                if (kold > 0.0) != (knew > 0.0) and kold != 0.0:
-                    tau = _locate(EV_KAPPA, t, y, fcur, hs, kold, knew, p, eps, theta,
-                                     ev_codes, ev_targets, scratch)
-                else:
-                    tau = hs  # kappa reached zero at the step start: switch here
-                if hit == EV_NONE or tau < tau_hit:
-                    tau_hit = tau
-                    hit = EV_KAPPA
-        for j in range(nev):
-            if ev_active[j] == 0:
-                continue
-            if not armed[j]:
-                if ev_arm_codes[j] < 0 or evaluate(ev_arm_codes[j], t_new, ynew, p, theta_new) > ev_arm_values[j]:
-                    armed[j] = True
-                    g_prev[j] = evaluate(ev_codes[j], t_new, ynew, p, theta_new) - ev_targets[j]
-                continue
-            gnew = evaluate(ev_codes[j], t_new, ynew, p, theta_new) - ev_targets[j]
-            if (gnew == 0.0) or ((gnew > 0.0) != (g_prev[j] > 0.0) and g_prev[j] != 0.0):
-                tau = _locate(j, t, y, fcur, hs, g_prev[j], gnew, p, eps, theta,
-                                 ev_codes, ev_targets, scratch)
-                if tau < tau_hit or hit == EV_NONE:
-                    tau_hit = tau
-                    hit = j
-            g_prev[j] = gnew
-        if hit != EV_NONE and tau_hit < hs * (1.0 - 1e-13):
+        hit, tau = E.scan(rhs, event, t, y, fcur, hs, t_new, ynew, p, d, w, nev, ev_kind, ev_dir,
+                          ev_enable, g_prev, g_new, RK4_A, RK4_C, RK4_B, K, ytmp, yt)
+        if hit != E.NO_EVENT and tau < hs * (1.0 - 1e-13):
             # advance the full vector (state and sensitivities) to the event
-            _rk4(t, y, tau_hit, p, eps, k, n, ynew, fcur, k2, k3, k4, tmp)
-            counters[C_FEV] += 4
-            hs = tau_hit
+            _rk4(rhs, t, y, tau, p, d, k, w, n, ynew, fcur, k2, k3, k4, tmp)
+            hs = tau
             t_new = t + hs
-            theta_new = evaluate(Q_THETA, t_new, ynew, p, theta)
-            rhs(t_new, ynew, p, eps, k, k1)
-            counters[C_FEV] += 1
-            kind = REC_SWITCH if hit == EV_KAPPA else REC_EVENT
-        elif hit != EV_NONE:
-            kind = REC_SWITCH if hit == EV_KAPPA else REC_EVENT
+            rhs(t_new, ynew, p, d, k, k1, w)
+            counters[C_FEV] += 5
+        if hit != E.NO_EVENT:
+            kind = REC_EVENT
         # shift the controller memory
+        for i in range(d.shape[0]):
+            dprev[i] = d[i]
         for i in range(n):
-            yprev2[i] = yprev[i]
             yprev[i] = y[i]
-            fprev2[i] = fprev[i]
             fprev[i] = fcur[i]
             y[i] = ynew[i]
             fcur[i] = k1[i]
         t_prev = t
         t = t_new
-        theta = theta_new
         counters[C_STEPS] += 1
         if kind == REC_PRINT:
             t_print += print_dt
-        if hit < 0 and hit != EV_NONE:
-            # a discontinuity of the right-hand side: engine switch at kappa = 0 (trajectory
-            # interrupt, l. 962-977), a break radius of eq. (8), a fixed-angle change (50)
-            if k > 0:
-                _event_gradient(hit, t, y, p, theta, ev_codes, ev_targets, grad)
-            eps_new = eps
-            rec_kind = REC_STEP
-            if hit == EV_KAPPA:
-                eps_new = 0.0 if eps == 1.0 else 1.0
-                counters[C_SWITCHES] += 1
-                rec_kind = REC_SWITCH
-            elif hit == EV_CUTOFF or hit == EV_PLATEAU:
-                p[P_POWER_ZONE] = zone_next
-            else:
-                p[P_ALF_ACTIVE] = EV_ANGLE0 - hit
-                rec_kind = REC_ANGLE
-            if k > 0:
-                rhs(t, y, p, eps_new, 0, fplus)
-                gdot = 0.0
-                for i in range(NY):
-                    gdot += grad[i] * fcur[i]
-                _saltation(y, k, grad, fcur, fplus, gdot)
-            eps = eps_new
-            rhs(t, y, p, eps, k, fcur)
+        if E.run_counters(apply, event, t_prev, g_prev, t, y, p, d, w, nev, ev_kind, ev_dir, ev_enable):
+            rhs(t, y, p, d, k, fcur, w)
             counters[C_FEV] += 1
-            _record(rec_t, rec_y, rec_info, counters, t, y, eps, rec_kind, theta, hs)
-            phase = 0  # restart the integrator after the interrupt
-            h = hs if hs > 0.05 * h else h
-            continue
-        if hit >= 0:
-            _record(rec_t, rec_y, rec_info, counters, t, y, eps, REC_EVENT, theta, hs)
-            counters[C_EVENT] = hit
+        if hit != E.NO_EVENT:
+            ek = ev_kind[hit]
+            flag = E.take_event(hit, ek, rhs, apply, event_gradient, t, y, p, d, w, k, fcur, grad, fplus)
+            E.record(rec_t, rec_y, rec_d, rec_i, rec_h, counters, t, y, d, REC_EVENT, hit, hs)
+            floats[F_T] = t
+            if ek == EV_STOP or flag != 0:
+                counters[C_EVENT] = hit
+                floats[F_H] = h
+                return EVENT
+            if ek == EV_SWITCH:
+                rhs(t, y, p, d, k, fcur, w)
+                counters[C_FEV] += 1
+                h = hs if hs > 0.05 * h else h
+            # restart the integrator after the interrupt (a recorded event keeps h)
+            E.refresh(event, t, y, p, d, w, nev, ev_enable, g_prev)
+            phase = 0
             floats[F_H] = h
-            floats[F_THETA] = theta
-            return EVENT, t, eps
-        _record(rec_t, rec_y, rec_info, counters, t, y, eps, kind, theta, hs)
-        floats[F_THETA] = theta
+            continue
+        for j in range(nev):
+            g_prev[j] = g_new[j]
+        E.record(rec_t, rec_y, rec_d, rec_i, rec_h, counters, t, y, d, kind, E.NO_EVENT, hs)
         # next step size
         if phase == 0:
             phase = 1
@@ -561,3 +293,14 @@ def integrate(
         hnext = math.exp((lneref - lnpsin) / 5.0)  # (102)
         h = min(hnext, 3.0 * h1)
         floats[F_H] = h
+
+
+_COMPILED = []
+
+
+def integrate(*args):
+    """The compiled integrator (explicit signature, numba's disk cache), compiled on first
+    use; the arguments are those of :func:`_integrate`."""
+    if not _COMPILED:
+        _COMPILED.append(njit(_SIG, cache=True, error_model="numpy")(_integrate))
+    return _COMPILED[0](*args)

@@ -131,28 +131,25 @@ class Level1Problem:
 
     # -- the problem as a function ----------------------------------------------------------
     def _integrated_partials_available(self) -> bool:
+        """Integrated partials (the variational equations with their jumps) serve every end
+        condition that is a trajectory quantity of the final state and every unknown that
+        enters the initial state, a stage entry or the last stage's duration; the composed
+        Jacobian covers every force term (analytic where the plugin gives it, compiled
+        differences of its acceleration otherwise)."""
         if self.spec.partials == "finite-difference":
             return False
-        ok = all(Q.get(n).kind == "state" and Q.get(n).code != 0 for n in self.outputs)
+        ok = all(Q.get(n).kind == "state" and not Q.get(n).time_like for n in self.outputs)
         last = f"stage[{len(self.case.stages)}].duration"
         ok = ok and all(not n.endswith(".duration") or n == last for n in self.names)
-        # the capture's inputs act after the flight (eq. (62)), outside the sensitivity columns
-        ok = ok and not any(n.startswith("capture.") for n in self.names)
-        if self.model.earth_terms:
-            # no Jacobian terms for oblateness, drag, lift and the p A_e loss (eqs. (29)-(40)):
-            # finite differences, as NBODY's NOPT 6 and 7 use
-            if self.spec.partials == "integrated":
-                from ..errors import WorkbenchError
-
-                raise WorkbenchError("level1.partials: integrated partials are not available with the "
-                                     "oblate-earth or aerodynamics forces (eqs. (29)-(40) have no Jacobian "
-                                     "terms); use auto or finite-difference")
-            return False
+        # the capture's inputs act after the flight (eq. (62)), and the parameters of force
+        # terms live in p, outside the sensitivity columns
+        ok = ok and not any(n.startswith(("capture.", "forces.")) for n in self.names)
         if self.spec.partials == "integrated" and not ok:
             from ..errors import WorkbenchError
 
             raise WorkbenchError("level1.partials: integrated partials need end conditions that are "
-                                 "trajectory quantities and no intermediate stage times; use auto")
+                                 "trajectory quantities of the final state and unknowns that enter the "
+                                 "initial state, a stage entry or the last stage's duration; use auto")
         return ok
 
     def x0(self) -> np.ndarray:

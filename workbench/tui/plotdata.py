@@ -13,8 +13,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..constants import AU
-from ..kernels.dynamics import kappa
-from ..kernels.layout import IM, IR
 
 DAY = 86400.0
 
@@ -71,18 +69,16 @@ def specs(case, result) -> list[PlotSpec]:
                    ylabel_right="thrust on/off")
     mass = PlotSpec("mass", "Mass", "time [d]", "mass [kg]")
     for label, fl, style in flights:
-        y = np.asarray(fl.y)
         t = np.asarray(fl.t) / DAY
-        plane.series.append(Series(label, y[:, IR] / AU, y[:, IR + 1] / AU, style))
-        k = np.array([kappa(np.ascontiguousarray(row)) for row in y])
-        kap.series.append(Series(f"kappa ({label})", t, k, style))
-        mass.series.append(Series(label, t, y[:, IM], style))
+        x, y = fl.series("x") / AU, fl.series("y") / AU
+        plane.series.append(Series(label, x, y, style))
+        kap.series.append(Series(f"kappa ({label})", t, fl.series("kappa"), style))
+        mass.series.append(Series(label, t, fl.series("mass"), style))
     if flights:
         label, fl, _ = flights[0]
-        kap.series.append(Series(f"thrust ({label})", np.asarray(fl.t) / DAY,
-                                 np.asarray(fl.info)[:, 0], "step", right=True))
-        start = np.asarray(fl.y)[0]
-        r0 = math.hypot(start[IR], start[IR + 1]) / AU
+        kap.series.append(Series(f"thrust ({label})", np.asarray(fl.t) / DAY, fl.series("engine"), "step",
+                                 right=True))
+        r0 = math.hypot(fl.value_at(0, "x"), fl.value_at(0, "y")) / AU
         plane.series.append(Series("departure orbit", *_circle(r0), "dotted"))
     rt = target_radius(case)
     if rt:

@@ -1,0 +1,95 @@
+"""Point-mass gravity of the central body, u = -mu/r (TN D-7543, eq. (28)).
+
+Kernels: the acceleration ``-mu R / r^3``; its Jacobian, the gravity gradient
+``da/dR = mu/r^3 (3 R R^T / r^2 - I)``; the adjoint fast path
+``(da/dR)^T Lambda = mu/r^3 (3 (Lambda.R) R / r^2 - Lambda)`` (so that the costate
+equation is eq. (46b)); and the Hessian of Lambda . a,
+``d/dR_k [(da/dR)^T Lambda]_i = 3 mu (L_k R_i + L_i R_k + (L.R) delta_ik) / r^5
+- 15 mu (L.R) R_i R_k / r^7``.
+"""
+
+from __future__ import annotations
+
+import math
+
+from workbench.constants import BODIES, mu_of
+from workbench.plugin import ForceKernels, ForceTerm, Option, kernel
+
+
+@kernel
+def acceleration(t, y, u, p, o, d, od):
+    mu = p[o]
+    x, yy, z = y[0], y[1], y[2]
+    r2 = x * x + yy * yy + z * z
+    r3 = r2 * math.sqrt(r2)
+    return -mu * x / r3, -mu * yy / r3, -mu * z / r3
+
+
+@kernel
+def vjp(t, y, u, L, p, o, d, od):
+    mu = p[o]
+    x, yy, z = y[0], y[1], y[2]
+    r2 = x * x + yy * yy + z * z
+    r3 = r2 * math.sqrt(r2)
+    ldr = 3.0 * (L[0] * x + L[1] * yy + L[2] * z) / r2
+    k = mu / r3
+    return k * (ldr * x - L[0]), k * (ldr * yy - L[1]), k * (ldr * z - L[2]), 0.0, 0.0, 0.0, 0.0
+
+
+@kernel
+def jacobian(t, y, u, p, o, d, od, J):
+    mu = p[o]
+    r2 = y[0] * y[0] + y[1] * y[1] + y[2] * y[2]
+    r = math.sqrt(r2)
+    r3 = r2 * r
+    r5 = r3 * r2
+    for i in range(3):
+        for j in range(3):
+            g = 3.0 * mu * y[i] * y[j] / r5
+            if i == j:
+                g -= mu / r3
+            J[i, j] += g
+
+
+@kernel
+def hessian(t, y, u, L, p, o, d, od, H):
+    mu = p[o]
+    r2 = y[0] * y[0] + y[1] * y[1] + y[2] * y[2]
+    r = math.sqrt(r2)
+    r5 = r2 * r2 * r
+    r7 = r5 * r2
+    ldr = L[0] * y[0] + L[1] * y[1] + L[2] * y[2]
+    for i in range(3):
+        for k in range(3):
+            v = 3.0 * mu * (L[k] * y[i] + L[i] * y[k]) / r5 - 15.0 * mu * ldr * y[i] * y[k] / r7
+            if i == k:
+                v += 3.0 * mu * ldr / r5
+            H[i, k] += v
+
+
+class PointMass(ForceTerm):
+    """Point-mass gravity of the central body, eq. (28); Table I constants.
+
+    The body's mu comes from NBODY's Table I (reciprocal masses, Sun 2.959122083e-4
+    AU^3/day^2), unless ``mu`` is given. It defines the central body of the case (mu and
+    the reference radius of the altitude) and stays in NBODY's reduced adjoints.
+    """
+
+    description = "central-body point-mass gravity, eq. (28); Table I constants"
+    options = (
+        Option("body", str, "sun", choices=tuple(BODIES), description="central body (Table I)"),
+        Option("mu", float, None, "m^3/s^2", low=0.0, description="gravitational parameter; "
+               "overrides the body's Table I value"),
+    )
+    kernels = ForceKernels(acceleration, jacobian, hessian, vjp, depends=("r",))
+    nbody_adjoint = True
+    central = True
+
+    def __init__(self, body: str = "sun", mu: float | None = None):
+        super().__init__(body=body, mu=mu if mu is not None else mu_of(body))
+
+    def parameters(self, values):
+        return (values["mu"],)
+
+    def header(self, values):
+        return {"mu": values["mu"], "radius": BODIES[self.body][2]}

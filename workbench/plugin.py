@@ -1,0 +1,248 @@
+"""The one import path for plugin authors: options, kernel declarations, layout constants.
+
+A physics plugin contributes *numba kernels* (module-level ``@njit`` functions) and
+declarations of the data they need. The engine composes the kernels of a case's
+formulation, force terms, control law, propulsion, services and events into one
+generated right-hand side per structure (:mod:`workbench.dynamics.codegen`), compiled
+once and cached on disk; built-in and third-party plugins take exactly the same path.
+
+Kernel argument conventions (all SI; ``y`` is the Cartesian state block of
+:mod:`workbench.kernels.layout`, ``p`` the parameter vector, ``o`` the offset of the
+plugin's own parameter block in it, ``d`` the integer discrete state and ``od`` the
+offset of the plugin's discrete block):
+
+force term (:class:`ForceKernels`)
+    ``acceleration(t, y, u, p, o, d, od, *services) -> (ax, ay, az)``, with ``u`` the unit
+    thrust direction as a 3-tuple (zeros while the engine is off) and ``services`` the
+    tuples of the services the term asks for (an atmosphere state, ...). Optional:
+    ``jacobian(t, y, u, p, o, d, od, *services, J)`` adding da/dz to ``J[0:3, 0:10]``
+    for z = (R, V, m, u); ``hessian(t, y, u, lam, p, o, d, od, *services, H)`` adding
+    d2(lam . a)/dz2 to ``H[0:10, 0:10]`` (the second-derivative terms the variational
+    equations of the adjoints need); ``vjp(t, y, u, lam, p, o, d, od, *services)`` ->
+    the 7-tuple d(lam . a)/d(R, V, m), a fast path for the adjoint equations. A missing
+    Jacobian or Hessian is replaced by compiled central differences (with a notice).
+control law (:class:`ControlKernels`)
+    ``direction(t, y, p, o, d, od) -> (ux, uy, uz)`` and optionally
+    ``direction_jacobian(t, y, p, o, d, od, U)`` adding du/d(R, V, Lambda) to ``U[0:3, 0:9]``.
+propulsion (:class:`PropulsionKernels`)
+    ``thrust(t, y, p, o, d, od) -> (f, mdot)``: thrust acceleration F/m (m/s^2) and flow
+    rate (kg/s, <= 0) at full throttle; optionally ``jacobian(..., G)`` adding their
+    gradients over q = (R, V, m, c, mdot0) to ``G[0:2, 0:9]``,
+    ``hessian(..., wf, wm, H)`` adding ``wf d2f/dq2 + wm d2mdot/dq2`` to ``H[0:9, 0:9]``
+    and ``vjp(..., wf, wm)`` -> the 9-tuple ``wf df/dq + wm dmdot/dq`` (the adjoint
+    equations' fast path).
+service (:class:`ServiceKernels`)
+    ``evaluate(t, y, p, o) -> tuple`` computed once per right-hand-side evaluation and
+    handed to every term that names the service (e.g. ``atmosphere``).
+event (:class:`EventDecl`)
+    ``function(t, y, p, o, d, od, i, *services) -> g``, ``action(t, y, p, o, d, od, i) -> flag``
+    changing ``d`` (return 1 to end the segment), optional
+    ``gradient(t, y, p, o, d, od, i, *services, g)`` writing dg/dy into ``g[0:NY]``.
+quantity (:class:`QuantityDecl`)
+    ``value(t, y, c, p, o, d, od, *services) -> float`` and optional ``gradient(..., g)``
+    (dq/dy over the state block at fixed ``c``), with ``c`` the stage's summary at the
+    point (layout ``C_*``: thrust direction, thrust and flow, thrust and surface
+    accelerations).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Callable, ClassVar, Mapping, Sequence
+
+from numba import njit
+
+from .kernels.layout import (C_F, C_MDOT, C_SURFACE, C_THRUST, C_U, N_C, D_HEADER, D_REVS, EV_COUNTER, EV_RECORD, EV_STOP, EV_SWITCH, IC, ILC, ILM,
+                             ILR, ILV, IM, IMD, IR, IV, NQ, NY, NZ, P_HEADER, P_MU, P_OMEGA, P_RADIUS, Z_U)
+from .options import Option
+
+__all__ = [
+    "kernel", "Option", "ForceKernels", "ControlKernels", "PropulsionKernels", "ServiceKernels", "EventDecl",
+    "QuantityDecl", "Contribution", "ForceTerm", "StageContext",
+    "IR", "IV", "IM", "ILV", "ILR", "ILM", "IC", "IMD", "ILC", "NY", "NZ", "Z_U", "NQ",
+    "P_MU", "P_RADIUS", "P_OMEGA", "P_HEADER", "D_REVS", "D_HEADER",
+    "EV_SWITCH", "EV_RECORD", "EV_STOP", "EV_COUNTER", "C_U", "C_F", "C_MDOT", "C_THRUST", "C_SURFACE", "N_C",
+]
+
+#: what a term's acceleration may depend on, for the sparsity of the generated products
+DEPENDS = ("r", "v", "m", "u", "t")
+
+
+def kernel(fn=None, **options):
+    """``@kernel``: numba's ``njit`` with the disk cache and IEEE arithmetic (a division by
+    zero gives inf or NaN, which the integrators report as a failed step, instead of
+    raising inside compiled code)."""
+    def wrap(f):
+        return njit(cache=True, error_model="numpy", **options)(f)
+    return wrap(fn) if fn is not None else wrap
+
+
+@dataclass(frozen=True)
+class ForceKernels:
+    acceleration: Callable
+    jacobian: Callable | None = None
+    hessian: Callable | None = None
+    vjp: Callable | None = None
+    depends: tuple[str, ...] = ("r",)
+    services: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class ControlKernels:
+    direction: Callable
+    direction_jacobian: Callable | None = None
+    depends: tuple[str, ...] = ("lambda",)  # of r, v, lambda, t
+    engine_slot: int | None = None  # local slot of d holding the engine flag (None: always on)
+    costates: bool = False  # integrate the adjoint equations on this stage
+
+
+@dataclass(frozen=True)
+class PropulsionKernels:
+    thrust: Callable
+    jacobian: Callable | None = None
+    hessian: Callable | None = None
+    vjp: Callable | None = None  # (t, y, p, o, d, od, wf, wm) -> wf grad f + wm grad mdot over q
+    depends: tuple[str, ...] = ("m",)  # of r, v, m, c, mdot0
+
+
+@dataclass(frozen=True)
+class ServiceKernels:
+    evaluate: Callable
+    size: int  # length of the tuple it returns
+
+
+@dataclass(frozen=True)
+class EventDecl:
+    """An event a plugin owns. ``kind``: EV_SWITCH (the function is > 0 when the discrete
+    state must change; located; the right-hand side jumps), EV_RECORD, EV_STOP (a zero
+    crossing in ``direction``), EV_COUNTER (a crossing handled at the step end without
+    location). ``tag`` groups events for reports (``engine-switch``, ``power-zone``, ...)."""
+
+    name: str
+    function: Callable
+    kind: int = EV_SWITCH
+    action: Callable | None = None
+    gradient: Callable | None = None
+    direction: int = 0
+    index: int = 0  # the i handed to the kernels (one kernel can serve several events)
+    enabled: bool = True
+    tag: str = ""
+    message: str = ""  # for stop events: why the segment ended
+    services: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class QuantityDecl:
+    """A trajectory quantity: a compiled value (and optional gradient) of the state.
+
+    ``owner`` names the plugin whose blocks the kernels read, as (kind, name), e.g.
+    ``("forces", "aerodynamics")``; None for functions of the state and header alone."""
+
+    name: str
+    value: Callable
+    si_unit: str
+    unit: str
+    description: str
+    gradient: Callable | None = None
+    owner: tuple[str, str] | None = None
+    services: tuple[str, ...] = ()
+    nbody: str = ""
+    scale: float = 1.0
+    path_angle: bool = False
+    aliases: tuple[str, ...] = ()
+
+
+@dataclass
+class StageContext:
+    """What a plugin may look at when it contributes to a stage's dynamics."""
+
+    case: Any
+    stage: Any  # the StageSpec, None for case-level contributions
+    services: Mapping[str, "Contribution"] = field(default_factory=dict)
+
+
+@dataclass
+class Contribution:
+    """One plugin instance's part of a stage's dynamics.
+
+    The structural fields (kernels, sizes, events, flags) key the generated module;
+    ``pack`` gives the parameter block per flight from the inputs (SI, by quantity name)
+    and the state where the stage starts."""
+
+    role: str  # force | control | propulsion | service
+    name: str
+    kernels: Any
+    size: int = 0
+    pack: Callable[[Mapping[str, float], Any], Sequence[float]] = lambda inputs, y0: ()
+    discrete: tuple[int, ...] = ()  # initial values of its discrete block
+    events: tuple[EventDecl, ...] = ()
+    initialize: Callable | None = None  # (t, y, p, o, d, od) at the start of the stage
+    nbody_adjoint: bool = False  # kept in NBODY's reduced adjoint equations (l. 462)
+    flags: tuple = ()
+    header: Callable[[Mapping[str, float]], Mapping[str, float]] | None = None  # mu, radius, omega
+    services: Mapping[str, "Contribution"] = field(default_factory=dict)
+    label: str = ""  # the addressable prefix of its options, e.g. "forces.oblate-earth"
+    category: str = "gravity"  # force terms: gravity | thrust | surface (for the summary c)
+
+
+class ForceTerm:
+    """Base class of force plugins: options as class data, one :class:`ForceKernels`.
+
+    Subclasses set ``description``, ``options``, ``kernels`` and implement
+    :meth:`parameters` (the block from the option values, SI); optionally ``discrete``,
+    :meth:`events`, ``initialize``, ``services`` (service name -> plugin kind and option
+    naming the instance) and ``nbody_adjoint``. Every float option is addressable as the
+    input quantity ``forces.<name>.<option>`` (``forces.<name>[k].<option>`` for the k-th
+    of several instances): level 1 and 2, sweeps and dispersions can vary it.
+    """
+
+    description: ClassVar[str] = ""
+    options: ClassVar[tuple[Option, ...]] = ()
+    kernels: ClassVar[ForceKernels]
+    discrete: ClassVar[tuple[int, ...]] = ()
+    nbody_adjoint: ClassVar[bool] = False
+    category: ClassVar[str] = "gravity"  # or "surface" (drag, lift, radiation pressure), "thrust"
+    initialize: ClassVar[Callable | None] = None
+
+    def __init__(self, **options):
+        known = {o.name: o for o in self.options}
+        for o in self.options:
+            setattr(self, o.name, options.get(o.name, o.default))
+        unknown = set(options) - set(known)
+        if unknown:
+            raise TypeError(f"unknown options {sorted(unknown)}")
+
+    def option_values(self, inputs: Mapping[str, float], label: str) -> dict:
+        """Option values with the addressable inputs ``<label>.<option>`` applied."""
+        out = {}
+        for o in self.options:
+            v = getattr(self, o.name)
+            if o.type is float:
+                v = inputs.get(f"{label}.{o.name}", v)
+            out[o.name] = v
+        return out
+
+    def parameters(self, values: Mapping[str, Any]) -> Sequence[float]:
+        return ()
+
+    def events(self) -> tuple[EventDecl, ...]:
+        return ()
+
+    def header(self, values: Mapping[str, Any]) -> Mapping[str, float] | None:
+        """Central-body constants (``mu``, ``radius``, ``omega``) this term defines."""
+        return None
+
+    def service_uses(self) -> Mapping[str, tuple[str, str]]:
+        """Services the kernels take, name -> (plugin kind, plugin name)."""
+        return {}
+
+    def contribute(self, ctx: StageContext, label: str) -> Contribution:
+        size = len(self.parameters(self.option_values({}, label)))
+        return Contribution(
+            role="force", name=type(self).__name__, kernels=self.kernels, size=size,
+            pack=lambda inputs, y0: self.parameters(self.option_values(inputs, label)),
+            discrete=tuple(self.discrete), events=self.events(), initialize=self.initialize,
+            nbody_adjoint=self.nbody_adjoint,
+            header=(lambda inputs: self.header(self.option_values(inputs, label))),
+            services={name: ctx.services[name] for name in (self.kernels.services if self.kernels else ())},
+            label=label, category=self.category)
