@@ -1,4 +1,4 @@
-"""Command line: ``workbench run | validate | plugins | quantities | tui``.
+"""Command line: ``workbench run | validate | plugins | quantities | import-nbody | export-nbody | tui``.
 
 Data (full-output blocks, the one-line summary, tables) go to stdout, diagnostics to
 stderr. Exit codes: 0 converged (or a single trajectory completed), 1 not converged or
@@ -27,24 +27,81 @@ out = Console(highlight=False, soft_wrap=True)
 err = Console(stderr=True, highlight=False, soft_wrap=True)
 
 
-def _load(path):
+def _load(path) -> list:
+    """The cases of a case file, or of an NBODY deck imported in memory (a deck with items
+    that do not convert is bad input: every item is in the message)."""
     from .case import load_case
+    from .nbody_deck import import_deck, is_deck
 
-    return load_case(path)
+    if not is_deck(path):
+        return [load_case(path)]
+    deck = import_deck(path)
+    if deck.problems:
+        raise WorkbenchError("the deck does not convert completely (`workbench import-nbody` writes what does):\n"
+                             + "\n".join(deck.messages()))
+    return [c.case for c in deck.cases]
+
+
+def _numbered(path, k: int):
+    """``path`` for the first of several outputs, ``stem-k.suffix`` for the k-th (k >= 2)."""
+    if path is None or k == 1:
+        return path
+    p = Path(path)
+    return str(p.with_name(f"{p.stem}-{k}{p.suffix}"))
 
 
 def cmd_validate(args) -> int:
     bad = 0
     for path in args.cases:
         try:
-            case = _load(path)
+            cases = _load(path)
         except WorkbenchError as exc:
             err.print(f"[red]error[/red] {exc}", markup=True)
             bad += 1
             continue
-        extra = f", level 1: {len(case.level1.vary)} variables" if case.level1 else ""
-        out.print(f"{path}: ok ({case.mode}, {len(case.stages)} stage(s){extra})")
+        for k, case in enumerate(cases, 1):
+            extra = f", level 1: {len(case.level1.vary)} variables" if case.level1 else ""
+            which = f" case {k}" if len(cases) > 1 else ""
+            out.print(f"{path}{which}: ok ({case.mode}, {len(case.stages)} stage(s){extra})")
     return 2 if bad else 0
+
+
+def cmd_import_nbody(args) -> int:
+    """Deck -> case YAML on stdout or in ``-o CASE.yaml`` (CASE-2.yaml, ... for stacked cases);
+    the items that do not convert go to stderr as ``DECK:line: VARIABLE: message`` and head
+    the YAML as comments. Exit 2 if there are any."""
+    from .nbody_deck import import_deck
+
+    deck = import_deck(args.deck)
+    for message in deck.messages():
+        err.print(f"error: {message}", markup=False)
+    for k, imported in enumerate(deck.cases, 1):
+        target = _numbered(args.output, k)
+        if target is None:
+            if len(deck.cases) > 1:
+                out.print(f"--- # case {k}", markup=False)
+            out.print(imported.yaml, end="", markup=False)
+        else:
+            Path(target).write_text(imported.yaml)
+            err.print(f"wrote {target}", markup=False)
+    return 2 if deck.problems or not deck.cases else 0
+
+
+def cmd_export_nbody(args) -> int:
+    """Case -> NBODY deck on stdout or in ``-o DECK.nml``; what the deck cannot express goes
+    to stderr and heads the deck as comments (exit 2 if anything)."""
+    from .case import load_case
+    from .nbody_deck import export_case
+
+    deck = export_case(load_case(args.case))
+    for message in deck.messages(args.case):
+        err.print(f"not expressed: {message}", markup=False)
+    if args.output:
+        Path(args.output).write_text(deck.text)
+        err.print(f"wrote {args.output}", markup=False)
+    else:
+        out.print(deck.text, end="", markup=False)
+    return 2 if deck.notes else 0
 
 
 def cmd_plugins(args) -> int:
@@ -92,13 +149,22 @@ def _summary_table(first) -> Table:
 
 
 def cmd_run(args) -> int:
+    try:
+        cases = _load(args.case)
+    except WorkbenchError as exc:
+        err.print(f"error: {exc}", markup=False)
+        return 2
+    code = 0
+    for k, case in enumerate(cases, 1):  # stacked cases of a deck run in turn, as in NBODY
+        code = max(code, _run_case(case, args, _numbered(args.json, k), _numbered(args.csv, k)))
+        if code == 130:
+            break
+    return code
+
+
+def _run_case(case, args, json_path, csv_path) -> int:
     from .runners import run
 
-    try:
-        case = _load(args.case)
-    except WorkbenchError as exc:
-        err.print(f"error: {exc}")
-        return 2
     stop = {"flag": False}
 
     def on_sigint(signum, frame):
@@ -181,12 +247,12 @@ def cmd_run(args) -> int:
     if h:
         out.print(f"payload ratio: {h['payload_ratio']:.7f}  delta-v: {h['delta_v']:.3f} m/s  "
                   f"final mass: {h['final_mass']:.5f} kg")
-    if args.json:
-        result.write_json(args.json)
-        err.print(f"results written to {args.json}")
-    if args.csv:
-        result.write_csv(args.csv)
-        err.print(f"points table written to {args.csv}")
+    if json_path:
+        result.write_json(json_path)
+        err.print(f"results written to {json_path}")
+    if csv_path:
+        result.write_csv(csv_path)
+        err.print(f"points table written to {csv_path}")
     if result.status == "cancelled":
         return 130
     return 0 if result.converged else 1
@@ -205,15 +271,15 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="workbench", description="Trajectory workbench (NBODY, MAESTRO)")
     ap.add_argument("--version", action="version", version=f"workbench {__version__}")
     sub = ap.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("run", help="run a case (level 1 if it has one, else one trajectory)")
-    p.add_argument("case")
+    p = sub.add_parser("run", help="run a case or an NBODY deck (level 1 if it has one, else one trajectory)")
+    p.add_argument("case", help="a case file (.yaml) or an NBODY deck (.nml, .deck, or &NAME groups)")
     p.add_argument("--json", metavar="FILE", help="write the results contract (JSON)")
     p.add_argument("--csv", metavar="FILE", help="write the points of a sweep, grid or level 2 (CSV)")
     p.add_argument("--quiet", action="store_true", help="only the closing summary")
     p.add_argument("--no-full", dest="full", action="store_false",
                    help="skip the full-output blocks of the first and converged trajectories")
     p.set_defaults(fn=cmd_run)
-    p = sub.add_parser("validate", help="check case files")
+    p = sub.add_parser("validate", help="check case files and NBODY decks")
     p.add_argument("cases", nargs="+")
     p.set_defaults(fn=cmd_validate)
     p = sub.add_parser("plugins", help="list installed plugins")
@@ -222,6 +288,15 @@ def main(argv=None) -> int:
     p = sub.add_parser("quantities", help="list the quantity catalogue")
     p.add_argument("--kind", choices=("input", "state", "vehicle"))
     p.set_defaults(fn=cmd_quantities)
+    p = sub.add_parser("import-nbody", help="convert an NBODY input deck (NAMELIST) to case YAML")
+    p.add_argument("deck")
+    p.add_argument("-o", "--output", metavar="CASE.yaml", help="write here (stacked cases: CASE-2.yaml, ...); "
+                   "default stdout")
+    p.set_defaults(fn=cmd_import_nbody)
+    p = sub.add_parser("export-nbody", help="write an NBODY input deck for a case")
+    p.add_argument("case")
+    p.add_argument("-o", "--output", metavar="DECK.nml", help="write here; default stdout")
+    p.set_defaults(fn=cmd_export_nbody)
     p = sub.add_parser("tui", help="open the terminal UI")
     p.add_argument("paths", nargs="*", default=[str(Path("cases"))])
     p.set_defaults(fn=cmd_tui)

@@ -141,7 +141,7 @@ _inp("kappa_dot0", "1/s", "1/s", "initial switching-function rate, eqs. (76)-(77
 _inp("lambda0", "kg s/m", "kg s/m", "initial primer magnitude (a scale factor)", "LAM, 357", 1.0)
 
 # --- trajectory (state) quantities ---------------------------------------------------
-_st("time", tq.Q_TIME, "s", "s", "flight time", "TIME, 18", 1e6, aliases=("t",))
+_st("time", tq.Q_TIME, "s", "s", "flight time", "TIME, 1507", 1e6, aliases=("t",))
 _st("r", tq.Q_R, "m", "m", "distance from the central body", "RADIUS 480, RMAG(1) 1255", 1e11,
     aliases=("radius",))
 _st("v", tq.Q_V, "m/s", "m/s", "speed (with an analytic capture, the modified speed of eq. (62))",
@@ -157,19 +157,19 @@ for i, ax in enumerate("xyz"):
     _st(f"v{ax}", tq.Q_VX + i, "m/s", "m/s", f"velocity, {ax} component", f"V{ax.upper()}, {490 + i}", 1e4)
 _st("mass", tq.Q_MASS, "kg", "kg", "vehicle mass", "RMASS, 2159", 1e3)
 _st("kappa", tq.Q_KAPPA, "1", "1", "switching function kappa = c lambda/m - lambda_m, eq. (47)",
-    "CAPPA", 10.0)
-_st("kappa_dot", tq.Q_KAPPA_DOT, "1/s", "1/s", "rate of kappa, eq. (84)", "DCAPPA", 1e-6)
+    "CAPPA, 305", 10.0)
+_st("kappa_dot", tq.Q_KAPPA_DOT, "1/s", "1/s", "rate of kappa, eq. (84)", "DCAPPA, 307", 1e-6)
 _st("energy", tq.Q_ENERGY, "m^2/s^2", "m^2/s^2", "two-body energy per unit mass", "ENERGY, 462", 1e8)
 _st("lambda", tq.Q_LAMBDA, "kg s/m", "kg s/m", "primer magnitude |Lambda|", "", 1.0)
 _st("lambda_m", tq.Q_LAMBDA_M, "1", "1", "mass adjoint lambda_m", "L7", 10.0)
-_st("psi", tq.Q_PSI, "rad", "deg", "thrust (primer) angle from the x axis", "PSI", 1.0)
+_st("psi", tq.Q_PSI, "rad", "deg", "thrust (primer) angle from the x axis", "PSI, 342", 1.0)
 _st("psi_dot", tq.Q_PSI_DOT, "rad/s", "deg/s", "rate of the primer angle", "DPSI, 478", 1e-6)
 _st("altitude", tq.Q_ALTITUDE, "m", "m", "distance above the central body's reference radius",
     "ALT, 1263", 1e5)
 for i, ax in enumerate("xyz"):
     _st(f"primer_over_lambda_m.{ax}", tq.Q_LV_OVER_LM_X + i, "kg s/m", "kg s/m",
         f"(Lambda/lambda_m), {ax} component: the flyby condition of eq. (69)",
-        f"{363 + i}" if i < 2 else "", 0.1)
+        f"LAMDAP({i + 1}), {363 + i}" if i < 2 else "", 0.1)
 
 # --- launch vehicles: Earth-fixed start, stage extras, atmospheric flight -----------------
 _EF = (("latitude", "rad", "deg", "launch-site north latitude phi (geocentric)", "LAT, 45", 1.0),
@@ -236,10 +236,10 @@ _veh("mass_ratio", "1", "1", "final over initial mass, all stages", "TOTAL MASS 
 _veh("payload_ratio", "1", "1",
      "payload ratio m_n/m0: final over initial mass less tankage k_t m_p and structure k_s "
      "(eqs. (2), (9), (10); launch vehicles l. 300-302); with the electric-spacecraft model the "
-     "net mass over the launch vehicle's reference mass m_n/m_ref, eq. (15)", "PAYLOAD, 437",
+     "net mass over the launch vehicle's reference mass m_n/m_ref, eq. (15)", "PAY, 437",
      lambda f: f.payload_ratio)
 _veh("delta_v", "m/s", "m/s", "ideal velocity increment, sum over stages of c ln(m_start/m_end)",
-     "DELV", lambda f: f.delta_v, 1e4)
+     "DELV, 477", lambda f: f.delta_v, 1e4)
 
 
 # --- electric spacecraft (workbench.engine.electric_vehicle; l. 1294-1357) -----------------
@@ -286,7 +286,7 @@ _veh("propulsion_mass_ratio", "1", "1", "propulsion-system mass over the initial
      "MPP/M1", _el(lambda e: e.budget.m_ps))
 _veh("launch_mass_ratio", "1", "1", "initial spacecraft mass over the reference mass m0/m_ref, "
      "eq. (16) or (19)", "M1/M0", _el(lambda e: e.m0_mref))
-_veh("efficiency", "1", "1", "thruster efficiency eta(c), eq. (4)", "ETAPOW", _el(lambda e: e.eta))
+_veh("efficiency", "1", "1", "thruster efficiency eta(c), eq. (4)", "ETAPOW, 435", _el(lambda e: e.eta))
 _veh("jet_power", "W", "kW", "initial jet power eta P_r = -mdot0 c^2/2 at 1 AU", "PJ",
      _el(lambda e: e.jet_power), 1e4)
 _veh("launch.soi_speed", "m/s", "m/s", "speed at the departure sphere of influence v_s,d, eq. (59)",

@@ -383,6 +383,27 @@ def _state_quantity(ctx, mapping, key, path):
     return q.name
 
 
+# the flyby condition (Lambda/lambda_m)_a = 0 of eq. (69) is the default target (l. 667)
+PRESET_DEFAULT_TARGETS = {"primer_over_lambda_m.x": 0.0, "primer_over_lambda_m.y": 0.0}
+
+
+def preset_fill(nopt: int, dims: int) -> tuple[list[str], list[str]]:
+    """(vary, match) that NOPT 1-5 fill automatically (Table IV, l. 653-669); empty lists
+    for 0, 6 and 7. The NBODY deck importer reads the order of DESIRE from here."""
+    axes = "xy" if dims == 2 else "xyz"
+    lam = ["costate.lambda_v.x", "costate.lambda_v.y", "costate.lambda_r.x", "costate.lambda_r.y"]
+    fill = {
+        1: ([f"costate.lambda_v.{a}" for a in axes] + [f"costate.lambda_r.{a}" for a in axes],
+            [f"v{a}" for a in axes] + list(axes)),
+        2: (lam, ["r", "v", "gamma", "theta"]),
+        3: (lam[:3], ["r", "v", "gamma"]),  # optimum-angle rendezvous: lambda_5 from eq. (68a)
+        4: (lam, ["r", "primer_over_lambda_m.x", "primer_over_lambda_m.y", "theta"]),  # flyby, (64), (67), (69)
+        5: (lam[:3], ["r", "primer_over_lambda_m.x", "primer_over_lambda_m.y"]),  # optimum-angle flyby
+    }
+    vary, match = fill.get(abs(nopt), ([], []))
+    return list(vary), list(match)
+
+
 def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spec:
     l1 = ctx.mapping(data, "level1", "level1")
     ctx.known(l1, ("preset", "nopt", "vary", "match", "tolerance", "erstar", "maxnum", "partials",
@@ -420,26 +441,7 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spe
     match_raw = l1.get("match", {})
     if not isinstance(match_raw, dict):
         ctx.fail(l1, "match", "level1.match", "expected a mapping quantity: target")
-    vary_auto: list[str] = []
-    match_auto: list[str] = []
-    axes = "xy" if dims == 2 else "xyz"
-    if nopt == 1:
-        vary_auto = [f"costate.lambda_v.{a}" for a in axes] + [f"costate.lambda_r.{a}" for a in axes]
-        match_auto = [f"v{a}" for a in axes] + list(axes)
-    elif nopt == 2:
-        vary_auto = ["costate.lambda_v.x", "costate.lambda_v.y", "costate.lambda_r.x", "costate.lambda_r.y"]
-        match_auto = ["r", "v", "gamma", "theta"]
-    elif nopt == 3:  # optimum-angle rendezvous: lambda_5 from eq. (68a) at departure
-        vary_auto = ["costate.lambda_v.x", "costate.lambda_v.y", "costate.lambda_r.x"]
-        match_auto = ["r", "v", "gamma"]
-    elif nopt == 4:  # flyby, eqs. (64), (67), (69): theta is the 4th end condition
-        vary_auto = ["costate.lambda_v.x", "costate.lambda_v.y", "costate.lambda_r.x", "costate.lambda_r.y"]
-        match_auto = ["r", "primer_over_lambda_m.x", "primer_over_lambda_m.y", "theta"]
-    elif nopt == 5:  # optimum-angle flyby: lambda_5 from eq. (68a)
-        vary_auto = ["costate.lambda_v.x", "costate.lambda_v.y", "costate.lambda_r.x"]
-        match_auto = ["r", "primer_over_lambda_m.x", "primer_over_lambda_m.y"]
-    # the flyby condition (Lambda/lambda_m)_a = 0 of eq. (69) is the default target (l. 667)
-    default_targets = {"primer_over_lambda_m.x": 0.0, "primer_over_lambda_m.y": 0.0}
+    vary_auto, match_auto = preset_fill(nopt, dims)
     if vary_auto and not first.coast:
         # all-propulsion (COAST=F): the initial flow rate or T/W replaces lambda_1 (Table IV note b)
         vary_auto[0] = f"stage[{first.index}].{first.thrust_input}"
@@ -459,14 +461,14 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spe
             ctx.fail(extra, i, f"level1.vary[{i + 1}]", f"{q.name!r} is varied twice")
         vary.append(q.name)
     for name in match_auto:
-        if name not in match_raw and name not in default_targets:
+        if name not in match_raw and name not in PRESET_DEFAULT_TARGETS:
             ctx.fail(l1, "match", "level1.match",
                      f"preset NOPT {nopt} needs a target for {name!r} (targets: {', '.join(match_auto)})")
     matches = []
     order = match_auto + [k for k in match_raw if Q.canonical(str(k)) not in match_auto]
     for key in order:
         if key not in match_raw:  # a preset's default target
-            matches.append(MatchSpec(key, default_targets[key], None, ctx.marks.line(l1, "match")))
+            matches.append(MatchSpec(key, PRESET_DEFAULT_TARGETS[key], None, ctx.marks.line(l1, "match")))
             continue
         try:
             q = Q.get(str(key))
