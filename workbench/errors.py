@@ -26,3 +26,14 @@ class CaseError(WorkbenchError):
 
 class PluginError(WorkbenchError):
     """An unknown or broken plugin."""
+
+
+def read_text(path, what: str) -> str:
+    """The text of an input file, or a :class:`WorkbenchError` naming it (``what``: "case
+    file", "deck")."""
+    from pathlib import Path
+
+    try:
+        return Path(path).read_text()
+    except OSError as exc:
+        raise WorkbenchError(f"{path}: cannot read the {what} ({exc.strerror})") from None

@@ -12,7 +12,7 @@ from pathlib import Path
 from types import MappingProxyType
 
 from .. import quantities as Q
-from ..errors import CaseError, PluginError, WorkbenchError
+from ..errors import CaseError, PluginError, read_text
 from ..options import validate as validate_options
 from ..registry import Registry, default_registry
 from ..units import UnitError, parse_value
@@ -150,12 +150,7 @@ class _Ctx:
 
 def load_case(path, registry: Registry | None = None) -> Case:
     """Read and validate a case file."""
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise WorkbenchError(f"{path}: cannot read the case file ({exc.strerror})") from None
-    return loads_case(text, str(path), registry)
+    return loads_case(read_text(path, "case file"), str(path), registry)
 
 
 def loads_case(text: str, file: str | None = None, registry: Registry | None = None) -> Case:

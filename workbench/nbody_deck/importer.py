@@ -41,11 +41,11 @@ from .. import quantities as Q
 from ..case.electric import CAPTURE_FIELDS, ELECTRIC_KEYS, LAUNCH_FIELDS, SPIRAL_FIELDS
 from ..case.loader import PRESET_DEFAULT_TARGETS, PRESETS, loads_case, preset_fill
 from ..case.model import Case
-from ..errors import CaseError, WorkbenchError
+from ..errors import CaseError, read_text
 from . import locations as L
 from . import namelist, variables
 from .namelist import Deck, Problem
-from .variables import BY_NAME, DAY, VARIABLES
+from .variables import BY_NAME, VARIABLES
 from .yamltext import dump, quantity
 
 PRESET_NAMES = {v: k for k, v in PRESETS.items()}
@@ -85,37 +85,31 @@ class DeckImport:
 
 def import_deck(path, registry=None) -> DeckImport:
     """Read and convert an NBODY deck file."""
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise WorkbenchError(f"{path}: cannot read the deck ({exc.strerror})") from None
-    return import_text(text, str(path), registry)
+    return import_text(read_text(path, "deck"), str(path), registry)
 
 
 def import_text(text: str, file: str = "deck", registry=None) -> DeckImport:
     deck = namelist.read(text, file)
-    deck_problems = list(deck.problems)
+    groups = list(_cases(deck))
+    starts = [line for _, _, line, _ in groups]
     cases = []
-    for k, group in enumerate(_cases(deck, deck_problems)):
-        state, points, line = group
-        conv = _Converter(state, points, deck, registry)
-        cases.append(conv.run(k, line, len(deck.data_sets)))
+    for k, (state, points, line, read_problems) in enumerate(groups):
+        # a problem of reading belongs to the case whose data sets hold its line
+        end = starts[k + 1] if k + 1 < len(starts) else float("inf")
+        read_problems += [p for p in deck.problems
+                          if (p.line or 0) < end and (k == 0 or (p.line or 0) >= line)]
+        conv = _Converter(state, points, deck, registry, read_problems)
+        cases.append(conv.run(k, line))
+    problems = [p for c in cases for p in c.problems]
     if not cases:
-        deck_problems.append(Problem(None, "", "no NAMELIST data set in the deck"))
-    problems = sorted(deck_problems + [p for c in cases for p in c.problems], key=lambda p: (p.line or 0))
-    for c in cases:  # problems of reading belong to the case whose lines hold them
-        c.problems = sorted(set(c.problems) | {p for p in deck.problems if _in_case(p, c, cases)},
-                            key=lambda p: (p.line or 0))
+        problems = list(deck.problems) + [Problem(None, "", "no NAMELIST data set in the deck")]
+    for c in cases:
         c.yaml = _header(file, c) + c.yaml
-    return DeckImport(file, cases, problems)
+    return DeckImport(file, cases, sorted(problems, key=_by_line))
 
 
-def _in_case(p, c, cases) -> bool:
-    starts = [x.line for x in cases]
-    i = cases.index(c)
-    end = starts[i + 1] if i + 1 < len(starts) else float("inf")
-    return p.line is None and i == 0 or p.line is not None and (c.line <= p.line < end or i == 0 and p.line < c.line)
+def _by_line(p: Problem):
+    return (p.line or 0, p.variable)
 
 
 # --- values of the deck, element by element -------------------------------------------------
@@ -210,24 +204,23 @@ def _unit_text(var) -> str:
     return f" ({unit})" if unit and unit != "1" else ""
 
 
-def _cases(deck: Deck, problems):
-    """(state, sweep points, first line) per case: NBODY's cases in the deck's order."""
+def _cases(deck: Deck):
+    """(state, sweep points, first line, problems of applying its data sets) per case, in the
+    deck's order: a data set after one with NSWEEP != 0 is a point of that manual sweep."""
     state = State()
     current = None
     for ds in deck.data_sets:
-        sweeping = current is not None and current[0].given("NSWEEP") and current[0].get("NSWEEP") != 0
+        sweeping = current is not None and current[0].get("NSWEEP") != 0
         resets = any(a.name == "NSWEEP" for a in ds.assignments)
         if sweeping and not resets:
-            point = []
-            for a in ds.assignments:
-                point.append((a, state.apply(a, problems)))
-            current[1].append(point)
+            current[1].append([(a, state.apply(a, current[3])) for a in ds.assignments])
             continue
-        for a in ds.assignments:
-            state.apply(a, problems)
         if current is not None:
             yield current
-        current = (state.copy(), [], ds.line)
+        problems: list[Problem] = []
+        for a in ds.assignments:
+            state.apply(a, problems)
+        current = (state.copy(), [], ds.line, problems)
     if current is not None:
         yield current
 
@@ -240,12 +233,20 @@ class _Skip(Exception):
 
 
 class _Converter:
-    def __init__(self, state: State, points, deck: Deck, registry):
+    def __init__(self, state: State, points, deck: Deck, registry, read_problems):
         self.s, self.points, self.deck, self.registry = state, points, deck, registry
         self.doc: dict = {}
         self.comments: dict = {}
-        self.origin: dict = {}  # key path tuple -> Problem-like (line, variable) of what wrote it
-        self.problems: list[Problem] = []
+        self.origin: dict = {}  # key path tuple -> (line, variable) of the deck item that wrote it
+        self.problems: list[Problem] = list(read_problems)
+        # a value that could not be read is reported once, not again for what follows from it
+        self.unreadable = {p.variable for p in read_problems}
+        # what the sections read from each other; set by the steps of run()
+        self.dims, self.body, self.no_aero, self.electric, self.earth_fixed = 2, "sun", True, False, False
+        self.nopt_of: dict[int, int] = {}
+        self.has_level1 = self.has_level2 = self.has_sweep = False
+        self.skip: set[str] = set()  # variables already reported, left out of simple()
+        self.line0 = 1
         self.targets: tuple[str, ...] = ()
 
     # -- helpers --
@@ -263,9 +264,13 @@ class _Converter:
             self.comments[tuple(path)] = comment
 
     def fail(self, line, variable, message):
-        self.problems.append(Problem(line, variable, message))
+        if variable not in self.unreadable:
+            self.problems.append(Problem(line, variable, message))
 
-    def value(self, name, unit, index=1):
+    def value(self, name, index=1, unit=None):
+        """A deck value as YAML, in the variable's unit (or ``unit``)."""
+        var = BY_NAME[name]
+        unit = unit or (Q.get(var.quantity).unit if var.quantity else var.unit)
         return quantity(self.s.get(name, index), unit)
 
     def line(self, name, index=None):
@@ -281,7 +286,8 @@ class _Converter:
         return self.line(name, index), (name if index is None else self.label(name, index))
 
     # -- the case --
-    def run(self, k, line, n_sets) -> ImportedCase:
+    def run(self, k, line) -> ImportedCase:
+        self.line0 = line
         title = self.deck.title
         name = title[0] if title else Path(self.deck.file).stem
         if k:
@@ -296,10 +302,10 @@ class _Converter:
             try:
                 step()
             except _Skip as skip:
-                self.problems.append(skip.problem)
+                self.fail(skip.problem.line, skip.problem.variable, skip.problem.message)
         self.order()
         text, case = self.load(name)
-        return ImportedCase(name, text, case, self.problems, line)
+        return ImportedCase(name, text, case, sorted(set(self.problems), key=_by_line), line)
 
     def order(self):
         """The keys in the order of the hand-written cases (the loader's own lists)."""
@@ -316,11 +322,8 @@ class _Converter:
 
     def unsupported(self):
         for var in VARIABLES:
-            if not var.unsupported:
-                continue
-            for i in self.s.indices(var.name):
-                if self.s.get(var.name, i) != var.default_at(i):
-                    self.fail(self.line(var.name, i), self.label(var.name, i), f"not converted: {var.unsupported}")
+            if var.unsupported and any(self.s.get(var.name, i) != var.default_at(i) for i in self.s.indices(var.name)):
+                self.fail(self.line(var.name), var.name, f"not converted: {var.unsupported}")
 
     def model(self):
         s = self.s
@@ -387,6 +390,7 @@ class _Converter:
                     self.fail(self.line(name, i), f"{name}({i})", f"the deck has {n} stage(s) (non-zero TB)")
         self.n_stages = n
         self.electric = any(s.given(v) and s.get(v) != BY_NAME[v].default for v in ELECTRIC_TRIGGERS)
+        self.launch_and_capture_checks()
         stages = []
         self.put(("vehicle", "stages"), stages)
         self.nopt_of = {}
@@ -395,7 +399,7 @@ class _Converter:
             try:
                 self.stage(i)
             except _Skip as skip:
-                self.problems.append(skip.problem)
+                self.fail(skip.problem.line, skip.problem.variable, skip.problem.message)
         self.vehicle_factors()
         if self.electric:
             self.electric_sections()
@@ -406,9 +410,9 @@ class _Converter:
         sp = ("vehicle", "stages", i - 1)
         tb = s.get("TB", i)
         if tb > 0:
-            self.put(sp + ("duration",), quantity(tb, "s"), f"TB({i})", self.line("TB", i), f"TB({i})")
+            self.put(sp + ("duration",), self.value("TB", i), f"TB({i})", self.line("TB", i), f"TB({i})")
         else:
-            self.put(sp + ("end_time",), quantity(-tb, "s"), f"TB({i})", self.line("TB", i),
+            self.put(sp + ("end_time",), quantity(-tb, BY_NAME["TB"].unit), f"TB({i})", self.line("TB", i),
                      f"TB({i}) < 0: the time of stages 1 to {i}")
         thrust = [v for v in ("TW", "PFLOW") if self.nonzero(v, i)]
         if i == 1 and self.nonzero("POWER"):
@@ -420,9 +424,9 @@ class _Converter:
                       f"{'' if thrust[0] == 'POWER' else f'({i})'} is given")
         form = thrust[0] if thrust else None
         if form == "TW":
-            self.put(sp + ("thrust_to_weight",), self.value("TW", "1", i), f"TW({i})", self.line("TW", i), f"TW({i})")
+            self.put(sp + ("thrust_to_weight",), self.value("TW", i), f"TW({i})", self.line("TW", i), f"TW({i})")
         elif form == "PFLOW":
-            self.put(sp + ("flow_rate",), self.value("PFLOW", "kg/s", i), f"PFLOW({i})", self.line("PFLOW", i),
+            self.put(sp + ("flow_rate",), self.value("PFLOW", i), f"PFLOW({i})", self.line("PFLOW", i),
                      f"PFLOW({i})")
         vmass = s.get("VMASS", i)
         if i == 1:
@@ -433,20 +437,22 @@ class _Converter:
             elif vmass <= 0:
                 self.fail(self.line("VMASS", 1), "VMASS(1)", f"expected the initial mass > 0 kg, got {vmass!r}")
             else:
-                self.put(sp + ("mass",), quantity(vmass, "kg"), "VMASS(1)", self.line("VMASS", 1),
+                self.put(sp + ("mass",), self.value("VMASS", 1), "VMASS(1)", self.line("VMASS", 1),
                          "VMASS(1)" if s.given("VMASS", 1) else "VMASS(1) default, l. 1296")
         elif vmass > 0:
-            self.put(sp + ("mass",), quantity(vmass, "kg"), f"VMASS({i})", self.line("VMASS", i), f"VMASS({i})")
+            self.put(sp + ("mass",), self.value("VMASS", i), f"VMASS({i})", self.line("VMASS", i), f"VMASS({i})")
         elif vmass < 0:
-            self.put(sp + ("mass_drop",), quantity(-vmass, "kg"), f"VMASS({i})", self.line("VMASS", i),
+            self.put(sp + ("mass_drop",), quantity(-vmass, BY_NAME["VMASS"].unit), f"VMASS({i})", self.line("VMASS", i),
                      f"VMASS({i}) < 0: mass dropped before stage {i}")
         if form or self.nonzero("ISP", i):
             isp = s.get("ISP", i)
             if form and isp <= 0:
-                self.fail(self.line("ISP", i) or self.line(form), f"ISP({i})", f"a thrusting stage needs "
-                          f"ISP({i}) > 0 s (l. 1300), got {isp!r}")
+                self.origin[sp + ("isp",)] = (self.line("ISP", i), f"ISP({i})")  # the loader's complaint is this
+                self.fail(self.line("ISP", i) or self.line(form, None if form == "POWER" else i), f"ISP({i})",
+                          f"a thrusting stage needs ISP({i}) > 0 s (l. 1300), "
+                          f"{'got ' + repr(isp) if s.given('ISP', i) else 'none given'}")
             else:
-                self.put(sp + ("isp",), quantity(isp, "s"), f"ISP({i})", self.line("ISP", i), f"ISP({i})")
+                self.put(sp + ("isp",), self.value("ISP", i), f"ISP({i})", self.line("ISP", i), f"ISP({i})")
         nopt = s.get("NOPT", i)
         if nopt != 0 and not form:
             self.fail(self.line("NOPT", i), f"NOPT({i})", "an optimally steered stage needs thrust: TW, PFLOW "
@@ -464,7 +470,7 @@ class _Converter:
                 if self.dims != 2:
                     self.fail(self.line("ALF"), "ALF", "the fixed thrust angles are for 2-dimensional cases (l. 1441)")
                 else:
-                    self.put(sp + ("fixed_angles",), [quantity(a, "deg") for a in s.array("ALF")], "ALF",
+                    self.put(sp + ("fixed_angles",), [quantity(a, BY_NAME["ALF"].unit) for a in s.array("ALF")], "ALF",
                              self.line("ALF"), "ALF: the primer picks among these, eq. (50)")
                     self.alpha_reference(sp)
         elif form:
@@ -477,11 +483,10 @@ class _Converter:
                          "ALFCOE, eq. (41): t_i s, a10 deg, a11 deg/s, a12 deg/s^2; ..., t_n")
             self.alpha_reference(sp)
         if self.nonzero("BETA"):
-            self.put(sp + ("beta",), self.value("BETA", "deg"), "BETA", self.line("BETA"), "BETA")
-        for name, key, unit in (("STEP", "step", "s"), ("REFA", "reference_area", "m^2"),
-                                ("AEXIT", "exit_area", "m^2")):
+            self.put(sp + ("beta",), self.value("BETA"), "BETA", self.line("BETA"), "BETA")
+        for name, key in (("STEP", "step"), ("REFA", "reference_area"), ("AEXIT", "exit_area")):
             if self.nonzero(name, i) and not (name != "STEP" and self.no_aero):
-                self.put(sp + (key,), self.value(name, unit, i), f"{name}({i})", self.line(name, i), f"{name}({i})")
+                self.put(sp + (key,), self.value(name, i), f"{name}({i})", self.line(name, i), f"{name}({i})")
 
     def alpha_reference(self, sp):
         if self.s.get("ALPHAC"):
@@ -491,7 +496,7 @@ class _Converter:
         where = ("vehicle", "electric") if self.electric else ("vehicle",)
         for var, plain, electric in (("KE", "tankage_factor", "tankage"), ("STRUCT", "structure_factor", "structure")):
             if self.s.given(var):
-                self.put(where + (electric if self.electric else plain,), self.value(var, "1"), var,
+                self.put(where + (electric if self.electric else plain,), self.value(var), var,
                          self.line(var), var)
         if self.s.given("ALFCOE") and not any(st.get("steering") == "specified"
                                               for st in self.doc["vehicle"]["stages"]):
@@ -500,6 +505,16 @@ class _Converter:
         if self.s.given("ALF") and not self.nopt_of:
             self.fail(self.line("ALF"), "ALF", "the fixed thrust angles are for stages with NOPT != 0; the deck "
                       "has none")
+
+    def launch_and_capture_checks(self):
+        for var in ("RRAT1", "VJET1", "K1"):
+            if self.s.given(var) and not self.nonzero("VB1"):
+                self.fail(self.line(var), var, "used only with the analytic high-thrust launch, VB1 > 0 "
+                          "(l. 1338-1345)")
+        for var in ("RRAT2", "VC2", "VJET2", "K2", "ECC2"):
+            if self.s.given(var) and not self.nonzero("VB2"):
+                self.fail(self.line(var), var, "used only with the analytic high-thrust capture, VB2 > 0 "
+                          "(l. 1347-1357)")
 
     def electric_sections(self):
         s = self.s
@@ -514,20 +529,12 @@ class _Converter:
         if spiral and self.nonzero("POWER"):
             self.fail(self.line("SPIR"), "SPIR", "the spiral escape is not allowed with POWER (l. 296)")
             spiral = False
-        for var in ("RRAT1", "VJET1", "K1"):
-            if s.given(var) and not launch:
-                self.fail(self.line(var), var, "used only with the analytic high-thrust launch, VB1 > 0 "
-                          "(l. 1338-1345)")
-        for var in ("RRAT2", "VC2", "VJET2", "K2", "ECC2"):
-            if s.given(var) and not capture:
-                self.fail(self.line(var), var, "used only with the analytic high-thrust capture, VB2 > 0 "
-                          "(l. 1347-1357)")
         self.sections = {("vehicle", "electric"): True, ("vehicle", "launch"): launch,
                          ("vehicle", "capture"): capture}
         if launch or spiral:
             key = ("vehicle", "launch" if launch else "spiral", "circular_speed")
             if s.given("VC1"):
-                self.put(key, self.value("VC1", "m/s"), "VC1", self.line("VC1"), "VC1")
+                self.put(key, self.value("VC1"), "VC1", self.line("VC1"), "VC1")
             elif launch:  # the loader asks for it with its own message
                 pass
         if spiral:
@@ -567,10 +574,9 @@ class _Converter:
             if s.given(v):
                 self.fail(self.line(v), v, "used only with MODEI = 4 (Earth-fixed input, l. 1385-1400)")
         if not s.given("R"):
-            raise _Skip(None, "R", "missing: the initial position R (and velocity V) of MODEI = 2 (l. 1372)")
-        for var, key, unit in (("R", "position", "m"), ("V", "velocity", "m/s")):
-            vec = [s.get(var, i) for i in (1, 2, 3)]
-            self.put(("initial_state", key), [quantity(x, unit) for x in vec], var, self.line(var), var)
+            raise _Skip(self.line0, "R", "missing: the initial position R (and velocity V) of MODEI = 2 (l. 1372)")
+        for var, key in (("R", "position"), ("V", "velocity")):
+            self.put(("initial_state", key), [self.value(var, i) for i in (1, 2, 3)], var, self.line(var), var)
 
     # -- costates --
     def costates(self):
@@ -581,10 +587,9 @@ class _Converter:
                 if s.given(var):
                     self.fail(self.line(var), var, "not used: PS != 0 selects the alternative set PS, DPS, KAPPA, "
                               "DKAPPA, LAM (l. 1433-1439)")
-            for var, key, unit in zip(alt, ("psi0", "psi_dot0", "kappa0", "kappa_dot0", "lambda0"),
-                                      ("deg", "deg/s", "1", "1/s", "kg s/m")):
+            for var, key in zip(alt, ("psi0", "psi_dot0", "kappa0", "kappa_dot0", "lambda0")):
                 if s.given(var):
-                    self.put(("costates", key), self.value(var, unit), var, self.line(var), var)
+                    self.put(("costates", key), self.value(var), var, self.line(var), var)
             return
         for var in alt[1:]:
             if s.given(var):
@@ -766,9 +771,8 @@ class _Converter:
             self.level2(z)
         if nsweep:
             self.manual_sweep(nsweep)
-        for var in ("PERT2", "TOL2"):
-            if s.given(var) and not self.has_level2:
-                self.fail(self.line(var), var, "used only by level 2 (IAA without SVALUE, l. 1514-1522)")
+        if s.given("PERT2") and not self.has_level2:
+            self.fail(self.line("PERT2"), "PERT2", "used only by level 2 (IAA without SVALUE, l. 1514-1522)")
         if s.given("IBB"):
             try:
                 q = L.quantity_at(s.get("IBB"), "IBB")
@@ -815,7 +819,6 @@ class _Converter:
                      f"IAA({i}), SVALUE({i})")
 
     def manual_sweep(self, nsweep):
-        s = self.s
         try:
             q = L.quantity_at(nsweep, "NSWEEP", self.targets)
         except L.LocationError as exc:
@@ -864,6 +867,7 @@ class _Converter:
         s = self.s
         if s.given("STEPS") and s.given("DELMAX"):
             self.fail(self.line("DELMAX"), "DELMAX", "enter only one of STEPS, DELMAX (l. 1465)")
+            self.skip.add("DELMAX")
             return
         if not s.given("STEPS") and not s.given("DELMAX"):
             self.put(("output", "interval"), quantity(50, "d"), comment="DELMAX default, 50 days (l. 1466)")
@@ -878,18 +882,18 @@ class _Converter:
             if var.name == "NDEM":
                 continue  # model.dimensions, written by model()
             head = var.key[0]
-            if head == "vehicle" and not self.electric:
-                self.fail(self.line(var.name), var.name, "not used without the electric-spacecraft model")
-                continue
+            if var.name in self.skip or head == "vehicle" and not self.electric:
+                continue  # reported by the section that reads it
             if head == "vehicle" and var.key[1] != "electric" and var.key[:2] not in \
                     [k for k, on in getattr(self, "sections", {}).items() if on]:
                 continue  # reported by electric_sections
             if head == "initial_state" and not self.earth_fixed:
                 continue  # reported by initial_state
             if head in sections and not sections[head]:
-                what = {"level1": "a level-1 problem (NOPT != 0, IA)", "level2": "level 2 (IAA without SVALUE)",
-                        "sweep": "a sweep (NSWEEP, or IAA with SVALUE)"}[head]
-                self.fail(self.line(var.name), var.name, f"used only with {what}")
+                what = {"level1": "a level-1 problem (NOPT != 0 or IA, l. 1489-1512)",
+                        "level2": "level 2 (IAA without SVALUE, l. 1514-1522)",
+                        "sweep": "a sweep (NSWEEP, or IAA with SVALUE, l. 1524-1544)"}[head]
+                self.fail(self.line(var.name), var.name, f"used only by {what}")
                 continue
             if var.name == "ERRBAR" and self.doc.get("sweep", {}).get("scheme") == "manual":
                 self.fail(self.line(var.name), var.name, "used only by the automatic sweep (l. 1202)")
@@ -907,15 +911,21 @@ class _Converter:
     # -- YAML and its check by the case loader --
     def load(self, name) -> tuple[str, Case | None]:
         file = self.deck.file  # the case comes from the deck; its own YAML lines are traced back below
+        dropped = set()
         for _ in range(40):
             text = dump(self.doc, self.comments)
             try:
                 return text, loads_case(text, file, self.registry)
             except CaseError as exc:
                 path = self._source(exc.key)
+                if path is not None and _render(path) in dropped:
+                    return text, None  # a value that is missing because it was reported
                 if path is None:
-                    self.fail(None, "", f"the converted case does not load: {exc.detail}")
+                    if exc.key not in dropped:  # not the consequence of a value reported and dropped
+                        self.fail(None, "", f"the converted case does not load: "
+                                  f"{exc.key + ': ' if exc.key else ''}{exc.detail}")
                     return text, None
+                dropped.add(_render(path))
                 line, variable = self.origin[path]
                 self.fail(line, variable, exc.detail)
                 self._drop(path)

@@ -131,8 +131,10 @@ def read(text: str, file: str = "deck") -> Deck:
             break
         spans.append((m.group(1), m.end(), end.start(), _line_at(masked, m.start())))
         pos = end.end()
-    if not spans:  # the input list as the manual prints it: one data set, no group markers
+    if not spans and "=" in masked:  # the input list as the manual prints it: one data set, no groups
         spans = [("", 0, len(masked), 1)]
+    if not spans:
+        return Deck(file, tuple(c for c in comments if c), (), tuple(problems))
     first_line = spans[0][3]
     title = tuple(c for c in comments[:first_line - 1] if c) if spans[0][0] else ()
     for prev_end, (_, start, _, _) in zip([0] + [s[2] for s in spans], spans):
