@@ -1,4 +1,4 @@
-"""Fixtures of the deck tests: the bundled decks, imported once per session."""
+"""Fixtures of the deck tests: the bundled decks, imported once for the whole test run."""
 
 from pathlib import Path
 

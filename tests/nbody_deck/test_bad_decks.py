@@ -72,6 +72,13 @@ def test_the_good_deck_has_no_problems():
     ("EREF=1.E-3, 2.E-3", "EREF: EREF is a single value (l. 1456), got 2 values"),
     ("RRAT1=0.5", "RRAT1: used only with the analytic high-thrust launch, VB1 > 0 (l. 1338-1345)"),
     ("X=-", "X: cannot read the value '-' (not a Fortran constant)"),
+    ("KAPPA=29", "KAPPA: not used: the alternative set PS, DPS, KAPPA, DKAPPA, LAM needs PS != 0 (l. 1439)"),
+    ("LOOKX=479, ENDX=2", "ENDX(1): expected -1 (end the flight), 0 (continue) or 1 (end the stage) "
+                          "(l. 1478-1480), got 2"),
+    ("NSWEEP=418", "NSWEEP: the manual sweep has no later data set with a new value of the sweep parameter "
+                   "(fig. 2)"),
+    ("NBVP=2", "NBVP: expected a stage with NOPT != 0, where the boundary-value problem starts (l. 1500; "
+               "NOPT != 0: 1), got 2"),
 ])
 def test_one_bad_item_is_reported_and_the_rest_converts(item, message):
     result = import_text(deck(item), "bad.nml")
@@ -90,6 +97,14 @@ def test_a_wrong_typed_value_leaves_the_rest_as_the_good_deck():
     assert bad.messages() == ["bad.nml:13: WEIGHT(3): expected a number, got True"]
     diffs = differences(case_data(good), case_data(bad.cases[0].case))
     assert diffs == [f"level1.match[2].weight: {good.level1.match[2].weight!r} != None"]
+
+
+def test_ps_selects_the_alternative_set_and_lamda_is_not_used():
+    result = import_text(deck("PS=52.8, KAPPA=208"), "bad.nml")
+    assert result.messages() == ["bad.nml:14: LAMDA: not used: PS != 0 selects the alternative set PS, DPS, KAPPA, "
+                                 "DKAPPA, LAM (l. 1433-1439)"]
+    inputs = result.cases[0].case.inputs
+    assert result.cases[0].case.costate_form == "alternative" and inputs["kappa0"] == 208.0
 
 
 def test_a_loader_check_is_traced_back_to_the_deck_variable():

@@ -246,6 +246,7 @@ class _Converter:
         self.nopt_of: dict[int, int] = {}
         self.has_level1 = self.has_level2 = self.has_sweep = False
         self.skip: set[str] = set()  # variables already reported, left out of simple()
+        self.sections: dict = {}  # vehicle sections of the electric model -> present
         self.line0 = 1
         self.targets: tuple[str, ...] = ()
 
@@ -652,9 +653,14 @@ class _Converter:
     def level1(self):
         s = self.s
         nopt, first = 0, None
-        if s.given("NBVP"):
-            first = s.get("NBVP")
-            nopt = self.nopt_of.get(first, 0)
+        nbvp = s.get("NBVP") if s.given("NBVP") else None
+        if nbvp is not None and nbvp not in self.nopt_of:
+            self.fail(self.line("NBVP"), "NBVP", f"expected a stage with NOPT != 0, where the boundary-value problem "
+                      f"starts (l. 1500; NOPT != 0: {', '.join(map(str, self.nopt_of)) or 'none'}), got {nbvp}")
+            self.skip.add("NBVP")
+            nbvp = None
+        if nbvp is not None:
+            first, nopt = nbvp, self.nopt_of[nbvp]
         elif self.nopt_of:
             first = min(self.nopt_of)
             nopt = self.nopt_of[first]
@@ -676,8 +682,8 @@ class _Converter:
             self.put(l1 + ("preset",), PRESET_NAMES[nopt], f"NOPT({first})", nline, f"NOPT = {nopt}")
         elif nopt:
             self.put(l1 + ("nopt",), nopt, f"NOPT({first})", nline, f"NOPT = {nopt}")
-        if s.given("NBVP"):
-            self.put(l1 + ("nbvp",), s.get("NBVP"), "NBVP", self.line("NBVP"), "NBVP")
+        if nbvp is not None:
+            self.put(l1 + ("nbvp",), nbvp, "NBVP", self.line("NBVP"), "NBVP")
         self.origin.setdefault(l1, (nline or self.line("IA") or self.line("IB"), f"NOPT({first})" if first else "IA"))
         _, auto = preset_fill(nopt, self.dims)
         if auto:
@@ -884,9 +890,8 @@ class _Converter:
             head = var.key[0]
             if var.name in self.skip or head == "vehicle" and not self.electric:
                 continue  # reported by the section that reads it
-            if head == "vehicle" and var.key[1] != "electric" and var.key[:2] not in \
-                    [k for k, on in getattr(self, "sections", {}).items() if on]:
-                continue  # reported by electric_sections
+            if head == "vehicle" and not self.sections.get(var.key[:2]):
+                continue  # reported by launch_and_capture_checks
             if head == "initial_state" and not self.earth_fixed:
                 continue  # reported by initial_state
             if head in sections and not sections[head]:
