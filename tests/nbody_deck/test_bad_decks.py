@@ -70,6 +70,7 @@ def test_the_good_deck_has_no_problems():
      "SPIR: give the escape spiral (SPIR) or the high-thrust launch (VB1), not both (l. 1331-1345)"),
     ("LAMDA(9)=1", "LAMDA: LAMDA is 7 elements (l. 1429), got element 9"),
     ("EREF=1.E-3, 2.E-3", "EREF: EREF is a single value (l. 1456), got 2 values"),
+    ("VC1=7795", "VC1: used only with the analytic launch (VB1 > 0) or the escape spiral (SPIR = T) (l. 1336, 1344)"),
     ("RRAT1=0.5", "RRAT1: used only with the analytic high-thrust launch, VB1 > 0 (l. 1338-1345)"),
     ("X=-", "X: cannot read the value '-' (not a Fortran constant)"),
     ("KAPPA=29", "KAPPA: not used: the alternative set PS, DPS, KAPPA, DKAPPA, LAM needs PS != 0 (l. 1439)"),

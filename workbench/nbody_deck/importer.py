@@ -512,6 +512,9 @@ class _Converter:
             if self.s.given(var) and not self.nonzero("VB1"):
                 self.fail(self.line(var), var, "used only with the analytic high-thrust launch, VB1 > 0 "
                           "(l. 1338-1345)")
+        if self.s.given("VC1") and not (self.nonzero("VB1") or self.s.get("SPIR")):
+            self.fail(self.line("VC1"), "VC1", "used only with the analytic launch (VB1 > 0) or the escape spiral "
+                      "(SPIR = T) (l. 1336, 1344)")
         for var in ("RRAT2", "VC2", "VJET2", "K2", "ECC2"):
             if self.s.given(var) and not self.nonzero("VB2"):
                 self.fail(self.line(var), var, "used only with the analytic high-thrust capture, VB2 > 0 "
@@ -534,10 +537,8 @@ class _Converter:
                          ("vehicle", "capture"): capture}
         if launch or spiral:
             key = ("vehicle", "launch" if launch else "spiral", "circular_speed")
-            if s.given("VC1"):
+            if s.given("VC1"):  # else the loader asks for it
                 self.put(key, self.value("VC1"), "VC1", self.line("VC1"), "VC1")
-            elif launch:  # the loader asks for it with its own message
-                pass
         if spiral:
             self.doc["vehicle"].setdefault("spiral", {})
             self.origin[("vehicle", "spiral")] = self.where("SPIR")
