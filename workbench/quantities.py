@@ -215,6 +215,11 @@ _inp("vehicle.structure_factor", "1", "1", "structure factor k_s: structure over
      "STRUCT, 446", 0.1)
 
 
+# --- trajectory quantities: the providers' compiled kernels (built-ins and plugins), registered
+# before the vehicle quantities so that a COMMON location names the state quantity first
+load_providers()
+
+
 # --- vehicle quantities (from a whole flight) ----------------------------------------
 def _veh(name, si, unit, text, nbody, fn, scale=1.0):
     register(Quantity(name, "vehicle", si, unit, text, nbody, scale, evaluate=fn))
@@ -227,10 +232,10 @@ _veh("mass_ratio", "1", "1", "final over initial mass, all stages", "TOTAL MASS 
 _veh("payload_ratio", "1", "1",
      "payload ratio m_n/m0: final over initial mass less tankage k_t m_p and structure k_s "
      "(eqs. (2), (9), (10); launch vehicles l. 300-302); with the electric-spacecraft model the "
-     "net mass over the launch vehicle's reference mass m_n/m_ref, eq. (15)", "PAYLOAD, 437",
+     "net mass over the launch vehicle's reference mass m_n/m_ref, eq. (15)", "PAY, 437",
      lambda f: f.payload_ratio)
 _veh("delta_v", "m/s", "m/s", "ideal velocity increment, sum over stages of c ln(m_start/m_end)",
-     "DELV", lambda f: f.delta_v, 1e4)
+     "DELV, 477", lambda f: f.delta_v, 1e4)
 
 
 # --- electric spacecraft (workbench.engine.electric_vehicle; l. 1294-1357) -----------------
@@ -277,7 +282,7 @@ _veh("propulsion_mass_ratio", "1", "1", "propulsion-system mass over the initial
      "MPP/M1", _el(lambda e: e.budget.m_ps))
 _veh("launch_mass_ratio", "1", "1", "initial spacecraft mass over the reference mass m0/m_ref, "
      "eq. (16) or (19)", "M1/M0", _el(lambda e: e.m0_mref))
-_veh("efficiency", "1", "1", "thruster efficiency eta(c), eq. (4)", "ETAPOW", _el(lambda e: e.eta))
+_veh("efficiency", "1", "1", "thruster efficiency eta(c), eq. (4)", "ETAPOW, 435", _el(lambda e: e.eta))
 _veh("jet_power", "W", "kW", "initial jet power eta P_r = -mdot0 c^2/2 at 1 AU", "PJ",
      _el(lambda e: e.jet_power), 1e4)
 _veh("launch.soi_speed", "m/s", "m/s", "speed at the departure sphere of influence v_s,d, eq. (59)",
@@ -300,6 +305,3 @@ for _key, _text, _nbody in (
         ("retro_speed", "optimum retro speed v_r, T_vr of eq. (70d)", "TRAVB2, 362")):
     _veh(f"transversality.{_key}", "1", "1", f"transversality condition for the {_text}: 0 at the optimum",
          _nbody, _el(lambda e, k=_key: e.transversality[k]))
-
-
-load_providers()

@@ -37,7 +37,8 @@ class NbodyRK4:
 
     def __init__(self, eref=1e-4, erlimt=None, max_steps=100000, error_test="state"):
         self.eref = eref
-        self.erlimt = erlimt if erlimt is not None else 3.0 * eref
+        # 3 EREF; at NBODY's default EREF exactly NBODY's default ERLIMT, 3e-4 (l. 1456-1457)
+        self.erlimt = erlimt if erlimt is not None else (3.0e-4 if eref == 1e-4 else 3.0 * eref)
         self.max_steps = max_steps
         self.sens = int(error_test == "all")
 
