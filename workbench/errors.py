@@ -13,8 +13,14 @@ class CaseError(WorkbenchError):
     Reads ``cases/x.yaml:14: vehicle.stages[1].isp: expected a number > 0, got 'fast'``.
     """
 
+    # a message quoting a huge value (a 10 000-item list given for a number) keeps its
+    # start, where the reason is, and its end, where the value ends
+    MAX_MESSAGE = 600
+
     def __init__(self, message: str, *, file: str | None = None, line: int | None = None,
                  key: str | None = None):
+        if len(message) > self.MAX_MESSAGE:
+            message = f"{message[:400]} ... ({len(message) - 550} characters left out) ... {message[-150:]}"
         self.file, self.line, self.key, self.detail = file, line, key, message
         where = ""
         if file:

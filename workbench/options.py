@@ -11,6 +11,8 @@ from typing import Any
 
 from .units import UnitError, parse_value
 
+INT_LIMIT = 2**63 - 1  # the largest integer a compiled (int64) kernel argument holds
+
 
 @dataclass(frozen=True)
 class Option:
@@ -24,6 +26,7 @@ class Option:
     description: str = ""
     required: bool = False
     plugin_kind: str = ""  # a str option naming an installed plugin of this kind (e.g. "atmospheres")
+    finite: bool = True  # a float option refuses NaN and infinity unless this is False
 
     def describe(self) -> str:
         parts = [self.type.__name__]
@@ -61,10 +64,12 @@ class Option:
         if self.type is int:
             if isinstance(raw, bool) or not isinstance(raw, int):
                 raise ValueError(f"expected an integer, got {raw!r}")
+            if abs(raw) > INT_LIMIT:  # compiled kernels take 64-bit integers
+                raise ValueError(f"expected an integer of magnitude at most {INT_LIMIT}, got {raw!r}")
             value = raw
         else:
             try:
-                value = parse_value(raw, self.unit)
+                value = parse_value(raw, self.unit, finite=self.finite)
             except UnitError as exc:
                 raise ValueError(str(exc)) from None
         if self.low is not None and value < self.low:

@@ -8,7 +8,8 @@ Built-in plugins are registered exactly as a third-party package registers its o
     my-rk = "my_package.integrators:MyRK"
 
 Listing names reads only the entry-point metadata; a plugin is imported when it is used
-or described. A plugin that fails to import is reported as a warning and skipped.
+or described. A plugin that fails to import (whatever it raises, ``SystemExit`` included)
+is reported as broken, and skipped where plugins are listed.
 """
 
 from __future__ import annotations
@@ -50,6 +51,8 @@ class Registry:
         """The plugin class; an unknown name lists the installed ones."""
         if kind not in self._eps:
             raise PluginError(f"unknown plugin kind {kind!r} (kinds: {', '.join(KINDS)})")
+        if not isinstance(name, str):
+            raise PluginError(f"expected a {kind[:-1]} plugin name, got {name!r}")
         key = (kind, name)
         if key in self._loaded:
             return self._loaded[key]
@@ -59,8 +62,12 @@ class Registry:
             raise PluginError(f"unknown {kind[:-1]} plugin {name!r} (installed: {installed})")
         try:
             cls = ep.load()
-        except Exception as exc:  # a broken third-party plugin must not stop the program
-            raise PluginError(f"{kind[:-1]} plugin {name!r} ({ep.value}) failed to load: {exc}") from exc
+        except KeyboardInterrupt:
+            raise
+        except BaseException as exc:  # noqa: BLE001 - a broken third-party plugin must not stop the
+            # program, not even one that calls sys.exit() at import (SystemExit is no Exception)
+            raise PluginError(f"{kind[:-1]} plugin {name!r} ({ep.value}) failed to load: "
+                              f"{type(exc).__name__}: {exc}") from None
         self._loaded[key] = cls
         return cls
 

@@ -86,18 +86,26 @@ def same_dimension(a: str, b: str) -> bool:
     return parse_unit(a)[1] == parse_unit(b)[1]
 
 
-def parse_value(raw, unit: str) -> float:
+def parse_value(raw, unit: str, finite: bool = True) -> float:
     """An SI float from a case-file value for a quantity whose SI unit is ``unit``.
 
     A bare number is taken in ``unit`` (the quantity's own unit, e.g. deg for angles);
     a string ``"<number> <unit>"`` is converted, after checking that its dimension is
     that of ``unit`` (angles and plain numbers are interchangeable only through rad).
     Fortran-style exponents (``1.49597893D11``) are accepted.
+
+    With ``finite`` (every quantity of a case) NaN, infinity and numbers beyond the float
+    range (``1e999``, ``.inf``, or a value whose conversion to SI overflows) are refused:
+    a bound check such as ``value <= 0`` is false for NaN and would let it through.
     """
     if isinstance(raw, bool):
         raise UnitError(f"expected a number, got {raw!r}")
     if isinstance(raw, (int, float)):
-        return to_si(raw, unit)
+        try:
+            value = to_si(raw, unit)
+        except OverflowError:  # an integer beyond the float range
+            raise UnitError(f"expected a finite number, got an integer of {len(str(abs(raw)))} digits") from None
+        return _checked(value, raw, finite)
     if not isinstance(raw, str):
         raise UnitError(f"expected a number or '<number> <unit>', got {raw!r}")
     m = _VALUE_RE.match(raw)
@@ -106,9 +114,15 @@ def parse_value(raw, unit: str) -> float:
     number = float(m.group(1).replace("D", "e").replace("d", "e"))
     given = m.group(2)
     if not given:
-        return to_si(number, unit)
+        return _checked(to_si(number, unit), raw, finite)
     f_given, d_given = parse_unit(given)
     f_want, d_want = parse_unit(unit)
     if d_given != d_want:
         raise UnitError(f"unit {given!r} does not fit a quantity in {unit or 'no unit'!r}")
-    return number * f_given
+    return _checked(number * f_given, raw, finite)
+
+
+def _checked(value: float, raw, finite: bool) -> float:
+    if finite and not math.isfinite(value):
+        raise UnitError(f"expected a finite number, got {raw!r}")
+    return value

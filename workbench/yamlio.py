@@ -2,6 +2,13 @@
 
 The safe loader builds plain dicts, lists and scalars; a side table maps each key path
 (a tuple of keys and list indices) to its 1-based line number.
+
+Every malformed text ends in a :class:`~workbench.errors.CaseError` with a line, within
+bounded time and memory: characters YAML does not allow (control characters), keys that
+are lists or mappings, numbers too long to read, nesting deeper than :data:`MAX_DEPTH`
+levels, and aliases whose expansion would exceed :data:`MAX_EXPANDED_NODES` nodes (the
+"billion laughs": a few lines of anchors that expand to 10^9 strings when printed or
+copied) are refused while the text is composed, before anything is built from it.
 """
 
 from __future__ import annotations
@@ -10,9 +17,77 @@ import yaml
 
 from .errors import CaseError
 
+# A case nests five or six levels (level1 > match > gamma > target); 64 leaves room for any
+# honest file and keeps PyYAML's recursive composer and constructor far from Python's
+# recursion limit (three frames per level).
+MAX_DEPTH = 64
+# Nodes after expanding every alias. The bundled cases have a few hundred; a grid of
+# thousands of values stays far below. Each alias adds the size of what it points to, so
+# an alias bomb is refused after composing a few hundred nodes, in milliseconds.
+MAX_EXPANDED_NODES = 100_000
+# Digits of an integer scalar: anything longer is beyond a float (1.8e308) anyway, and
+# Python refuses to convert more than 4300 digits.
+MAX_INT_DIGITS = 400
+
+
+def _line(mark) -> int | None:
+    return mark.line + 1 if mark is not None else None
+
 
 class _MarkedLoader(yaml.SafeLoader):
-    """SafeLoader that records the line of every mapping key and sequence item."""
+    """SafeLoader that records the line of every mapping key and sequence item, and
+    refuses deep nesting and alias expansion beyond the limits while composing."""
+
+    def __init__(self, stream):
+        super().__init__(stream)
+        self._marks = []
+        self._objects = []
+        self._depth = 0
+        self._expanded = 0  # nodes composed so far, aliases counted by what they expand to
+        self._sizes: dict[int, int] = {}  # id(node) -> expanded size of the node's subtree
+
+    def _count(self, n: int, mark) -> None:
+        self._expanded += n
+        if self._expanded > MAX_EXPANDED_NODES:
+            raise CaseError(f"the aliases expand to more than {MAX_EXPANDED_NODES} values (an alias bomb?); "
+                            "write the values out or use fewer aliases", line=_line(mark))
+
+    def compose_node(self, parent, index):
+        if self.check_event(yaml.AliasEvent):
+            mark = self.peek_event().start_mark
+            node = super().compose_node(parent, index)
+            # an alias to a node still being composed is recursive: the constructor refuses it
+            self._count(self._sizes.get(id(node), 1), mark)
+            return node
+        mark = self.peek_event().start_mark
+        if self._depth >= MAX_DEPTH:
+            raise CaseError(f"nesting deeper than {MAX_DEPTH} levels", line=_line(mark))
+        start = self._expanded
+        self._depth += 1
+        try:
+            node = super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+        self._count(1, mark)
+        self._sizes[id(node)] = self._expanded - start
+        return node
+
+    def construct_object(self, node, deep=False):
+        try:
+            return super().construct_object(node, deep)
+        except (CaseError, yaml.YAMLError):
+            raise
+        except (ValueError, OverflowError, TypeError, RecursionError) as exc:
+            # a scalar the YAML types cannot hold (e.g. a date like 2024-02-30)
+            raise CaseError(f"cannot read the value {_brief(node)}: {exc}", line=_line(node.start_mark)) from None
+
+
+def _brief(node) -> str:
+    """The scalar text of a node, shortened for a message."""
+    if not isinstance(node, yaml.ScalarNode):
+        return "(a collection)"
+    text = node.value
+    return repr(text if len(text) <= 40 else text[:37] + "...")
 
 
 def _construct_mapping(loader, node, deep=False):
@@ -20,10 +95,18 @@ def _construct_mapping(loader, node, deep=False):
     out = {}
     for key_node, value_node in node.value:
         key = loader.construct_object(key_node, deep=True)
+        line = key_node.start_mark.line + 1
+        if isinstance(key, (list, dict, set)):
+            kind = {list: "a list", dict: "a mapping", set: "a set"}[type(key)]
+            raise CaseError(f"a key must be a name, got {kind}", line=line)
+        try:
+            hash(key)
+        except TypeError:
+            raise CaseError(f"a key must be a name, got {type(key).__name__}", line=line) from None
         if key in out:
-            raise CaseError(f"duplicate key {key!r}", line=key_node.start_mark.line + 1)
+            raise CaseError(f"duplicate key {key!r}", line=line)
         out[key] = loader.construct_object(value_node, deep=True)
-        loader._marks.append((id(out), key, key_node.start_mark.line + 1))
+        loader._marks.append((id(out), key, line))
     loader._marks.append((id(out), None, node.start_mark.line + 1))
     loader._objects.append(out)
     return out
@@ -38,8 +121,16 @@ def _construct_sequence(loader, node, deep=False):
     return out
 
 
+def _construct_int(loader, node):
+    digits = sum(ch.isdigit() for ch in str(node.value))
+    if digits > MAX_INT_DIGITS:
+        raise CaseError(f"a number of {digits} digits is out of range", line=_line(node.start_mark))
+    return yaml.SafeLoader.construct_yaml_int(loader, node)
+
+
 _MarkedLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
 _MarkedLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _construct_sequence)
+_MarkedLoader.add_constructor("tag:yaml.org,2002:int", _construct_int)
 
 
 class Marks:
@@ -51,25 +142,43 @@ class Marks:
 
     def line(self, container, key=None) -> int | None:
         """Line of ``container[key]`` (or of the container itself when key is None)."""
-        line = self._lines.get((id(container), key))
+        try:
+            line = self._lines.get((id(container), key))
+        except TypeError:  # an unhashable key asked for: the container's own line
+            line = None
         if line is None and key is not None:
             line = self._lines.get((id(container), None))
         return line
 
 
+def _reader_error(exc: yaml.reader.ReaderError, text: str) -> CaseError:
+    """A character YAML does not allow, located by line and column."""
+    before = text[:exc.position]
+    line = before.count("\n") + 1
+    column = exc.position - (before.rfind("\n") + 1) + 1
+    char = exc.character
+    code = f"#x{char:04x}" if isinstance(char, int) else repr(char)
+    return CaseError(f"YAML: character {code} at column {column} is not allowed ({exc.reason}); "
+                     "control characters must be written as escapes in double quotes", line=line)
+
+
 def load(text: str, file: str | None = None):
-    """Parse YAML text; returns (data, marks). Syntax errors become CaseError."""
-    loader = _MarkedLoader(text)
-    loader._marks = []
-    loader._objects = []
+    """Parse YAML text; returns (data, marks). Every malformed text becomes a CaseError."""
+    loader = None
     try:
+        loader = _MarkedLoader(text)  # the reader checks every character here
         data = loader.get_single_data()
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
-        raise CaseError(f"YAML syntax: {exc.problem or exc}", file=file,
-                        line=mark.line + 1 if mark else None) from None
+        raise CaseError(f"YAML syntax: {exc.problem or exc}", file=file, line=_line(mark)) from None
+    except yaml.reader.ReaderError as exc:
+        err = _reader_error(exc, text)
+        raise CaseError(err.detail, file=file, line=err.line) from None
     except CaseError as exc:
         raise CaseError(exc.detail, file=file, line=exc.line) from None
+    except RecursionError:  # a deeper stack than MAX_DEPTH allows for (should not happen)
+        raise CaseError(f"nesting too deep to read (at most {MAX_DEPTH} levels)", file=file) from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
     return data, Marks(loader._marks, loader._objects)

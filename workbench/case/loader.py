@@ -135,6 +135,9 @@ class _Ctx:
             block = {"use": block}
         if not isinstance(block, dict) or "use" not in block:
             self.fail(mapping, key, path, f"expected a mapping with 'use: <{kind[:-1]} name>'")
+        if not isinstance(block["use"], str):
+            self.fail(block, "use", f"{path}.use", f"expected a {kind[:-1]} plugin name (installed: "
+                      f"{', '.join(registry.names(kind)) or 'none'}), got {block['use']!r}")
         try:
             cls = registry.get(kind, block["use"])
         except PluginError as exc:
@@ -148,20 +151,58 @@ class _Ctx:
         return PluginUse(block["use"], MappingProxyType(opts))
 
 
-def load_case(path, registry: Registry | None = None) -> Case:
-    """Read and validate a case file."""
+# A case is a few kilobytes; a larger file is not a case (and would cost time and memory)
+MAX_CASE_BYTES = 1 << 20
+
+
+def read_case_text(path) -> str:
+    """The text of a case file: UTF-8 (a byte-order mark is allowed), at most
+    :data:`MAX_CASE_BYTES`; a file that is neither says where it goes wrong."""
     path = Path(path)
     try:
-        text = path.read_text()
+        with open(path, "rb") as fh:
+            raw = fh.read(MAX_CASE_BYTES + 1)
     except OSError as exc:
         raise WorkbenchError(f"{path}: cannot read the case file ({exc.strerror})") from None
-    return loads_case(text, str(path), registry)
+    if len(raw) > MAX_CASE_BYTES:
+        raise CaseError(f"larger than {MAX_CASE_BYTES >> 10} KiB: not a case file", file=str(path))
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line_start = raw.rfind(b"\n", 0, exc.start) + 1
+        raise CaseError(f"not UTF-8 text: byte 0x{raw[exc.start]:02x} at column {exc.start - line_start + 1} "
+                        f"cannot be decoded (save the file as UTF-8)", file=str(path),
+                        line=raw.count(b"\n", 0, exc.start) + 1) from None
+
+
+def load_case(path, registry: Registry | None = None) -> Case:
+    """Read and validate a case file."""
+    return loads_case(read_case_text(path), str(Path(path)), registry)
 
 
 def loads_case(text: str, file: str | None = None, registry: Registry | None = None) -> Case:
-    """Validate case text (``file`` names it in messages)."""
+    """Validate case text (``file`` names it in messages).
+
+    Bad input raises :class:`~workbench.errors.CaseError` (or another
+    :class:`~workbench.errors.WorkbenchError`); an unexpected exception of the checks
+    themselves is reported the same way, naming the file and the section being read,
+    so that one odd file never stops ``workbench validate`` or the TUI's case list."""
+    if len(text) > MAX_CASE_BYTES:
+        raise CaseError(f"larger than {MAX_CASE_BYTES >> 10} KiB: not a case file", file=file)
     registry = registry or default_registry()
     data, marks = load_yaml(text, file)
+    try:
+        return _case(data, marks, file, registry)
+    except WorkbenchError:
+        raise
+    except (TypeError, ValueError, KeyError, IndexError, AttributeError, OverflowError, RecursionError) as exc:
+        # not reached by any known input (the fuzz test in tests/core looks for them);
+        # a message still beats a traceback
+        raise CaseError(f"cannot validate this case ({type(exc).__name__}: {exc}); please report it",
+                        file=file) from None
+
+
+def _case(data, marks, file, registry) -> Case:
     ctx = _Ctx(file, marks)
     if not isinstance(data, dict):
         raise CaseError("a case file is a YAML mapping with keys " + ", ".join(TOP_KEYS), file=file, line=1)
@@ -395,7 +436,7 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spe
             ctx.fail(l1, "nopt", "level1.nopt", f"expected an integer -7..7 (Table IV), got {nopt!r}")
     else:
         preset = l1.get("preset", "free")
-        if preset not in PRESETS:
+        if not isinstance(preset, str) or preset not in PRESETS:
             ctx.fail(l1, "preset", "level1.preset", f"expected one of {', '.join(PRESETS)}, got {preset!r}")
         nopt = PRESETS[preset]
     forced_fd = nopt < 0
@@ -657,7 +698,7 @@ def _sweep(ctx, data, inputs, level1, level2) -> SweepSpec:
     """``sweep:`` (l. 1183-1220, 1524-1544): manual, automatic, multidimensional, or a grid."""
     sw = ctx.mapping(data, "sweep", "sweep")
     scheme = sw.get("scheme")
-    if scheme not in SWEEP_KEYS:
+    if not isinstance(scheme, str) or scheme not in SWEEP_KEYS:
         ctx.fail(sw, "scheme" if "scheme" in sw else None, "sweep.scheme",
                  f"expected one of {', '.join(SWEEP_KEYS)}, got {scheme!r}")
     ctx.known(sw, _SWEEP_COMMON + SWEEP_KEYS[scheme], "sweep")

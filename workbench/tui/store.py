@@ -14,7 +14,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..case import loads_case
+from ..case import load_case
 from ..case.model import Case
 from ..errors import WorkbenchError
 
@@ -44,7 +44,7 @@ class CaseEntry:
 
 def load_entry(path: Path, registry=None) -> CaseEntry:
     try:
-        return CaseEntry(path, loads_case(path.read_text(), str(path), registry), None)
+        return CaseEntry(path, load_case(path, registry), None)
     except WorkbenchError as exc:
         return CaseEntry(path, None, str(exc))
     except OSError as exc:
