@@ -2,8 +2,11 @@
 
 Data (full-output blocks, the one-line summary, tables) go to stdout, diagnostics to
 stderr. Exit codes: 0 converged (or a single trajectory completed), 1 not converged or
-failed, 2 bad input (the message names file, line, key and the valid choices),
-130 interrupted (the best result so far is still written).
+failed, 2 bad input (the message names file, line, key and the valid choices; an output
+path that cannot be written is found before the run), 3 the run ended but a results file
+could not be written where asked (the message names the fallback file it went to),
+130 interrupted by Ctrl-C, SIGTERM or SIGHUP (the best result so far is still written;
+a second signal aborts at once, and never leaves a truncated file).
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ from . import __version__
 from . import quantities as Q
 from . import report
 from .errors import WorkbenchError
+from .outfiles import check_writable, write_with_fallback
 from .registry import KINDS, default_registry
 
 out = Console(highlight=False, soft_wrap=True)
@@ -91,6 +95,70 @@ def _summary_table(first) -> Table:
     return t
 
 
+# signals that stop a run as Ctrl-C does: a terminal closed (SIGHUP), a batch system's or
+# a container's stop (SIGTERM)
+STOP_SIGNALS = tuple(getattr(signal, n) for n in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, n))
+EXIT_NOT_WRITTEN = 3  # the run ended, but a results file went to the fallback (or to stdout)
+
+
+class _StopRequest:
+    """The first stop signal asks the run to stop after the current trajectory (everything
+    solved is kept and written); a second one aborts at once (KeyboardInterrupt). Output
+    files are written atomically, so an abort never leaves a truncated one."""
+
+    def __init__(self):
+        self.flag = False
+        self._old = {}
+
+    def __call__(self, signum, frame):
+        if self.flag:
+            raise KeyboardInterrupt
+        self.flag = True
+        name = signal.Signals(signum).name
+        err.print(f"{'interrupt' if name == 'SIGINT' else name}: stopping after the current trajectory "
+                  f"(again to abort)")
+
+    def __enter__(self):
+        for sig in STOP_SIGNALS:
+            self._old[sig] = signal.signal(sig, self)
+        return self
+
+    def __exit__(self, *exc):
+        for sig, old in self._old.items():
+            signal.signal(sig, old)
+        return False
+
+
+def _outputs(args, result) -> list[tuple[str, str, object]]:
+    """(option, path, text function) of each output file asked for."""
+    out = []
+    if args.json:
+        out.append(("--json", args.json, result.json_text if result else None))
+    if args.csv:
+        out.append(("--csv", args.csv, result.csv_text if result else None))
+    return out
+
+
+def _write_outputs(args, result) -> tuple[list[str], bool]:
+    """Write the output files: (messages for stderr, all written where asked)."""
+    notes, ok = [], True
+    for option, path, text_of in _outputs(args, result):
+        text = text_of()
+        where, reason = write_with_fallback(path, text)
+        if where is None:
+            ok = False
+            notes.append(f"error: cannot write {path} ({reason}), nor a fallback file; "
+                         f"the {option[2:].upper()} follows on standard output")
+            sys.stdout.write(text)
+            sys.stdout.flush()
+        elif reason:
+            ok = False
+            notes.append(f"error: cannot write {path} ({reason}); written to {where} instead")
+        else:
+            notes.append(f"{'results' if option == '--json' else 'points table'} written to {path}")
+    return notes, ok
+
+
 def cmd_run(args) -> int:
     from .runners import run
 
@@ -99,15 +167,13 @@ def cmd_run(args) -> int:
     except WorkbenchError as exc:
         err.print(f"error: {exc}")
         return 2
-    stop = {"flag": False}
-
-    def on_sigint(signum, frame):
-        if stop["flag"]:
-            raise KeyboardInterrupt
-        stop["flag"] = True
-        err.print("interrupt: stopping after the current trajectory (again to abort)")
-
-    old = signal.signal(signal.SIGINT, on_sigint)
+    for option, path, _ in _outputs(args, None):  # before the run, not after it
+        try:
+            check_writable(path)
+        except WorkbenchError as exc:
+            err.print(f"error: {option} {exc}")
+            return 2
+    stop = _StopRequest()
     err.print(f"{case.name}  [{case.mode}]  {case.file}")
     table = None
     live = None
@@ -134,17 +200,30 @@ def cmd_run(args) -> int:
         if live is None:
             out.print("  ".join(report.summary_row(rec)))
 
-    try:
-        result = run(case, observer=observer, should_stop=lambda: stop["flag"])
-    except WorkbenchError as exc:
-        err.print(f"error: {exc}")
-        return 2
-    finally:
-        if live is not None:
-            live.stop()
-        signal.signal(signal.SIGINT, old)
-    if stop["flag"] and result.status not in ("converged", "completed"):
-        result.status = "cancelled"
+    with stop:
+        try:
+            result = run(case, observer=observer, should_stop=lambda: stop.flag)
+        except WorkbenchError as exc:
+            err.print(f"error: {exc}")
+            return 2
+        finally:
+            if live is not None:
+                live.stop()
+        if stop.flag and result.status not in ("converged", "completed"):
+            result.status = "cancelled"
+        # the files first: a report that cannot be printed (a closed pipe) loses nothing
+        notes, written = _write_outputs(args, result)
+        _print_result(args, case, result)
+        for note in notes:
+            err.print(note)
+    if not written:
+        return EXIT_NOT_WRITTEN
+    if result.status == "cancelled":
+        return 130
+    return 0 if result.converged else 1
+
+
+def _print_result(args, case, result) -> None:
     body = dict(case.forces[0].options).get("body", "sun")
     if not args.quiet and args.full:
         flights = [("FIRST TRAJECTORY", result.first_flight)]
@@ -181,15 +260,6 @@ def cmd_run(args) -> int:
     if h:
         out.print(f"payload ratio: {h['payload_ratio']:.7f}  delta-v: {h['delta_v']:.3f} m/s  "
                   f"final mass: {h['final_mass']:.5f} kg")
-    if args.json:
-        result.write_json(args.json)
-        err.print(f"results written to {args.json}")
-    if args.csv:
-        result.write_csv(args.csv)
-        err.print(f"points table written to {args.csv}")
-    if result.status == "cancelled":
-        return 130
-    return 0 if result.converged else 1
 
 
 def cmd_tui(args) -> int:

@@ -134,6 +134,8 @@ def _stage_of(flight, t, start: bool = False) -> int:
 def full_output(flight, steps: int = 0, body: str = "SUN") -> list[str]:
     """Blocks at the start, every ``steps`` steps, at print times, at interrupts and at
     stage ends, with the interrupt and stage lines of the examples."""
+    if not flight.params:  # a flight that failed before its first stage started
+        return [f"NO TRAJECTORY: {flight.message}"]
     out: list[str] = []
     stage_end = {round(s.t_end, 6): s for s in flight.stages}
     headed: set[int] = set()

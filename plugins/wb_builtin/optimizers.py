@@ -54,7 +54,7 @@ class NbodyUnivariate:
         for cycle in range(1, self.max_cycles + 1):
             before = best
             best, _ = univariate_cycle(lambda z, b: l2.evaluate(z, toward=b), best, steps,
-                                       lambda c, b: c.score < b.score, point=lambda e: e.z)
+                                       lambda c, b: c.score < b.score, point=lambda e: e.z, skipped=l2.check)
             if best is before and np.any(np.abs(steps) > resolution):
                 steps *= self.search_shrink
                 continue  # stepped over the optimum: refine before comparing

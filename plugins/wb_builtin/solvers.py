@@ -73,10 +73,9 @@ class NbodyHybrid:
     def _newton(self, problem, ev):
         """One linear-correction cycle from ``ev`` (which has G): True on improvement."""
         chi = 1.0
-        try:
-            step = np.linalg.solve(ev.G, problem.targets - ev.y)
-        except np.linalg.LinAlgError:
-            step = np.linalg.lstsq(ev.G, problem.targets - ev.y, rcond=None)[0]
+        step = _newton_step(ev.G, problem.targets - ev.y)
+        if step is None:
+            return ev, False  # G is not finite or has no usable least-squares solution
         for _ in range(self.max_cutbacks + 1):
             if problem.integrated:
                 trial = problem.evaluate(ev.x + chi * step, partials=True, flag="N")
@@ -112,10 +111,16 @@ class NbodyHybrid:
             return t
 
         while used[0] < budget:
+            tried = used[0]
             ev, reached = univariate_cycle(trial, ev, steps, lambda c, b: c.tau < b.tau,
-                                           may_try=lambda: used[0] < budget, done=lambda b: b.tau < erstar)
+                                           may_try=lambda: used[0] < budget, done=lambda b: b.tau < erstar,
+                                           skipped=problem.check)
             if reached:
                 return ev, True
+            if used[0] == tried:
+                # every increment is lost against X (after a Newton step to X ~ -6e24, say):
+                # shrinking them further tries nothing either; the search has failed
+                break
             steps *= self.search_shrink
             if ev.tau < 0.5 * start_tau:
                 return ev, True
@@ -126,9 +131,8 @@ class NbodyHybrid:
         for _ in range(self.last_ditch_runs):
             if ev.G is None:
                 break
-            try:
-                step = np.linalg.solve(ev.G, problem.targets - ev.y)
-            except np.linalg.LinAlgError:
+            step = _newton_step(ev.G, problem.targets - ev.y, exact=True)
+            if step is None:
                 break
             ev = problem.evaluate(ev.x + step, partials=True, flag="P")
             if ev.tau < best.tau:
@@ -136,6 +140,24 @@ class NbodyHybrid:
             if ev.tau < tol:
                 return SolverOutcome(True, f"converged in the last-ditch mode: tau = {ev.tau:.3g}", ev)
         return SolverOutcome(False, f"both schemes bogged down; best tau = {best.tau:.3g}", best)
+
+
+def _newton_step(G, residual, exact=False):
+    """dX of eq. (98) with chi = 1: G^-1 (Y-bar - Y); the least-squares step where G is
+    singular (unless ``exact``); None where G or the residual is not finite or LAPACK
+    fails (SVD not converging), or the step is not finite."""
+    if G is None or not (np.all(np.isfinite(G)) and np.all(np.isfinite(residual))):
+        return None
+    try:
+        step = np.linalg.solve(G, residual)
+    except np.linalg.LinAlgError:
+        if exact:
+            return None
+        try:
+            step = np.linalg.lstsq(G, residual, rcond=None)[0]
+        except np.linalg.LinAlgError:
+            return None
+    return step if np.all(np.isfinite(step)) else None
 
 
 def problem_scale(problem, j):

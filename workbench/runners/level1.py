@@ -28,6 +28,7 @@ from .. import quantities as Q
 from ..case.model import Case, Level1Spec
 from ..engine.flight import Flight, FlightModel
 from ..registry import Registry
+from .faults import NUMERICAL_FAULTS, PluginFault, RunControl, fault_text, fly_guarded, guarded_plugin_call
 from .result import Result, RunRecord
 
 TWO_PI = 2.0 * math.pi
@@ -50,16 +51,28 @@ class SolverOutcome:
     best: Evaluation | None
 
 
-class BudgetExhausted(Exception):
+class BudgetExhausted(RunControl):
     """MAXNUM trajectories flown."""
 
 
-class Cancelled(Exception):
+class Cancelled(RunControl):
     """should_stop() became true."""
 
 
-class Faltered(Exception):
+class Faltered(RunControl):
     """A point's level-1 iteration used its allowance of runs without converging."""
+
+
+class Stalled(RunControl):
+    """:data:`IDLE_LIMIT` search steps in a row without a new trajectory: the iteration no
+    longer moves X (its increments are lost against X, or it asks for X it has flown)."""
+
+
+# Search steps in a row that fly nothing before an iteration counts as stalled. MAXNUM
+# bounds the steps that fly; this bounds the others (a univariate search whose increments
+# vanish against X = -6e24 tries nothing and would loop forever). Far above the few
+# cached re-evaluations an honest solver makes between two trajectories.
+IDLE_LIMIT = 1000
 
 
 def default_weight(q: Q.Quantity, target: float) -> float:
@@ -97,6 +110,7 @@ class Level1Problem:
         self.point_start = 0  # trajectories before the current point
         self.point_limit: int | None = None  # runs (one-line records) allowed for the current point
         self.point_records = 0  # records before the current point
+        self._idle = 0  # search steps since the last trajectory (see check)
 
     # -- points of level 2 and sweeps -----------------------------------------------------
     def set_parameters(self, values) -> None:
@@ -170,19 +184,31 @@ class Level1Problem:
     def budget_left(self) -> int:
         return self.spec.maxnum - self.trajectories
 
+    def check(self) -> None:
+        """A search step that flies no trajectory: honour a stop request, and end an
+        iteration that has made :data:`IDLE_LIMIT` such steps in a row (:class:`Stalled`)."""
+        if self.should_stop():
+            raise Cancelled()
+        self._idle += 1
+        if self._idle > IDLE_LIMIT:
+            raise Stalled()
+
     def _fly(self, x, sens=()):
         if self.should_stop():
             raise Cancelled()
         if self.budget_left() <= 0:
             raise BudgetExhausted()
-        flight = self.model.fly(self.inputs(x), sens)
+        self._idle = 0
+        flight = fly_guarded(self.model, self.inputs(x), sens)
         self.trajectories += 1
         self.rhs_evaluations += flight.rhs_evaluations
         self.steps += flight.steps
-        if not flight.ok:
-            y = np.full(len(self.outputs), np.nan)
-        else:
-            y = np.array([flight.value(n) for n in self.outputs])
+        y = np.full(len(self.outputs), np.nan)
+        if flight.ok:
+            try:
+                y = np.array([flight.value(n) for n in self.outputs])
+            except NUMERICAL_FAULTS as exc:  # an end value that cannot be formed: a failed flight
+                flight.ok, flight.message = False, f"numerical fault in the end values ({fault_text(exc)})"
         return flight, y
 
     def evaluate(self, x, partials: bool = False, flag: str = "", record: bool = True,
@@ -197,6 +223,7 @@ class Level1Problem:
             if partials and last.G is None and not self.integrated and math.isfinite(last.tau):
                 last.G = self._finite_difference_G(x, last.y, last.tau)
             if not partials or last.G is not None:
+                self.check()  # nothing flown: a stop request and the stall limit still apply
                 self._note(last)
                 return last
         if record and self.point_limit is not None and len(self.records) - self.point_records >= self.point_limit:
@@ -288,19 +315,39 @@ def build(case: Case, registry: Registry, observer=None, should_stop=None,
 
 
 def solve(problem: Level1Problem, solver, x0) -> tuple[str, str]:
-    """Run the solver from ``x0``: ("converged" | "not-converged", message). A point that
-    falters (:meth:`Level1Problem.begin_point` limit) is not converged; MAXNUM
-    (:class:`BudgetExhausted`) and cancellation (:class:`Cancelled`) propagate."""
+    """Run the solver from ``x0``: ("converged" | "not-converged" | "failed", message).
+
+    A point that falters (:meth:`Level1Problem.begin_point` limit) or stalls (:class:`Stalled`)
+    is not converged; a numerical fault inside the solver (a LAPACK error on a singular G)
+    fails it, with the best trajectory kept. MAXNUM (:class:`BudgetExhausted`), cancellation
+    (:class:`Cancelled`) and a solver that raises anything else (:class:`PluginFault`,
+    named by the plugin) propagate."""
     if not problem.names:  # nothing to iterate: the trajectory is the solution
-        problem.evaluate(np.asarray(x0, dtype=float))
+        ev = problem.evaluate(np.asarray(x0, dtype=float))
+        if not ev.flight.ok:
+            return "failed", f"the trajectory failed: {ev.flight.message}"
         return "converged", "single trajectory"
+    name = problem.spec.solver.name if problem.spec.solver else type(solver).__name__
     try:
-        outcome = solver.solve(problem, np.asarray(x0, dtype=float))
+        outcome = guarded_plugin_call("solver", name, solver.solve, problem, np.asarray(x0, dtype=float))
     except Faltered:
         best = problem.best
         return "not-converged", (f"the iteration faltered: {problem.point_limit} runs, "
                                  f"best tau = {best.tau:.3g}" if best else "the iteration faltered")
+    except Stalled:
+        return "not-converged", (f"the iteration stalled: {IDLE_LIMIT} search steps without a new "
+                                 f"trajectory (the increments are lost against X){_best_tau(problem)}")
+    except NUMERICAL_FAULTS as exc:
+        return "failed", (f"solver plugin {name!r} stopped on a numerical fault ({fault_text(exc)})"
+                          f"{_best_tau(problem)}")
+    if not isinstance(outcome, SolverOutcome):
+        raise PluginFault(f"solver plugin {name!r} returned {type(outcome).__name__}, not a SolverOutcome")
     return ("converged" if outcome.converged else "not-converged"), outcome.message
+
+
+def _best_tau(problem: Level1Problem) -> str:
+    best = problem.best
+    return f"; best tau = {best.tau:.3g}, its trajectory is kept" if best is not None else ""
 
 
 def result_of(problem: Level1Problem, case: Case, mode: str, status: str, message: str, t0: float,
@@ -339,4 +386,6 @@ def run_level1(case: Case, registry: Registry, observer=None, should_stop=None) 
         status, message = "not-converged", f"MAXNUM = {case.level1.maxnum} trajectories reached"
     except Cancelled:
         status, message = "cancelled", "cancelled; the best trajectory is kept"
+    except PluginFault as exc:
+        status, message = "failed", f"{exc}{_best_tau(problem)}"
     return result_of(problem, case, "level1", status, message, t0)

@@ -28,7 +28,8 @@ import numpy as np
 from .. import quantities as Q
 from ..case.model import Case, Level2Spec
 from ..registry import Registry
-from .level1 import BudgetExhausted, Cancelled, Evaluation
+from .faults import NUMERICAL_FAULTS, PluginFault, fault_text, guarded_plugin_call
+from .level1 import IDLE_LIMIT, BudgetExhausted, Cancelled, Evaluation, Stalled
 from .points import PointRunner, points_result
 from .result import Result, SweepPoint
 
@@ -102,6 +103,8 @@ class Level2Problem:
         """
         z = self.clip(z)
         while True:
+            if not np.all(np.isfinite(z)):
+                return None  # an optimizer's step gone non-finite: no level 1 to solve there
             ev = self._attempt(z, accept=depth >= self.spec.max_cutbacks or not self.solved)
             if ev is not _TOO_FAR:
                 return ev
@@ -112,6 +115,11 @@ class Level2Problem:
             near = self._nearest(z)
             if self.evaluate(0.5 * (near.z + z), None, depth) is None:
                 return None
+
+    def check(self) -> None:
+        """A step of the optimizer that evaluates nothing (its increment vanished against Z):
+        honour a stop request, count toward the stall limit (:meth:`Level1Problem.check`)."""
+        self.runner.problem.check()
 
     def score(self, z) -> float:
         """The minimized function of scipy optimizers: -Gamma (maximize) or Gamma; a level-1
@@ -125,8 +133,10 @@ class Level2Problem:
     def _attempt(self, z, accept: bool):
         for ev in self.solved:  # the search comes back to points it has solved: not flown again
             if np.array_equal(ev.z, z):
+                self.check()  # a step that flies nothing: stop requests, the stall limit
                 return ev
         if tuple(z) in self.failed:
+            self.check()
             return None
         r = self.runner
         x_est = self.estimate(z)
@@ -180,9 +190,21 @@ def _show(values: dict) -> str:
 
 
 def optimize(runner: PointRunner, spec: Level2Spec, optimizer, fixed=None, x_start=None, z_start=None):
-    """Run one level-2 optimization: (status, message, Level2Problem)."""
+    """Run one level-2 optimization: (status, message, Level2Problem).
+
+    A numerical fault inside the optimizer fails the optimization (the Z solved so far are
+    kept); any other exception of the optimizer plugin is a :class:`PluginFault` naming it."""
     l2 = Level2Problem(runner, spec, fixed, x_start, z_start)
-    outcome = optimizer.optimize(l2)
+    name = spec.optimizer.name if spec.optimizer else type(optimizer).__name__
+    try:
+        outcome = guarded_plugin_call("optimizer", name, optimizer.optimize, l2)
+    except NUMERICAL_FAULTS as exc:
+        return "failed", f"optimizer plugin {name!r} stopped on a numerical fault ({fault_text(exc)})", l2
+    except Stalled:
+        return "not-converged", (f"the optimization stalled: {IDLE_LIMIT} steps in a row asked only for Z "
+                                 "already solved or failed"), l2
+    if not isinstance(outcome, OptimizerOutcome):
+        raise PluginFault(f"optimizer plugin {name!r} returned {type(outcome).__name__}, not an OptimizerOutcome")
     return ("converged" if outcome.converged else "not-converged"), outcome.message, l2
 
 
@@ -203,6 +225,8 @@ def run_level2(case: Case, registry: Registry, observer=None, should_stop=None) 
         status, message = "not-converged", f"MAXNUM = {runner.problem.spec.maxnum} trajectories reached"
     except Cancelled:
         status, message = "cancelled", "cancelled; the solutions so far are kept"
+    except PluginFault as exc:
+        status, message = "failed", f"{exc}; the solutions so far are kept"
     return points_result(runner, case, "level2", status, message, t0, _best(runner, spec))
 
 

@@ -143,15 +143,19 @@ class PointRunner:
 
 
 def points_result(runner: PointRunner, case, mode: str, status: str, message: str, t0: float,
-                  best: SweepPoint | None) -> Result:
+                  best: SweepPoint | None, keep_best: bool = True) -> Result:
     """The results contract of a run of points: the trajectory, solution (X and Z), achieved
     Y and criterion of ``best`` (level 2's optimum, a sweep's last point); every point in
-    ``points``."""
+    ``points``. Without a solved point (the start failed, or was interrupted) the best
+    trajectory of the latest point is kept, as level 1 keeps its best (``keep_best``
+    False: none, for a grid, whose points are independent)."""
+    fallback = best is None or best.evaluation is None
     result = result_of(runner.problem, case, mode, status, message, t0,
-                       best=best.evaluation if best is not None else None, first=runner.first)
-    if best is None or best.evaluation is None:
-        result.final_flight = None
-        result.solution, result.achieved = {}, {}
+                       best=None if fallback else best.evaluation, first=runner.first)
+    if fallback:
+        if not keep_best or runner.problem.best is None:
+            result.final_flight = None
+            result.solution, result.achieved = {}, {}
     else:
         result.solution = dict(best.solution)
         result.achieved = dict(best.achieved)

@@ -34,12 +34,15 @@ Level 2 and sweeps add:
 from __future__ import annotations
 
 import csv
+import io
 import json
 import math
 from dataclasses import dataclass, field
 from typing import Any
 
 from .. import quantities as Q
+from ..outfiles import finite_json, write_atomic
+from .faults import NUMERICAL_FAULTS
 from ..units import from_si
 
 
@@ -162,11 +165,14 @@ class Result:
         return len(self.records)
 
     def headline(self) -> dict:
+        """Payload ratio, delta-v, final mass and mass ratio of the final flight; a figure
+        that cannot be formed (the zero masses of a flight that failed at its start) is NaN."""
         f = self.final_flight
         if f is None:
             return {}
-        return {"payload_ratio": f.payload_ratio, "delta_v": f.delta_v, "final_mass": f.final_mass,
-                "mass_ratio": f.final_mass / f.initial_mass}
+        return {"payload_ratio": _figure(lambda: f.payload_ratio), "delta_v": _figure(lambda: f.delta_v),
+                "final_mass": _figure(lambda: f.final_mass),
+                "mass_ratio": _figure(lambda: f.final_mass / f.initial_mass)}
 
     def to_json(self) -> dict:
         f = self.final_flight
@@ -183,7 +189,7 @@ class Result:
             "achieved": {k: dict(_valunit(k, v), target=_disp(k, self.targets.get(k, math.nan)))
                          for k, v in self.achieved.items()},
         }
-        out.update({k: _num(v) for k, v in self.headline().items()})
+        out.update(self.headline())  # NaN where not finite: json_text writes null and says so
         if f is not None:
             out["stages"] = [{"index": s.index, "delta_v": _num(s.delta_v), "mass_ratio": s.mass_ratio,
                               "t_start": s.t_start, "t_end": s.t_end} for s in f.stages]
@@ -200,27 +206,42 @@ class Result:
                          "rhs_evaluations": self.rhs_evaluations, "steps": self.steps}
         return out
 
-    def write_csv(self, path) -> None:
+    def csv_text(self) -> str:
         """The points table (sweeps, grids, level 2) as CSV, values in display units."""
-        from pathlib import Path
-
         rows = [p.csv_row() for p in self.points]
         columns: list[str] = []
         for row in rows:
             columns.extend(k for k in row if k not in columns)
-        Path(path).parent.mkdir(parents=True, exist_ok=True)
-        with open(path, "w", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=columns or ["index"])
-            w.writeheader()
-            w.writerows(rows)
+        buf = io.StringIO(newline="")
+        w = csv.DictWriter(buf, fieldnames=columns or ["index"])
+        w.writeheader()
+        w.writerows(rows)
+        return buf.getvalue()
+
+    def json_text(self) -> str:
+        """The results contract as JSON text: strict JSON, so a value that is not finite
+        (the payload ratio of a failed flight, a NaN that escaped a kernel) is ``null``,
+        and the message says which values those are."""
+        data, nulls = finite_json(self.to_json())
+        if nulls:
+            shown = ", ".join(nulls[:6]) + (f" and {len(nulls) - 6} more" if len(nulls) > 6 else "")
+            data["message"] = f"{data['message']}; not finite, written as null: {shown}"
+        return json.dumps(data, indent=2, allow_nan=False) + "\n"
+
+    def write_csv(self, path) -> None:
+        """:meth:`csv_text` written atomically (:func:`workbench.outfiles.write_atomic`)."""
+        write_atomic(path, self.csv_text())
 
     def write_json(self, path) -> None:
-        from pathlib import Path
+        """:meth:`json_text` written atomically (:func:`workbench.outfiles.write_atomic`)."""
+        write_atomic(path, self.json_text())
 
-        Path(path).parent.mkdir(parents=True, exist_ok=True)
-        with open(path, "w") as fh:
-            json.dump(self.to_json(), fh, indent=2)
-            fh.write("\n")
+
+def _figure(fn) -> float:
+    try:
+        return float(fn())
+    except NUMERICAL_FAULTS:
+        return math.nan
 
 
 def _num(v):

@@ -6,6 +6,8 @@ import time
 
 from ..case.model import Case
 from ..engine.flight import FlightModel
+from ..errors import WorkbenchError
+from .faults import PluginFault, fault_text, fly_guarded
 from ..registry import Registry, default_registry
 from .level1 import run_level1
 from .result import Result
@@ -15,7 +17,7 @@ def run_trajectory(case: Case, registry: Registry, observer=None, should_stop=No
     """A single trajectory (NBODY with an empty IA list, l. 653)."""
     t0 = time.perf_counter()
     model = FlightModel(case, registry)
-    flight = model.fly(dict(case.inputs))
+    flight = fly_guarded(model, dict(case.inputs))
     return Result(status="completed" if flight.ok else "failed", message=flight.message,
                   case_name=case.name, case_file=case.file, mode="trajectory", trajectories=1,
                   rhs_evaluations=flight.rhs_evaluations, steps=flight.steps,
@@ -23,7 +25,20 @@ def run_trajectory(case: Case, registry: Registry, observer=None, should_stop=No
 
 
 def run(case: Case, registry: Registry | None = None, observer=None, should_stop=None) -> Result:
-    """Run a case: level 1 if it has a boundary-value problem, else one trajectory."""
+    """Run a case: level 1 if it has a boundary-value problem, else one trajectory.
+
+    Never raises but for bad input (:class:`~workbench.errors.WorkbenchError`) and
+    KeyboardInterrupt: the runners turn faults into results that keep what they solved;
+    what still escapes them (a mode plugin's own exception, a fault while the problem is
+    set up) is a ``failed`` result naming it."""
+    t0 = time.perf_counter()
     registry = registry or default_registry()
-    mode = registry.get("modes", case.mode)()
-    return mode.run(case, registry, observer, should_stop)
+    try:
+        mode = registry.get("modes", case.mode)()
+        return mode.run(case, registry, observer, should_stop)
+    except WorkbenchError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - a result with the reason, not a traceback
+        reason = str(exc) if isinstance(exc, PluginFault) else f"mode plugin {case.mode!r} raised {fault_text(exc)}"
+        return Result(status="failed", message=reason, case_name=case.name, case_file=case.file,
+                      mode=case.mode, wall_s=time.perf_counter() - t0)

@@ -27,7 +27,8 @@ import numpy as np
 from ..case.model import Case, SweepSpec
 from ..registry import Registry
 from ..report import g, parameters_text, shown, unit_suffix
-from .level1 import BudgetExhausted, Cancelled
+from .faults import NUMERICAL_FAULTS, PluginFault, fault_text
+from .level1 import IDLE_LIMIT, BudgetExhausted, Cancelled, Stalled
 from .level2 import optimize, optimizer_of
 from .points import PointRunner, extrapolate, points_result
 from .result import Result, SweepPoint
@@ -51,6 +52,14 @@ def run_sweep(case: Case, registry: Registry, observer=None, should_stop=None) -
                                             f"{len(sweep_points(runner))} points kept")
     except Cancelled:
         status, message = "cancelled", f"cancelled; the {len(sweep_points(runner))} points solved are kept"
+    except Stalled:
+        status, message = "not-converged", (f"the sweep stalled: {IDLE_LIMIT} steps without a new trajectory; "
+                                            f"{len(sweep_points(runner))} points kept")
+    except PluginFault as exc:
+        status, message = "failed", f"{exc}; the {len(sweep_points(runner))} points solved are kept"
+    except NUMERICAL_FAULTS as exc:  # e.g. the extrapolation's least squares on a non-finite solution
+        status, message = "failed", (f"the sweep stopped on a numerical fault ({fault_text(exc)}); "
+                                     f"the {len(sweep_points(runner))} points solved are kept")
     pts = sweep_points(runner)
     last = next((p for p in reversed(pts) if p.converged), None)
     result = points_result(runner, case, "sweep", status, message, t0, last)

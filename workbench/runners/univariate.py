@@ -17,7 +17,8 @@ import numpy as np
 
 def univariate_cycle(trial: Callable, best, steps: np.ndarray, better: Callable[[object, object], bool],
                      point: Callable = lambda e: e.x, may_try: Callable[[], bool] = lambda: True,
-                     done: Callable[[object], bool] = lambda b: False):
+                     done: Callable[[object], bool] = lambda b: False,
+                     skipped: Callable[[], None] = lambda: None):
     """One cycle of the univariate search over every variable in turn.
 
     For variable j the increment ``steps[j]`` is tried; while the candidate is ``better``
@@ -30,13 +31,17 @@ def univariate_cycle(trial: Callable, best, steps: np.ndarray, better: Callable[
     (level 2 cuts a change of Z back while the level-1 error exceeds 0.3, l. 1153); the
     increment then doubles from the distance actually moved. ``point(candidate)`` is its
     vector of variables. ``may_try()`` false stops trying (a trajectory budget);
-    ``done(best)`` true after an improvement ends the cycle at once.
+    ``done(best)`` true after an improvement ends the cycle at once. ``skipped()`` is
+    called for each variable whose increment has vanished against it (x + s == x): a
+    search step that tries nothing, where the caller honours a stop request and counts
+    steps (Level1Problem.check), since no trajectory flies to do it.
 
     Returns (best, ended_by_done).
     """
     for j in range(len(steps)):
         s = steps[j]
         if s == 0.0 or point(best)[j] + s == point(best)[j]:
+            skipped()
             continue  # the increment has vanished: nothing to try for this variable
         turned = False
         while may_try():

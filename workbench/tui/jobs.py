@@ -72,8 +72,9 @@ class RunJob:
 
     def should_stop(self) -> bool:
         # The level-1 runner asks once before every trajectory it flies (finite-difference
-        # perturbations included), so the number of questions is the live trajectory count;
-        # the result's own count replaces it at the end.
+        # perturbations included) and at the rare search steps that fly none, so the number
+        # of questions is the live trajectory count, or a little above; the records' counts
+        # and at the end the result's own count replace it.
         self.trajectories += 1
         return self._stop.is_set()
 

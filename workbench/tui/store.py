@@ -17,6 +17,7 @@ from pathlib import Path
 from ..case import load_case
 from ..case.model import Case
 from ..errors import WorkbenchError
+from ..outfiles import finite_json, write_atomic
 
 MODE_LABELS = {"trajectory": "trajectory", "level1": "level 1", "level2": "level 2",
                "sweep": "sweep", "mission": "mission mode"}
@@ -68,6 +69,11 @@ def discover(folders, registry=None) -> list[CaseEntry]:
     return entries
 
 
+def _json_line(entry: dict) -> str:
+    """One history line, strict JSON (a NaN payload ratio of a failed run is null)."""
+    return json.dumps(finite_json(entry)[0], allow_nan=False) + "\n"
+
+
 def default_history_path() -> Path:
     base = os.environ.get("XDG_STATE_HOME") or Path.home() / ".local" / "state"
     return Path(base) / "workbench" / "history.jsonl"
@@ -102,7 +108,7 @@ class History:
             try:
                 self.path.parent.mkdir(parents=True, exist_ok=True)
                 with open(self.path, "a") as fh:
-                    fh.write(json.dumps(entry) + "\n")
+                    fh.write(_json_line(entry))
             except OSError:
                 pass  # history is a convenience; a read-only home must not stop a run
 
@@ -114,7 +120,7 @@ class History:
                 e["file"] = new_key
         if self.path and self.path.exists():
             try:
-                self.path.write_text("".join(json.dumps(e) + "\n" for e in self.entries))
+                write_atomic(self.path, "".join(_json_line(e) for e in self.entries))
             except OSError:
                 pass
 
