@@ -10,19 +10,9 @@ from workbench.case import loads_case
 from workbench.runners import SweepPoint, run
 from workbench.runners.grid import grid_plan
 
-GRID = """
-sweep:
-  scheme: grid
-  grid:
-    stage[1].isp: [4500 s, 5000 s, 5500 s, 6000 s]
-    target.theta: [136 deg, 137 deg, 138 deg, 139 deg]
-  workers: 1
-"""
-
-
 @pytest.fixture(scope="module")
-def grid_case(example1_start_text):
-    return loads_case(example1_start_text.split("\noutput:")[0] + GRID, "grid.yaml")
+def grid_case(example1_grid_text):
+    return loads_case(example1_grid_text(1), "grid.yaml")
 
 
 def _with_workers(case, n):

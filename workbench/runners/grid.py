@@ -16,6 +16,12 @@ the number of workers or on the order in which they finish. Workers are forked o
 Each point has its own MAXNUM (``level1.maxnum``, or ``level2.maxnum``). Progress is reported
 per point (:class:`~.result.SweepPoint` events with ``progress``); the one-line records of
 all points are in the result, in grid order.
+
+A point whose solver or integrator raises is a ``failed`` point and the grid goes on. A worker
+that dies (killed, out of memory) breaks the pool: the grid ends ``failed`` with a message
+naming the worker and the point, and every point solved before is kept. Workers ignore
+Ctrl-C (the parent stops the grid and lets the points being solved finish; a second Ctrl-C
+kills them), end on SIGTERM or SIGHUP, and die with the parent.
 """
 
 from __future__ import annotations
@@ -27,13 +33,15 @@ import signal
 import sys
 import time
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..case.model import Case
 from ..registry import Registry, default_registry
-from .level1 import BudgetExhausted, Cancelled
+from .faults import NUMERICAL_FAULTS, PluginFault, fault_text
+from .level1 import IDLE_LIMIT, BudgetExhausted, Cancelled, Stalled
 from .level2 import optimizer_of
 from .points import extrapolate, points_result
 from .result import Result, SweepPoint
@@ -121,7 +129,15 @@ def run_grid(case: Case, registry: Registry, observer=None, should_stop=None) ->
 
         def collect(f):
             idx = futures.pop(f)
-            pt = f.result()
+            try:
+                pt = f.result()
+            except BrokenProcessPool as exc:
+                raise _WorkerDied(idx, _dead_workers(executor)) from exc
+            except (Cancelled, KeyboardInterrupt):
+                raise
+            except Exception as exc:  # noqa: BLE001 - the point failed; the grid goes on
+                pt = SweepPoint(0, "point", values_of(idx), "failed", f"the point raised {fault_text(exc)}")
+                pt.grid_index = idx
             done[idx] = pt
             pt.progress = (len(done), len(order))
             if observer:
@@ -143,9 +159,46 @@ def run_grid(case: Case, registry: Registry, observer=None, should_stop=None) ->
         status, message = "cancelled", f"cancelled; the {len(done)} points solved are kept"
     except BudgetExhausted:
         status, message = "not-converged", "MAXNUM reached"
+    except _WorkerDied as dead:
+        for f in [f for f in futures if f.done() and not f.cancelled() and f.exception() is None]:
+            collect(f)  # results that came back before the pool broke
+        status, message = "failed", (f"{dead.text} while solving grid point {dead.index}; the grid ended "
+                                     f"there: the {len(done)} points solved are kept, "
+                                     f"{len(order) - len(done)} not solved")
+    except NUMERICAL_FAULTS as exc:  # e.g. extrapolating a start from a non-finite solution
+        status, message = "failed", (f"the grid stopped on a numerical fault ({fault_text(exc)}); "
+                                     f"the {len(done)} points solved are kept")
+    except BaseException:  # a second Ctrl-C: stop the workers at once, not after their points
+        executor.shutdown(kill=True)
+        raise
     finally:
         executor.shutdown()
     return _result(runner, case, spec, order, done, status, message, t0, shape)
+
+
+class _WorkerDied(Exception):
+    """A worker process of the pool died (killed, out of memory, a crash in compiled code)."""
+
+    def __init__(self, index, text):
+        super().__init__(text)
+        self.index, self.text = index, text
+
+
+def _dead_workers(executor) -> str:
+    """Which workers died and how, as far as the pool tells (its process table is private)."""
+    codes = [(pid, p.exitcode) for pid, p in dict(getattr(executor, "_processes", None) or {}).items()
+             if p.exitcode not in (None, 0)]
+    if not codes:
+        return "a worker process died"
+    # a broken pool terminates (SIGTERM) the workers still alive: they are not the cause
+    first = [(pid, code) for pid, code in codes if code != -signal.SIGTERM]
+    codes = first or codes
+    parts = []
+    for pid, code in codes:
+        how = f"killed by {signal.Signals(-code).name}" if code < 0 and -code in signal.valid_signals() \
+            else f"exit status {code}"
+        parts.append(f"pid {pid}, {how}")
+    return f"a worker process died ({'; '.join(parts)})"
 
 
 def _line_axis(g, p, c):
@@ -177,7 +230,7 @@ def _result(runner, case, spec, order, done, status, message, t0, shape) -> Resu
     p = runner.problem
     p.records, p.trajectories, p.rhs_evaluations, p.steps = records, trajectories, rhs, steps
     runner.first = None
-    result = points_result(runner, case, "sweep", status, message, t0, None)
+    result = points_result(runner, case, "sweep", status, message, t0, None, keep_best=False)
     result.first_flight = None
     result.sweep = {"scheme": "grid", "quantities": list(spec.quantities), "criterion": spec.criterion,
                     "shape": list(shape), "points": len(order), "solved_points": len(points),
@@ -206,6 +259,13 @@ def _solve_task(token, task: _Task) -> SweepPoint:
     except BudgetExhausted:
         pt = SweepPoint(0, "point", dict(task.values), "not-converged",
                         f"MAXNUM = {runner.problem.spec.maxnum} trajectories reached at this point")
+    except Stalled:
+        pt = SweepPoint(0, "point", dict(task.values), "not-converged",
+                        f"the point stalled: {IDLE_LIMIT} steps without a new trajectory")
+    except PluginFault as exc:
+        pt = SweepPoint(0, "point", dict(task.values), "failed", str(exc))
+    except NUMERICAL_FAULTS as exc:  # outside the solver (the extrapolation of a continuation)
+        pt = SweepPoint(0, "point", dict(task.values), "failed", f"numerical fault ({fault_text(exc)})")
     p = runner.problem
     pt.parameters, pt.homotopy, pt.printed, pt.grid_index = dict(task.values), None, False, tuple(task.index)
     pt.start_error = tau0 if math.isfinite(tau0) else pt.start_error
@@ -258,14 +318,20 @@ class _Inline:
             f.set_exception(exc)
         return f
 
-    def shutdown(self):
+    def shutdown(self, kill=False):
         _WORKER.pop(self.token, None)
 
 
 class _Pool(ProcessPoolExecutor):
     token = "pool"
 
-    def shutdown(self, wait=True, **kw):
+    def shutdown(self, wait=True, kill=False, **kw):
+        """Cancel the points not started; ``kill``: end the workers now (a second Ctrl-C)
+        instead of letting them finish their points."""
+        if kill:
+            for proc in list(dict(getattr(self, "_processes", None) or {}).values()):
+                if proc.is_alive():
+                    proc.kill()
         super().shutdown(wait=wait, cancel_futures=True)
 
 
@@ -278,13 +344,44 @@ def _pool(case: Case, registry: Registry, workers: int) -> _Pool:
     method = START_METHOD
     reg = None if registry is default_registry() else registry
     return _Pool(max_workers=workers, mp_context=multiprocessing.get_context(method),
-                 initializer=_init_worker, initargs=(case, reg))
+                 initializer=_init_worker, initargs=(case, reg, os.getpid()))
 
 
-def _init_worker(case: Case, registry: Registry | None) -> None:
+def _init_worker(case: Case, registry: Registry | None, parent: int) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's: it stops the grid
+    # a forked worker inherits the parent's handlers (the CLI's stop request): a SIGTERM or
+    # SIGHUP sent to a worker must end it, as it ends any process
+    for name in ("SIGTERM", "SIGHUP"):
+        if hasattr(signal, name):
+            signal.signal(getattr(signal, name), signal.SIG_DFL)
+    _die_with_parent(parent)
     registry = registry or default_registry()
     runner = make_runner(case, registry)
     optimizer = optimizer_of(registry, case.level2) if case.level2 else None
     _WORKER[_Pool.token] = (runner, optimizer)
 
+
+
+def _die_with_parent(parent: int) -> None:
+    """Workers never outlive the parent: on Linux the kernel kills a worker whose parent
+    dies (prctl PR_SET_PDEATHSIG), whatever killed the parent (SIGKILL included); elsewhere
+    a thread watches the parent's pid. A parent already gone ends the worker at once."""
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+
+            PR_SET_PDEATHSIG = 1
+            if ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL)) == 0:
+                if os.getppid() != parent:  # the parent died before prctl took effect
+                    os._exit(1)
+                return
+        except (OSError, AttributeError):
+            pass
+    import threading
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="parent-watch", daemon=True).start()
