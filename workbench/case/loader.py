@@ -208,7 +208,7 @@ def _case(data, marks, file, registry) -> Case:
         raise CaseError("a case file is a YAML mapping with keys " + ", ".join(TOP_KEYS), file=file, line=1)
     ctx.known(data, TOP_KEYS, "")
     schema = data.get("schema", SCHEMA)
-    if schema != SCHEMA:
+    if isinstance(schema, bool) or schema != SCHEMA:  # true == 1 in Python
         ctx.fail(data, "schema", "schema", f"unsupported schema {schema!r} (supported: {SCHEMA})")
     name = str(data.get("name") or (Path(file).stem if file else "case"))
     inputs: dict[str, float] = {}
