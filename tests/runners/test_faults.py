@@ -180,3 +180,12 @@ sweep:
     assert result.final_flight is not None and "costate.lambda_v.x" in result.solution
     data = json.loads(result.json_text())
     assert data["solution"] and data["payload_ratio"] is not None
+
+
+def test_a_flight_that_fills_the_record_buffer_is_not_taken_for_its_end(example1_start_text):
+    # a point every 1500 s over 500 days: 28 800 records, more than the buffer holds; the
+    # last record was at 3.0e7 s, not at the end of the flight (4.32e7 s)
+    case = example1_with(example1_start_text, "  steps: 100 ", "  interval: 1500 s ")
+    result = run(case)
+    assert result.status == "not-converged" and result.trajectories == 1
+    assert "recorded points: the end of the flight is not recorded" in result.message

@@ -6,6 +6,7 @@ ends the run as ``failed``, and in both cases everything solved so far is kept.
   domain errors (``ValueError``) and LAPACK failures (``numpy.linalg.LinAlgError`` is a
   ``ValueError``). A trajectory that meets one is a failed trajectory, as one whose state
   turns non-finite in the kernel: the solver sees tau = inf and steps back.
+* A flight whose record buffer filled up is failed too: its last record is not its end.
 * :class:`PluginFault` carries any other exception of a plugin (a solver, an optimizer, an
   integrator) up to the runner, named by the plugin; the runner ends the run as
   ``failed`` with the best trajectory and every point solved.
@@ -14,6 +15,7 @@ ends the run as ``failed``, and in both cases everything solved so far is kept.
 from __future__ import annotations
 
 from ..engine.flight import Flight, _failed
+from ..kernels.rk4_nbody import C_OVERFLOW
 from ..errors import WorkbenchError
 
 NUMERICAL_FAULTS = (ArithmeticError, ValueError)
@@ -37,7 +39,7 @@ def fly_guarded(model, inputs, sens=()) -> Flight:
     any other exception (bad input found in flight aside) a :class:`PluginFault` naming
     the integrator plugin."""
     try:
-        return model.fly(inputs, sens)
+        flight = model.fly(inputs, sens)
     except NUMERICAL_FAULTS as exc:
         return _failed(f"numerical fault in the flight ({fault_text(exc)})")
     except (WorkbenchError, RunControl):
@@ -45,6 +47,14 @@ def fly_guarded(model, inputs, sens=()) -> Flight:
     except Exception as exc:  # noqa: BLE001 - a plugin's bug must end as a result, not a traceback
         name = model.case.integrator.name
         raise PluginFault(f"the flight raised {fault_text(exc)} (integrator plugin {name!r})") from exc
+    records = model.records
+    if flight.ok and records.counters[C_OVERFLOW]:
+        # the integrator stops recording when the buffer is full but flies on: the flight's
+        # end values (the last record) would be those of an earlier point
+        flight.ok = False
+        flight.message = (f"more than {len(records.t)} recorded points: the end of the flight is not "
+                          "recorded (print less often: output.interval, output.steps)")
+    return flight
 
 
 def guarded_plugin_call(kind: str, name: str, fn, *args):

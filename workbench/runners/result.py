@@ -5,7 +5,8 @@ Contract (``workbench run CASE --json FILE``), stable keys:
 ``status``        "converged", "not-converged", "completed" (single trajectory), "failed",
                   "cancelled"
 ``converged``     bool
-``message``       one line
+``message``       one line; it ends with the names of values written as null because
+                  they are not finite (the JSON is strict: no NaN or Infinity)
 ``case``          name and file
 ``mode``          "trajectory", "level1", "level2" or "sweep"
 ``runs``          number of one-line records (as NBODY numbers its runs)
