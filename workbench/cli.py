@@ -12,6 +12,7 @@ a second signal aborts at once, and never leaves a truncated file).
 from __future__ import annotations
 
 import argparse
+import os
 import signal
 import sys
 from pathlib import Path
@@ -115,8 +116,14 @@ class _StopRequest:
             raise KeyboardInterrupt
         self.flag = True
         name = signal.Signals(signum).name
-        err.print(f"{'interrupt' if name == 'SIGINT' else name}: stopping after the current trajectory "
-                  f"(again to abort)")
+        text = f"{'interrupt' if name == 'SIGINT' else name}: stopping after the current trajectory (again to abort)\n"
+        try:  # os.write, not print: a handler that prints while the program prints raises "reentrant call"
+            os.write(sys.stderr.fileno(), text.encode())
+        except (OSError, ValueError, AttributeError):  # no real stderr (tests capture it): through Python
+            try:
+                sys.stderr.write(text)
+            except (OSError, ValueError, RuntimeError):
+                pass  # the terminal is gone (SIGHUP): the stop request still counts
 
     def __enter__(self):
         for sig in STOP_SIGNALS:

@@ -45,19 +45,23 @@ class _MarkedLoader(yaml.SafeLoader):
         self._depth = 0
         self._expanded = 0  # nodes composed so far, aliases counted by what they expand to
         self._sizes: dict[int, int] = {}  # id(node) -> expanded size of the node's subtree
+        self._aliased = False  # an alias has been expanded
 
-    def _count(self, n: int, mark) -> None:
+    def _count(self, n: int, mark, alias: bool = False) -> None:
         self._expanded += n
+        self._aliased = self._aliased or alias
         if self._expanded > MAX_EXPANDED_NODES:
-            raise CaseError(f"the aliases expand to more than {MAX_EXPANDED_NODES} values (an alias bomb?); "
-                            "write the values out or use fewer aliases", line=_line(mark))
+            if self._aliased:
+                raise CaseError(f"the aliases expand to more than {MAX_EXPANDED_NODES} values (an alias bomb?); "
+                                "write the values out or use fewer aliases", line=_line(mark))
+            raise CaseError(f"more than {MAX_EXPANDED_NODES} values: too many for a case file", line=_line(mark))
 
     def compose_node(self, parent, index):
         if self.check_event(yaml.AliasEvent):
             mark = self.peek_event().start_mark
             node = super().compose_node(parent, index)
             # an alias to a node still being composed is recursive: the constructor refuses it
-            self._count(self._sizes.get(id(node), 1), mark)
+            self._count(self._sizes.get(id(node), 1), mark, alias=True)
             return node
         mark = self.peek_event().start_mark
         if self._depth >= MAX_DEPTH:

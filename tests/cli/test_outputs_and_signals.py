@@ -183,8 +183,8 @@ def test_a_killed_worker_ends_the_grid_with_the_solved_points(tmp_path, capsys, 
     assert cli.main(["run", str(grid_case), "--quiet", "--json", str(out)]) == 1
     data = json.loads(out.read_text())
     assert data["status"] == "failed"
-    assert data["message"].startswith(f"a worker process died (pid {killed[0]}, killed by SIGKILL) while "
-                                      "solving grid point")
+    assert data["message"].startswith(f"a worker process died (pid {killed[0]}, killed by SIGKILL); the grid "
+                                      f"ended there: the {len(data['points'])} points solved are kept")
     assert 1 <= len(data["points"]) < 16 and all(p["converged"] for p in data["points"])
     assert data["sweep"]["solved_points"] == len(data["points"])
     assert multiprocessing.active_children() == []

@@ -132,7 +132,7 @@ def run_grid(case: Case, registry: Registry, observer=None, should_stop=None) ->
             try:
                 pt = f.result()
             except BrokenProcessPool as exc:
-                raise _WorkerDied(idx, _dead_workers(executor)) from exc
+                raise _WorkerDied(_dead_workers(executor)) from exc
             except (Cancelled, KeyboardInterrupt):
                 raise
             except Exception as exc:  # noqa: BLE001 - the point failed; the grid goes on
@@ -162,9 +162,8 @@ def run_grid(case: Case, registry: Registry, observer=None, should_stop=None) ->
     except _WorkerDied as dead:
         for f in [f for f in futures if f.done() and not f.cancelled() and f.exception() is None]:
             collect(f)  # results that came back before the pool broke
-        status, message = "failed", (f"{dead.text} while solving grid point {dead.index}; the grid ended "
-                                     f"there: the {len(done)} points solved are kept, "
-                                     f"{len(order) - len(done)} not solved")
+        status, message = "failed", (f"{dead.text}; the grid ended there: the {len(done)} points solved "
+                                     f"are kept, {len(order) - len(done)} not solved")
     except NUMERICAL_FAULTS as exc:  # e.g. extrapolating a start from a non-finite solution
         status, message = "failed", (f"the grid stopped on a numerical fault ({fault_text(exc)}); "
                                      f"the {len(done)} points solved are kept")
@@ -177,11 +176,12 @@ def run_grid(case: Case, registry: Registry, observer=None, should_stop=None) ->
 
 
 class _WorkerDied(Exception):
-    """A worker process of the pool died (killed, out of memory, a crash in compiled code)."""
+    """A worker process of the pool died (killed, out of memory, a crash in compiled code);
+    every point not yet returned is lost with the pool."""
 
-    def __init__(self, index, text):
+    def __init__(self, text):
         super().__init__(text)
-        self.index, self.text = index, text
+        self.text = text
 
 
 def _dead_workers(executor) -> str:

@@ -336,7 +336,7 @@ def solve(problem: Level1Problem, solver, x0) -> tuple[str, str]:
                                  f"best tau = {best.tau:.3g}" if best else "the iteration faltered")
     except Stalled:
         return "not-converged", (f"the iteration stalled: {IDLE_LIMIT} search steps without a new "
-                                 f"trajectory (the increments are lost against X){_best_tau(problem)}")
+                                 f"trajectory (X no longer moves){_best_tau(problem)}")
     except NUMERICAL_FAULTS as exc:
         return "failed", (f"solver plugin {name!r} stopped on a numerical fault ({fault_text(exc)})"
                           f"{_best_tau(problem)}")
