@@ -43,8 +43,9 @@ def check_writable(path) -> None:
         raise WorkbenchError(f"{path}: cannot write a file there ({exc.strerror or exc})") from None
 
 
-def write_atomic(path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file in the same folder and a rename.
+def write_atomic(path, text: str | bytes) -> None:
+    """Write ``text`` (UTF-8) or bytes to ``path`` through a temporary file in the same
+    folder and a rename.
 
     Any exception (an OSError, a KeyboardInterrupt) removes the temporary file and leaves
     whatever was at ``path`` before untouched."""
@@ -52,8 +53,8 @@ def write_atomic(path, text: str) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
-            fh.write(text)
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(text.encode("utf-8") if isinstance(text, str) else text)
             fh.flush()
             os.fsync(fh.fileno())  # the data on disk before the name points at it
         os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; a results file is an ordinary file

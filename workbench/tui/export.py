@@ -7,10 +7,12 @@ needed. Headless: no Textual here.
 
 from __future__ import annotations
 
+import io
 import re
 from pathlib import Path
 
 from ..errors import WorkbenchError
+from ..outfiles import write_atomic
 
 FORMATS = ("png", "svg")
 MISSING = ("plot export needs matplotlib, which is not installed: "
@@ -60,7 +62,9 @@ def export(specs, folder, stem: str, fmt: str = "png") -> list[Path]:
         if handles:
             ax.legend(handles=handles, fontsize="small", loc="best")
         path = folder / f"{stem}-{spec.name}.{fmt}"
-        fig.savefig(path, dpi=120, bbox_inches="tight")
+        image = io.BytesIO()
+        fig.savefig(image, format=fmt, dpi=120, bbox_inches="tight")
         plt.close(fig)
+        write_atomic(path, image.getvalue())  # an export cut short never leaves half a file
         paths.append(path)
     return paths
