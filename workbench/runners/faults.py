@@ -15,8 +15,8 @@ ends the run as ``failed``, and in both cases everything solved so far is kept.
 from __future__ import annotations
 
 from ..engine.flight import Flight, _failed
-from ..kernels.rk4_nbody import C_OVERFLOW
 from ..errors import WorkbenchError
+from ..kernels.rk4_nbody import C_OVERFLOW
 
 NUMERICAL_FAULTS = (ArithmeticError, ValueError)
 
