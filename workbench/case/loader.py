@@ -12,7 +12,7 @@ from pathlib import Path
 from types import MappingProxyType
 
 from .. import quantities as Q
-from ..errors import CaseError, PluginError, read_text
+from ..errors import MAX_INPUT_BYTES, CaseError, PluginError, WorkbenchError, read_text
 from ..options import validate as validate_options
 from ..registry import Registry, default_registry
 from ..units import UnitError, parse_value
@@ -135,6 +135,9 @@ class _Ctx:
             block = {"use": block}
         if not isinstance(block, dict) or "use" not in block:
             self.fail(mapping, key, path, f"expected a mapping with 'use: <{kind[:-1]} name>'")
+        if not isinstance(block["use"], str):
+            self.fail(block, "use", f"{path}.use", f"expected a {kind[:-1]} plugin name (installed: "
+                      f"{', '.join(registry.names(kind)) or 'none'}), got {block['use']!r}")
         try:
             cls = registry.get(kind, block["use"])
         except PluginError as exc:
@@ -150,19 +153,38 @@ class _Ctx:
 
 def load_case(path, registry: Registry | None = None) -> Case:
     """Read and validate a case file."""
-    return loads_case(read_text(path, "case file"), str(path), registry)
+    return loads_case(read_text(path, "case file"), str(Path(path)), registry)
 
 
 def loads_case(text: str, file: str | None = None, registry: Registry | None = None) -> Case:
-    """Validate case text (``file`` names it in messages)."""
+    """Validate case text (``file`` names it in messages).
+
+    Bad input raises :class:`~workbench.errors.CaseError` (or another
+    :class:`~workbench.errors.WorkbenchError`); an unexpected exception of the checks
+    themselves is reported the same way, naming the file and the section being read,
+    so that one odd file never stops ``workbench validate`` or the TUI's case list."""
+    if len(text) > MAX_INPUT_BYTES:
+        raise CaseError(f"larger than {MAX_INPUT_BYTES >> 10} KiB: not a case file", file=file)
     registry = registry or default_registry()
     data, marks = load_yaml(text, file)
+    try:
+        return _case(data, marks, file, registry)
+    except WorkbenchError:
+        raise
+    except (TypeError, ValueError, KeyError, IndexError, AttributeError, OverflowError, RecursionError) as exc:
+        # not reached by any known input (the fuzz test in tests/core looks for them);
+        # a message still beats a traceback
+        raise CaseError(f"cannot validate this case ({type(exc).__name__}: {exc}); please report it",
+                        file=file) from None
+
+
+def _case(data, marks, file, registry) -> Case:
     ctx = _Ctx(file, marks)
     if not isinstance(data, dict):
         raise CaseError("a case file is a YAML mapping with keys " + ", ".join(TOP_KEYS), file=file, line=1)
     ctx.known(data, TOP_KEYS, "")
     schema = data.get("schema", SCHEMA)
-    if schema != SCHEMA:
+    if isinstance(schema, bool) or schema != SCHEMA:  # true == 1 in Python
         ctx.fail(data, "schema", "schema", f"unsupported schema {schema!r} (supported: {SCHEMA})")
     name = str(data.get("name") or (Path(file).stem if file else "case"))
     inputs: dict[str, float] = {}
@@ -421,7 +443,7 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spe
             ctx.fail(l1, "nopt", "level1.nopt", f"expected an integer -7..7 (Table IV), got {nopt!r}")
     else:
         preset = l1.get("preset", "free")
-        if preset not in PRESETS:
+        if not isinstance(preset, str) or preset not in PRESETS:
             ctx.fail(l1, "preset", "level1.preset", f"expected one of {', '.join(PRESETS)}, got {preset!r}")
         nopt = PRESETS[preset]
     forced_fd = nopt < 0
@@ -664,7 +686,7 @@ def _sweep(ctx, data, inputs, level1, level2) -> SweepSpec:
     """``sweep:`` (l. 1183-1220, 1524-1544): manual, automatic, multidimensional, or a grid."""
     sw = ctx.mapping(data, "sweep", "sweep")
     scheme = sw.get("scheme")
-    if scheme not in SWEEP_KEYS:
+    if not isinstance(scheme, str) or scheme not in SWEEP_KEYS:
         ctx.fail(sw, "scheme" if "scheme" in sw else None, "sweep.scheme",
                  f"expected one of {', '.join(SWEEP_KEYS)}, got {scheme!r}")
     ctx.known(sw, _SWEEP_COMMON + SWEEP_KEYS[scheme], "sweep")

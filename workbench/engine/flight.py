@@ -549,7 +549,10 @@ class FlightModel:
                         launch=launch, inputs=dict(inputs),
                         liftoff_pressure=self.pressure(0.0) if launch is not None else 0.0)
         if rec.counters[L.C_OVERFLOW]:
-            flight.ok, flight.message = False, f"more than {rec.t.shape[0]} records: the step size collapsed"
+            # the integrator stops recording when the buffer is full: the last record is not the end
+            flight.ok, flight.message = False, (f"more than {rec.t.shape[0]} recorded points: the end of the "
+                                                "flight is not recorded (print less often: output.interval, "
+                                                "output.steps)")
         if self.electric is not None and stages:
             try:
                 flight.arrival_speed = self.electric.arrival_speed(inputs)
