@@ -183,6 +183,7 @@ class Contribution:
     services: Mapping[str, "Contribution"] = field(default_factory=dict)
     label: str = ""  # the addressable prefix of its options, e.g. "forces.oblate-earth"
     category: str = "gravity"  # force terms: gravity | thrust | surface (for the summary c)
+    pack_uses_state: bool = False  # pack reads the stage's entry state (not only the inputs)
 
 
 class ForceTerm:
@@ -214,12 +215,14 @@ class ForceTerm:
 
     def option_values(self, inputs: Mapping[str, float], label: str) -> dict:
         """Option values with the addressable inputs ``<label>.<option>`` applied."""
+        keys = self.__dict__.get("_keys")
+        if keys is None or keys[0] != label:  # the input names, built once (a flight asks each time)
+            keys = self._keys = (label, tuple((o.name, f"{label}.{o.name}" if o.type is float else None)
+                                              for o in self.options))
         out = {}
-        for o in self.options:
-            v = getattr(self, o.name)
-            if o.type is float:
-                v = inputs.get(f"{label}.{o.name}", v)
-            out[o.name] = v
+        for name, key in keys[1]:
+            v = getattr(self, name)
+            out[name] = inputs.get(key, v) if key is not None else v
         return out
 
     def parameters(self, values: Mapping[str, Any]) -> Sequence[float]:
@@ -241,7 +244,8 @@ class ForceTerm:
         return Contribution(
             role="force", name=type(self).__name__, kernels=self.kernels, size=size,
             pack=lambda inputs, y0: self.parameters(self.option_values(inputs, label)),
-            discrete=tuple(self.discrete), events=self.events(), initialize=self.initialize,
+            # from the class: a numba dispatcher read through an instance binds as a method
+            discrete=tuple(self.discrete), events=self.events(), initialize=type(self).initialize,
             nbody_adjoint=self.nbody_adjoint,
             header=(lambda inputs: self.header(self.option_values(inputs, label))),
             services={name: ctx.services[name] for name in (self.kernels.services if self.kernels else ())},

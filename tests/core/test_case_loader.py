@@ -74,7 +74,8 @@ def test_all_propulsion_replaces_lambda1():
     ("      isp: 5000 s", "      isp: 5 km",
      "cases/x.yaml:12: vehicle.stages[1].isp: unit 'km' does not fit a quantity in 's'"),
     ("    - use: point-mass", "    - use: point-masss",
-     "cases/x.yaml:6: model.forces[1].use: unknown force plugin 'point-masss' (installed: aerodynamics, earth-rotation, oblate-earth, point-mass, third-body)"),
+     "cases/x.yaml:6: model.forces[1].use: unknown force plugin 'point-masss' (installed: aerodynamics, earth-rotation, "
+     + "INSTALLED_FORCES"),
     ("      body: sun", "      body: vulcan",
      "cases/x.yaml:7: model.forces[1].body: expected one of sun, mercury, venus"),
     ("    r: 7.0528e11 m", "    rr: 7.0528e11 m",
@@ -89,7 +90,12 @@ def test_all_propulsion_replaces_lambda1():
      "cases/x.yaml:10: vehicle.stages[1].duration: expected a value > 0 s, got '0 d'"),
 ])
 def test_bad_input_messages(old, new, message):
+    from workbench.registry import default_registry
+
     assert old in BASE
+    # the installed force plugins, whatever third-party packages are installed
+    message = message.replace("aerodynamics, earth-rotation, INSTALLED_FORCES",
+                              ", ".join(default_registry().names("forces")) + ")")
     assert message in error(BASE.replace(old, new))
 
 

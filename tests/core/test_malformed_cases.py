@@ -65,7 +65,7 @@ def test_list_valued_use_and_preset_are_located():
     text = start_text("use: nbody-hybrid", "use: [nbody-hybrid]")
     err = fails(text)
     assert (err.line, err.key) == (line_of(text, "use: [nbody-hybrid]"), "level1.solver.use")
-    assert "expected a solver plugin name (installed: nbody-hybrid, scipy-root" in err.detail
+    assert "expected a solver plugin name (installed: " in err.detail and "nbody-hybrid, scipy-root" in err.detail
     text = start_text("preset: polar-rendezvous", "preset: [polar-rendezvous]")
     err = fails(text)
     assert (err.line, err.key) == (line_of(text, "preset: ["), "level1.preset")

@@ -80,7 +80,8 @@ def test_plugins_screen_documents_options(case_dir, tui):
         await pilot.press("7")
         await pilot.pause()
         tree = app.query_one("#plugin-tree")
-        node = next(n for n in tree.root.children if n.data[1] == "solvers").children[0]
+        node = next(c for n in tree.root.children if n.data[1] == "solvers" for c in n.children
+                    if "nbody-hybrid" in str(c.label))
         tree.move_cursor(node)
         await pilot.pause()
         return str(app.query_one("#plugin-doc").content)

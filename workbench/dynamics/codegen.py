@@ -631,11 +631,17 @@ _COMPILED = {}
 
 
 def compiled(name):
-    """``rhs``, ``rhs_var`` or ``event_gradient``, compiled with its explicit signature (and
-    numba's disk cache) on first use."""
+    """``rhs``, ``rhs_var``, ``event_gradient``, ``event`` or ``apply`` as a FunctionHandle
+    for the integrators: compiled with its explicit signature (and numba's disk cache) on
+    first use, its address resolved once."""
     f = _COMPILED.get(name)
     if f is None:
-        f = _COMPILED[name] = njit(_SIGNATURES[name], cache=True, error_model="numpy")(globals()["_" + name])
+        if name in ("event", "apply"):
+            f = FunctionHandle(globals()[name], EVENT if name == "event" else APPLY)
+        else:
+            sig = _SIGNATURES[name]
+            f = FunctionHandle(njit(sig, cache=True, error_model="numpy")(globals()["_" + name]), sig)
+        _COMPILED[name] = f
     return f
 ''')
         body = self.out[body_start:]
@@ -646,7 +652,7 @@ def compiled(name):
                 "Events: " + "; ".join(f"{j} {e.name}" for j, e in enumerate(s.events)), '"""', "",
                 "import math  # noqa: F401", "", "import numpy as np", "from numba import njit", "",
                 "from workbench.kernels.fd import fd_step  # noqa: F401",
-                "from workbench.kernels.signatures import APPLY, EVENT, EVENT_GRADIENT, RHS",
+                "from workbench.kernels.signatures import APPLY, EVENT, EVENT_GRADIENT, RHS, FunctionHandle",
                 *self.ref.imports(), "", f"WORK = {WORK}", f"NP = {s.n_p}", f"ND = {s.n_d}", "", ""]
         return "\n".join(head + body) + "\n"
 

@@ -71,6 +71,26 @@ class ForceUse:
     plugin: object
 
 
+class _Recorder(dict):
+    """The inputs, noting which names a pack reads."""
+
+    def __init__(self, inputs):
+        super().__init__(inputs)
+        self.keys = []
+
+    def get(self, key, default=None):
+        self.keys.append(key)
+        return super().get(key, default)
+
+    def __getitem__(self, key):
+        self.keys.append(key)
+        return super().__getitem__(key)
+
+    def __contains__(self, key):
+        self.keys.append(key)
+        return super().__contains__(key)
+
+
 @dataclass(frozen=True)
 class EventInfo:
     """What a report needs of one event of a stage."""
@@ -146,13 +166,36 @@ class StageDynamics:
     grp_len: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     user_targets: tuple = ()  # per user event: (target, armed_above) in SI
     header_from: tuple = ()  # contributions defining the header (point mass, rotation)
+    work: np.ndarray = None  # the integrators' workspace (scratch, reused by every flight)
+
+    _memo: tuple = None  # (input names read, their values and the entry mass, p) of the last pack
+
+    def __post_init__(self):
+        self.work = np.zeros(self.module.WORK)
 
     @property
     def n_d(self) -> int:
         return self.structure.n_d
 
     def pack(self, inputs: Mapping[str, float], y0: np.ndarray) -> np.ndarray:
-        """The parameter vector for a flight of this stage from its entry state."""
+        """The parameter vector for a flight of this stage from its entry state.
+
+        The blocks depend on the inputs the contributions read (recorded on the first call)
+        and on the stage's entry mass (the mass floor): a level-1 iteration that changes
+        only costates reuses the last vector (a copy; a flight only reads it)."""
+        memo = self._memo
+        if memo is not None:
+            keys, key, p = memo
+            if key == tuple(inputs.get(k) for k in keys) + (float(y0[IM]),):
+                return p.copy()
+        reader = _Recorder(inputs)
+        p = self._pack(reader, y0)
+        if not any(getattr(pl.c, "pack_uses_state", False) for pl in self.structure.placed()):
+            keys = tuple(reader.keys)
+            self._memo = (keys, tuple(inputs.get(k) for k in keys) + (float(y0[IM]),), p.copy())
+        return p
+
+    def _pack(self, inputs: Mapping[str, float], y0: np.ndarray) -> np.ndarray:
         s = self.structure
         p = np.zeros(s.n_p)
         head = {"mu": 0.0, "radius": 0.0, "omega": 0.0}

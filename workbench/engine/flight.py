@@ -268,6 +268,10 @@ class FlightModel:
         integ_cls = registry.get("integrators", case.integrator.name)
         self.integrator = integ_cls(**case.integrator.options)
         self.records = RecordBuffer(nd=max(d.n_d for d in self.dynamics))
+        self._views = [d.view for d in self.dynamics]
+        # per stage and event: (case event index or -1, 1 for an engine switch)
+        self._event_info = [[(e.user, 1 if e.tag == "engine-switch" else 0) for e in d.structure.events]
+                            for d in self.dynamics]
         # NBVP: the costates (LAMDA or the alternative set) start with the first optimal stage,
         # or at the stage level1.nbvp names (l. 1500)
         self.costate_stage = next((s.index for s in case.stages if s.steering == "optimal"), 1)
@@ -528,21 +532,20 @@ class FlightModel:
         stage_of = np.zeros(n, dtype=np.int64)
         for s_i, first in enumerate(stage_starts[1:]):
             stage_of[first:] = s_i
-        kinds = rec.i[:n, L.RI_KIND].copy()
-        evs = rec.i[:n, L.RI_EVENT].copy()
+        ints = rec.i[:n].copy()
+        kinds, evs = ints[:, L.RI_KIND], ints[:, L.RI_EVENT]
         events, switches = [], 0
         for r in np.flatnonzero(kinds == L.REC_EVENT):
-            slot = self.dynamics[min(int(stage_of[r]), len(self.dynamics) - 1)].structure.events[int(evs[r])]
-            if slot.user >= 0:
-                events.append((float(rec.t[r]), case.events[slot.user].quantity))
-            if slot.tag == "engine-switch":
-                switches += 1
+            info = self._event_info[min(int(stage_of[r]), len(self.dynamics) - 1)][int(evs[r])]
+            if info[0] >= 0:
+                events.append((float(rec.t[r]), case.events[info[0]].quantity))
+            switches += info[1]
         S_final = y[NY:].reshape(k, NY).T.copy() if k else None
         k_s = vehicle_mass.structure_factor(inputs, stages, [s.thrust_input for s in case.stages])
         flight = Flight(ok=ok, message=message, t=rec.t[:n].copy(), y=rec.y[:n].copy(), d=rec.d[:n].copy(),
-                        kind=kinds, event=evs, step=rec.i[:n, L.RI_STEP].copy(), cuts=rec.i[:n, L.RI_CUTS].copy(),
+                        kind=kinds, event=evs, step=ints[:, L.RI_STEP], cuts=ints[:, L.RI_CUTS],
                         h=rec.h[:n].copy(), stage_of=stage_of, stages=stages, params=params,
-                        dynamics=[d.view for d in self.dynamics[:len(params)]], sens=S_final, sens_names=sens, switches=switches,
+                        dynamics=self._views[:len(params)], sens=S_final, sens_names=sens, switches=switches,
                         steps=int(rec.counters[L.C_STEPS]), cutbacks=int(rec.counters[L.C_CUTS]),
                         rhs_evaluations=int(rec.counters[L.C_FEV]), events=events,
                         tankage_factor=inputs.get("vehicle.tankage_factor", 0.0), structure_factor=k_s,

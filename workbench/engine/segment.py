@@ -17,6 +17,7 @@ import numpy as np
 
 from ..kernels import layout as L
 from ..kernels.events import empty_records, no_event_gradient
+from ..kernels.signatures import addresses
 
 
 class RecordBuffer:
@@ -57,7 +58,7 @@ class Segment:
 
     def __post_init__(self):
         if self.work is None:
-            self.work = np.zeros(self.dynamics.module.WORK)
+            self.work = self.dynamics.work
 
     @property
     def h(self) -> float:
@@ -76,7 +77,7 @@ class Segment:
             rhs, grad = m.compiled("rhs_var"), m.compiled("event_gradient")
         else:
             rhs, grad = m.compiled("rhs"), no_event_gradient
-        return (rhs, m.event, m.apply, grad, dyn.ev_kind, dyn.ev_dir, dyn.ev_enable,
+        return (addresses(rhs, m.compiled("event"), m.compiled("apply"), grad), dyn.ev_kind, dyn.ev_dir, dyn.ev_enable,
                 self.y, self.t, self.t_end, self.p, self.d, self.k, self.work, dyn.grp_start, dyn.grp_len)
 
     def buffers(self):

@@ -29,7 +29,7 @@ from numba import njit, types
 from . import events as E
 from .layout import (C_CUTS, C_EVENT, C_FEV, C_STEPS, DONE, EV_STOP, EV_SWITCH, EVENT, F_H, F_T,
                      FAILED, MAX_STEPS, NY, REC_END, REC_EVENT, REC_PRINT, REC_START, REC_STEP)
-from .signatures import APPLY_T, EVENT_GRADIENT_T, EVENT_T, RHS_T
+from .signatures import apply_value, event_gradient_value, event_value, rhs_value
 
 
 @njit(cache=True, error_model="numpy")
@@ -111,7 +111,7 @@ def _error_norm(h, K, e5, e3, n_err, sc):
 
 
 _SIG = types.int64(
-    RHS_T, EVENT_T, APPLY_T, EVENT_GRADIENT_T,
+    types.int64[::1],  # the addresses of rhs, event, apply, event_gradient (signatures.addresses)
     types.int64[::1], types.int64[::1], types.int64[::1],  # ev_kind, ev_dir, ev_enable
     types.float64[::1], types.float64, types.float64, types.float64[::1], types.int64[::1],  # y t t_end p d
     types.int64, types.float64[::1], types.int64[::1], types.int64[::1], types.int64,  # k w groups sens
@@ -122,7 +122,7 @@ _SIG = types.int64(
     types.float64[::1], types.int64[::1], types.float64[::1])
 
 
-def _integrate(rhs, event, apply, event_gradient, ev_kind, ev_dir, ev_enable,
+def _integrate(fp, ev_kind, ev_dir, ev_enable,
               y, t, t_end, p, d, k, w, grp_start, grp_len, sens_in_error,
               A, c, b, e5, e3, err_exponent,
               rtol, atol, max_steps, print_dt, t_print,
@@ -130,6 +130,10 @@ def _integrate(rhs, event, apply, event_gradient, ev_kind, ev_dir, ev_enable,
     """Integrate from t to t_end, or to the first stop event, with the pair (A, c, b; e5,
     e3). ``e5`` has one more entry than ``b``: its last weight multiplies f(t + h, y_new).
     The arguments and the return value are those of :func:`workbench.kernels.rk4_nbody.integrate`."""
+    rhs = rhs_value(fp[0], fp[1])
+    event = event_value(fp[2], fp[3])
+    apply = apply_value(fp[4], fp[5])
+    event_gradient = event_gradient_value(fp[6], fp[7])
     n = NY * (1 + k)
     n_err = n if sens_in_error else NY
     s = c.shape[0]
@@ -245,7 +249,8 @@ def _integrate(rhs, event, apply, event_gradient, ev_kind, ev_dir, ev_enable,
         counters[C_STEPS] += 1
         if kind == REC_PRINT:
             t_print += print_dt
-        if E.run_counters(apply, event, t_prev, g_prev, t, y, p, d, w, nev, ev_kind, ev_dir, ev_enable):
+        if E.run_counters(apply, event, t_prev, g_prev, t, y, p, d, w, nev, ev_kind, ev_dir, ev_enable, g_new,
+                          hit == E.NO_EVENT):
             rhs(t, y, p, d, k, fcur, w)
             counters[C_FEV] += 1
         # the next step size (from the error of the full step)

@@ -28,7 +28,7 @@ with f+ = 0).
 import numpy as np
 from numba import njit
 
-from .signatures import EVENT_GRADIENT
+from .signatures import EVENT_GRADIENT, FunctionHandle
 
 from .layout import (C_CUTS, C_NREC, C_OVERFLOW, C_STEPS, EV_COUNTER, EV_STOP, EV_SWITCH, N_RI, NY,
                      RI_CUTS, RI_EVENT, RI_KIND, RI_STEP)
@@ -163,14 +163,16 @@ def scan(rhs, event, t, y, f0, h, t_new, y_new, p, d, w, nev, ev_kind, ev_dir, e
 
 
 @njit(cache=True, error_model="numpy")
-def run_counters(apply, event, t0, g0s, t, y, p, d, w, nev, ev_kind, ev_dir, ev_enable):
+def run_counters(apply, event, t0, g0s, t, y, p, d, w, nev, ev_kind, ev_dir, ev_enable, g_end, exact):
     """Counter events that crossed over the accepted step ending at (t, y): their actions
-    (e.g. the revolution count of the travel angle). Returns 1 if any ran."""
+    (e.g. the revolution count of the travel angle). ``g_end`` holds the event values at
+    the step end when ``exact`` (the step was not cut back to an event), so they are not
+    evaluated twice. Returns 1 if any ran."""
     ran = 0
     for j in range(nev):
         if ev_kind[j] != EV_COUNTER or not is_enabled(j, d, ev_enable):
             continue
-        g1 = event(j, t, y, p, d, w)
+        g1 = g_end[j] if exact else event(j, t, y, p, d, w)
         if crossing(ev_dir[j], g0s[j], g1):
             apply(j, t, y, p, d)
             ran = 1
@@ -236,10 +238,13 @@ def record(rec_t, rec_y, rec_d, rec_i, rec_h, counters, t, y, d, kind, ev, h):
 
 
 @njit(EVENT_GRADIENT, cache=True)
-def no_event_gradient(j, t, y, p, d, w, g):
+def _no_event_gradient(j, t, y, p, d, w, g):
     """Stands in for a stage's event gradient on flights without sensitivity columns (the
     integrators call it only when there are columns to jump)."""
     return
+
+
+no_event_gradient = FunctionHandle(_no_event_gradient, EVENT_GRADIENT)
 
 
 def empty_records(capacity: int, nd: int):

@@ -44,7 +44,7 @@ from . import events as E
 from .layout import (C_CUTS, C_EVENT, C_FEV, C_NREC, C_STEPS, DONE, EV_RECORD, EV_STOP, EV_SWITCH,
                      EVENT, F_H, F_T, FAILED, MAX_STEPS, NY, REC_END, REC_EVENT, REC_PRINT, REC_START,
                      REC_STEP, RI_KIND)
-from .signatures import APPLY_T, EVENT_GRADIENT_T, EVENT_T, RHS_T
+from .signatures import apply_value, event_gradient_value, event_value, rhs_value
 
 # the classical RK4 tableau, for the event locator
 RK4_A = np.array([[0.0, 0.0, 0.0, 0.0], [0.5, 0.0, 0.0, 0.0], [0.0, 0.5, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]])
@@ -99,7 +99,7 @@ def _error(y0, y1, f0, f1, f2, h0, h1, simpson, n, grp_start, grp_len):
 
 
 _SIG = types.int64(
-    RHS_T, EVENT_T, APPLY_T, EVENT_GRADIENT_T,
+    types.int64[::1],  # the addresses of rhs, event, apply, event_gradient (signatures.addresses)
     types.int64[::1], types.int64[::1], types.int64[::1],  # ev_kind, ev_dir, ev_enable
     types.float64[::1], types.float64, types.float64, types.float64[::1], types.int64[::1],  # y t t_end p d
     types.int64, types.float64[::1], types.int64[::1], types.int64[::1], types.int64,  # k w groups sens
@@ -108,7 +108,7 @@ _SIG = types.int64(
     types.float64[::1], types.int64[::1], types.float64[::1])
 
 
-def _integrate(rhs, event, apply, event_gradient, ev_kind, ev_dir, ev_enable,
+def _integrate(fp, ev_kind, ev_dir, ev_enable,
               y, t, t_end, p, d, k, w, grp_start, grp_len, sens_in_error,
               eref, erlimt, max_steps, print_dt, t_print,
               rec_t, rec_y, rec_d, rec_i, rec_h, counters, floats):
@@ -120,6 +120,10 @@ def _integrate(rhs, event, apply, event_gradient, ev_kind, ev_dir, ev_enable,
     ``print_dt > 0`` forces a record every print_dt seconds, at ``t_print`` first
     (NBODY's DELMAX).
     """
+    rhs = rhs_value(fp[0], fp[1])
+    event = event_value(fp[2], fp[3])
+    apply = apply_value(fp[4], fp[5])
+    event_gradient = event_gradient_value(fp[6], fp[7])
     n = NY * (1 + k)
     n_err = n if sens_in_error else NY
     k1 = np.empty(n)
@@ -245,7 +249,8 @@ def _integrate(rhs, event, apply, event_gradient, ev_kind, ev_dir, ev_enable,
         counters[C_STEPS] += 1
         if kind == REC_PRINT:
             t_print += print_dt
-        if E.run_counters(apply, event, t_prev, g_prev, t, y, p, d, w, nev, ev_kind, ev_dir, ev_enable):
+        if E.run_counters(apply, event, t_prev, g_prev, t, y, p, d, w, nev, ev_kind, ev_dir, ev_enable, g_new,
+                          hit == E.NO_EVENT):
             rhs(t, y, p, d, k, fcur, w)
             counters[C_FEV] += 1
         if hit != E.NO_EVENT:

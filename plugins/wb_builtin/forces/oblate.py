@@ -47,10 +47,20 @@ def _brackets(s, q, j2, j3, j4):
 
 @kernel
 def acceleration(t, y, u, p, o, d, od):
+    """The brackets of eqs. (30)-(31) less the point mass, without their partials (the
+    Jacobian's); ``-(mu/r^2) [bxy x/r, bxy y/r, bz]``."""
     x, yy, z = y[0], y[1], y[2]
     r2 = x * x + yy * yy + z * z
     r = math.sqrt(r2)
-    bxy, _, _, bz, _, _ = _brackets(z / r, p[o] / r, p[o + 1], p[o + 2], p[o + 3])
+    s = z / r
+    s2 = s * s
+    q = p[o] / r
+    q2 = q * q
+    j2, j3, j4 = p[o + 1], p[o + 2], p[o + 3]
+    bxy = (-1.5 * j2 * q2 * (5.0 * s2 - 1.0) - 2.5 * j3 * q2 * q * (7.0 * s2 - 3.0) * s
+           - 4.375 * j4 * q2 * q2 * (9.0 * s2 * s2 - 6.0 * s2 + 3.0 / 7.0))
+    bz = (-1.5 * j2 * q2 * (5.0 * s2 - 3.0) * s - 0.5 * j3 * q2 * q * (35.0 * s2 * s2 - 30.0 * s2 + 3.0)
+          - 4.375 * j4 * q2 * q2 * (9.0 * s2 * s2 - 10.0 * s2 + 15.0 / 7.0) * s)
     k = p[P_MU] / r2
     return -k * bxy * x / r, -k * bxy * yy / r, -k * bz
 
