@@ -37,7 +37,8 @@ service (:class:`ServiceKernels`)
 event (:class:`EventDecl`)
     ``function(t, y, p, o, d, od, i, *services) -> g``, ``action(t, y, p, o, d, od, i) -> flag``
     changing ``d`` (return 1 to end the segment), optional
-    ``gradient(t, y, p, o, d, od, i, *services, g)`` writing dg/dy into ``g[0:NY]``.
+    ``gradient(t, y, p, o, d, od, i, *services, g)`` writing dg/dy into ``g[0:NY]`` and, for
+    an event that depends on t explicitly, dg/dt into ``g[NY]`` (left 0 otherwise).
 quantity (:class:`QuantityDecl`)
     ``value(t, y, c, p, o, d, od, *services) -> float`` and optional ``gradient(..., g)``
     (dq/dy over the state block at fixed ``c``), with ``c`` the stage's summary at the

@@ -69,15 +69,16 @@ def canonical(name: str) -> str:
 _FORCE_RE = re.compile(r"^forces\.([\w-]+)(?:\[(\d+)\])?\.(\w+)$")
 
 
-def get(name: str) -> Quantity:
+def get(name: str, registry=None) -> Quantity:
     """A quantity by name or alias; stage quantities exist for every stage number, and every
-    float option of an installed force plugin is the input ``forces.<plugin>.<option>``."""
+    float option of a force plugin (of ``registry``, default the installed plugins) is the
+    input ``forces.<plugin>.<option>``."""
     name = canonical(name)
     if name in _CATALOGUE:
         return _CATALOGUE[name]
     m = _FORCE_RE.match(name)
     if m:
-        return _force_option(name, m.group(1), m.group(3))
+        return _force_option(name, m.group(1), m.group(3), registry)
     m = _STAGE_RE.match(name)
     if m and f"stage[1].{m.group(2)}" in _CATALOGUE:
         base = _CATALOGUE[f"stage[1].{m.group(2)}"]
@@ -93,14 +94,14 @@ def get(name: str) -> Quantity:
     raise KeyError(name)
 
 
-def _force_option(name: str, plugin: str, option: str) -> Quantity:
+def _force_option(name: str, plugin: str, option: str, registry=None) -> Quantity:
     """The input quantity of a force plugin's float option (SI; its unit from the option)."""
     from .registry import default_registry
     from .errors import PluginError
-    from .units import UnitError, parse_unit, si_unit_of
+    from .units import UnitError, si_unit_of
 
     try:
-        cls = default_registry().get("forces", plugin)
+        cls = (registry or default_registry()).get("forces", plugin)
     except PluginError:
         raise KeyError(name) from None
     opt = next((o for o in getattr(cls, "options", ()) if o.name == option and o.type is float), None)

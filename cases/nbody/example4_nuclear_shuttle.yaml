@@ -11,9 +11,9 @@ description: >
   firing time to burnout altitude, speed and path angle. The elevation and the chemical
   firing time are the manual's level-2 optimum (89.3642712 deg, 222.64879 s, l. 2734-2738);
   its final trajectory has psi0 = 61.72 deg, (t_f)2 = 964.14 s and payload ratio 0.03334.
-
 model:
   dimensions: 2
+  adjoints: nbody            # NBODY's costate equations: no Earth and air terms (l. 462)
   forces:                    # NUMBOD = 11 (Earth), ROTATE = T, spherical (OBLATE = F)
     - use: point-mass
       body: earth

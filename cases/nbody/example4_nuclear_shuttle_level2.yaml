@@ -12,9 +12,9 @@ description: >
   elevation and the chemical firing time for the largest gross payload, from the manual's
   first guesses 89.4 deg and 220 s (PERT2 = 0.0003 for the elevation). The manual ends at
   89.3642712 deg, 222.64879 s, payload ratio 0.03334 (l. 2734-2888).
-
 model:
   dimensions: 2
+  adjoints: nbody            # NBODY's costate equations: no Earth and air terms (l. 462)
   forces:                    # NUMBOD = 11 (Earth), ROTATE = T, spherical (OBLATE = F)
     - use: point-mass
       body: earth

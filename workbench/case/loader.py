@@ -20,7 +20,7 @@ from ..yamlio import load as load_yaml
 from . import electric as electric_sections
 from . import launch
 from . import thrust_program
-from .model import (Case, EventSpec, Level1Spec, Level2Spec, Level2Variable, MatchSpec, PluginUse,
+from .model import (Case, EventSpec, Level1Spec, Level2Spec, Level2Variable, MatchSpec, PluginUse, force_labels,
                     StageSpec, SweepSpec)
 
 SCHEMA = 1
@@ -206,6 +206,22 @@ def _case(data, marks, file, registry) -> Case:
         ctx.fail(model, "forces", "model.forces",
                  "exactly one central-body force (point-mass) is needed")
     central_body = central[0].options["body"]
+    # every float option of a force term is an input quantity, forces.<plugin>.<option>: level 1,
+    # level 2 and sweeps can vary it (the engine reads it from the inputs at each flight)
+    for i, (use, label) in enumerate(zip(forces, force_labels(forces))):
+        cls = registry.get("forces", use.name)
+        try:  # the values the plugin resolves (point-mass: mu from its body)
+            plugin = cls(**use.options)
+        except Exception as exc:  # noqa: BLE001 - a plugin's own check of its options
+            ctx.fail(forces_raw, i, f"model.forces[{i + 1}]", f"the {use.name} plugin refuses its options: {exc}")
+        for opt in getattr(cls, "options", ()):
+            value = getattr(plugin, opt.name, use.options.get(opt.name))
+            if opt.type is float and isinstance(value, (int, float)) and not isinstance(value, bool):
+                key = f"{label}.{opt.name}"
+                inputs[key] = float(value)
+                # catalogued from this case's registry, so that a plugin given to the loader
+                # directly (not installed) has its options known to reports and runners too
+                Q.register(Q.get(key, registry))
     # the accurate compiled RK8(7) unless the case asks for NBODY's RK4
     integrator = ctx.use(model, "integrator", "model.integrator", "integrators", registry,
                          default={"use": "dp87"})

@@ -34,6 +34,20 @@ class PluginUse(_Picklable):
     options: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
 
 
+def force_labels(forces) -> list[str]:
+    """The addressable prefix of each force term's options: ``forces.<plugin>``, or
+    ``forces.<plugin>[k]`` for the k-th of several instances of one plugin."""
+    counts: dict[str, int] = {}
+    for use in forces:
+        counts[use.name] = counts.get(use.name, 0) + 1
+    seen: dict[str, int] = {}
+    out = []
+    for use in forces:
+        seen[use.name] = seen.get(use.name, 0) + 1
+        out.append(f"forces.{use.name}" if counts[use.name] == 1 else f"forces.{use.name}[{seen[use.name]}]")
+    return out
+
+
 @dataclass(frozen=True)
 class StageSpec:
     """One trajectory phase (NBODY stage, l. 1294-1329). Numeric inputs live in

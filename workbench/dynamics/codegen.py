@@ -537,6 +537,9 @@ class _Writer:
         self.emit("return 0", 1)
         self.emit()
         self.emit("def _event_gradient(j, t, y, p, d, w, g):")
+        self.emit(f'"""dg/dy of event j into g[0:{NY}] and dg/dt (its explicit time dependence, 0 unless the '
+                  f'kernel sets it) into g[{NY}]."""', 1)
+        self.emit(f"g[{NY}] = 0.0", 1)
         for j, slot in enumerate(s.events):
             grad = None
             if slot.decl is not None and slot.decl.gradient is not None:
@@ -561,13 +564,16 @@ class _Writer:
                 for line in grad:
                     self.emit(line, 2)
                 self.emit("return", 2)
-        # central differences for the rest
+        # central differences for the rest, the explicit time dependence included (a moving
+        # body's shadow, an event on the flight time)
         self.emit(f"yp = w[{W_YPE}:{W_YPE + NY}]", 1)
         self.emit(f"for i in range({NY}):\n    yp[i] = y[i]", 1)
         self.emit(f"for i in range({NY}):", 1)
         self.emit("h = fd_step(y, i)\nyp[i] = y[i] + h\ngp = event(j, t, yp, p, d, w)\n"
                   "yp[i] = y[i] - h\ngm = event(j, t, yp, p, d, w)\nyp[i] = y[i]\n"
                   "g[i] = (gp - gm) / (2.0 * h)", 2)
+        self.emit(f"h = 1e-7 * max(abs(t), 1.0)\ng[{NY}] = (event(j, t + h, y, p, d, w) - event(j, t - h, y, p, d, w))"
+                  " / (2.0 * h)", 1)
         self.emit()
 
     def initialize(self):

@@ -34,12 +34,13 @@ from typing import Mapping
 import numpy as np
 
 from .. import quantities as Q
+from ..case.model import force_labels
 from ..errors import WorkbenchError
 from ..kernels.layout import C_U, D_HEADER, EV_STOP, IM, N_C, P_MU, P_OMEGA, P_RADIUS
 from ..plugin import Contribution, StageContext
 from ..registry import Registry
 from . import codegen
-from .structure import Placed, Structure, place
+from .structure import Structure, place
 
 _NOTICES_SHOWN: set[str] = set()
 
@@ -260,13 +261,7 @@ class Composer:
         self.registry = registry
         self.formulation = registry.get("formulations", case.formulation.name)(**case.formulation.options)
         self.forces: list[ForceUse] = []
-        counts: dict[str, int] = {}
-        for use in case.forces:
-            counts[use.name] = counts.get(use.name, 0) + 1
-        seen: dict[str, int] = {}
-        for use in case.forces:
-            seen[use.name] = seen.get(use.name, 0) + 1
-            label = f"forces.{use.name}" if counts[use.name] == 1 else f"forces.{use.name}[{seen[use.name]}]"
+        for use, label in zip(case.forces, force_labels(case.forces)):
             plugin = registry.get("forces", use.name)(**use.options)
             self.forces.append(ForceUse(use.name, label, plugin))
         self._services: dict[tuple[str, str], Contribution] = {}

@@ -147,7 +147,7 @@ def _integrate(fp, ev_kind, ev_dir, ev_enable,
     KS = np.empty((s, NY))
     ytmp = np.empty(NY)
     yt = np.empty(NY)
-    grad = np.empty(NY)
+    grad = np.empty(NY + 1)  # dg/dy and dg/dt
     fplus = np.empty(NY)
     fcur = np.empty(n)
 

@@ -20,9 +20,10 @@ returned tau lies on the far side of the root (g has its post-crossing sign ther
 event never fires twice at one point.
 
 At a switch the sensitivity columns jump by eq. (82) of TN D-7543 in matrix form,
-``S+ = S- + (f+ - f-) (grad g . S-) / g'`` with ``g' = grad g . f-``; at a stop event the
-segment's end time depends on the state, ``S <- S - f (grad g . S) / g'`` (the same jump
-with f+ = 0).
+``S+ = S- + (f+ - f-) (grad g . S-) / g'`` with ``g' = grad g . f- + dg/dt`` (the last term
+for events that depend on time explicitly, e.g. the shadow of a moving body); at a stop
+event the segment's end time depends on the state, ``S <- S - f (grad g . S) / g'`` (the
+same jump with f+ = 0). Event gradients have NY + 1 entries: dg/dy, then dg/dt.
 """
 
 import numpy as np
@@ -202,9 +203,11 @@ def take_event(j, kind, rhs, apply, event_gradient, t, y, p, d, w, k, fcur, grad
     ``fcur`` is f(t, y) before the action (state block). Returns the action's flag."""
     gdot = 0.0
     if k > 0:
+        # g' = grad g . f + dg/dt (the explicit time dependence in grad[NY])
         event_gradient(j, t, y, p, d, w, grad)
         for i in range(NY):
             gdot += grad[i] * fcur[i]
+        gdot += grad[NY]
     flag = apply(j, t, y, p, d)
     if k > 0 and kind == EV_SWITCH:
         rhs(t, y, p, d, 0, fplus, w)

@@ -41,7 +41,7 @@ import numpy as np
 from numba import njit, types
 
 from . import events as E
-from .layout import (C_CUTS, C_EVENT, C_FEV, C_NREC, C_STEPS, DONE, EV_RECORD, EV_STOP, EV_SWITCH,
+from .layout import (C_CUTS, C_EVENT, C_FEV, C_NREC, C_STEPS, DONE, EV_STOP, EV_SWITCH,
                      EVENT, F_H, F_T, FAILED, MAX_STEPS, NY, REC_END, REC_EVENT, REC_PRINT, REC_START,
                      REC_STEP, RI_KIND)
 from .signatures import apply_value, event_gradient_value, event_value, rhs_value
@@ -141,7 +141,7 @@ def _integrate(fp, ev_kind, ev_dir, ev_enable,
     K = np.empty((4, NY))
     ytmp = np.empty(NY)
     yt = np.empty(NY)
-    grad = np.empty(NY)
+    grad = np.empty(NY + 1)  # dg/dy and dg/dt
     fplus = np.empty(NY)
     dprev = d.copy()  # d before the last accepted step (its counters may be undone)
 

@@ -145,7 +145,12 @@ def _model(d, registry):
             d.note(f"model.forces.{f.name}", "no NBODY input for this force model")
     if body != "sun":
         d.put("NUMBOD", BODIES.index(body) + 1, comment=f"origin body: {body}")
+    if c.adjoints == "full" and any(f.name in ("oblate-earth", "aerodynamics") for f in c.forces):
+        d.note("model.adjoints", "NBODY's costate equations leave out the Earth and air terms (l. 462): "
+               "the deck runs the reduced adjoints")
     it = c.integrator
+    if it.options.get("error_test", "all") != "all":
+        d.note("model.integrator.error_test", "NBODY's step-size test includes the partials (error_test: all)")
     if it.name != "nbody-rk4":
         d.note("model.integrator", f"NBODY integrates with its RK4 only, not {it.name!r}")
         return

@@ -366,6 +366,10 @@ class _Converter:
         self.no_aero = not aero or self.body != "earth"
         if dims != 2:
             self.put(("model", "dimensions"), dims, "NDEM", self.line("NDEM"), "NDEM")
+        if any(f["use"] in ("oblate-earth", "aerodynamics") for f in forces):
+            # NBODY's costate equations leave out the Earth and air terms (l. 462)
+            self.put(("model", "adjoints"), "nbody", *(origin[0] or (None, "")),
+                     comment="NBODY's reduced adjoints (l. 462)")
         if len(forces) > 1 or self.body != "sun":
             self.put(("model", "forces"), forces, *(origin[0] or (None, "")),
                      comment="NUMBOD, OBLATE, ROTATE; aerodynamics from REFA, AEXIT, CD0C, CDIC, CLC")

@@ -125,7 +125,10 @@ def run_grid(case: Case, registry: Registry, observer=None, should_stop=None) ->
         futures: dict[Future, tuple] = {}
 
         def submit(idx):
-            futures[executor.submit(_solve_task, executor.token, task_of(idx))] = idx
+            try:
+                futures[executor.submit(_solve_task, executor.token, task_of(idx))] = idx
+            except BrokenProcessPool as exc:  # a worker died since the last result came back
+                raise _WorkerDied(_dead_workers(executor)) from exc
 
         def collect(f):
             idx = futures.pop(f)
@@ -161,7 +164,10 @@ def run_grid(case: Case, registry: Registry, observer=None, should_stop=None) ->
         status, message = "not-converged", "MAXNUM reached"
     except _WorkerDied as dead:
         for f in [f for f in futures if f.done() and not f.cancelled() and f.exception() is None]:
-            collect(f)  # results that came back before the pool broke
+            try:
+                collect(f)  # results that came back before the pool broke
+            except _WorkerDied:
+                pass
         status, message = "failed", (f"{dead.text}; the grid ended there: the {len(done)} points solved "
                                      f"are kept, {len(order) - len(done)} not solved")
     except NUMERICAL_FAULTS as exc:  # e.g. extrapolating a start from a non-finite solution

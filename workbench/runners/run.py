@@ -9,7 +9,6 @@ from ..engine.flight import FlightModel
 from ..errors import WorkbenchError
 from .faults import PluginFault, fault_text, fly_guarded
 from ..registry import Registry, default_registry
-from .level1 import run_level1
 from .result import Result
 
 
