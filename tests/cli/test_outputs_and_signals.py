@@ -165,7 +165,13 @@ def test_sigterm_stops_a_grid_and_its_workers(tmp_path, capsys, monkeypatch, gri
     assert multiprocessing.active_children() == []
 
 
-def test_a_killed_worker_ends_the_grid_with_the_solved_points(tmp_path, capsys, monkeypatch, grid_case):
+def test_a_killed_worker_ends_the_grid_with_the_solved_points(tmp_path, capsys, monkeypatch, example1_grid_text):
+    # points slow enough (EREF 1e-10: some 0.1 s each) that the pool is still busy when the
+    # first solved point reaches the parent and a worker is killed
+    grid_case = tmp_path / "grid.yaml"
+    text = example1_grid_text(2)
+    assert "    eref: 1.0e-4 " in text
+    grid_case.write_text(text.replace("    eref: 1.0e-4 ", "    eref: 1.0e-10 "))
     out = tmp_path / "r.json"
     real = workbench.runners.run
     killed = []

@@ -1,12 +1,10 @@
 """The example third-party plugin works through the public interface, registered like
 any plugin (entry point in its own pyproject.toml)."""
 
-import sys
 import tomllib
 from dataclasses import replace
 from pathlib import Path
 
-import pytest
 
 from workbench.case.model import PluginUse
 from workbench.registry import Registry

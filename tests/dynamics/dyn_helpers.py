@@ -104,6 +104,28 @@ class Stage:
         return A
 
 
+def adjoint_step(y, i):
+    """A central-difference step for state slot i: 1e-6 of the slot, or of its vector's
+    norm for a component near zero."""
+    return 1e-6 * max(abs(y[i]), 1e-3 * np.linalg.norm(y[3 * (i // 3):3 * (i // 3) + 3]) if i < 6 else abs(y[i]),
+                      1e-12)
+
+
+def dH(stage, y, i, h):
+    """dH/dy_i by central differences, the costates held: the rate differences contracted
+    with the costates (no cancellation of H's large terms)."""
+    yp, ym = y.copy(), y.copy()
+    yp[i] += h
+    ym[i] -= h
+    df = stage.rhs(yp) - stage.rhs(ym)
+    return (y[ILR:ILR + 3] @ df[IR:IR + 3] + y[ILV:ILV + 3] @ df[IV:IV + 3] + y[ILM] * df[IM]
+            + y[ILC] * df[IC]) / (2 * h)
+
+
+#: (state slot, its adjoint's slot): lambda_r = -dH/dR, lambda_v = -dH/dV, lambda_m = -dH/dm
+ADJOINT_PAIRS = [(IR + i, ILR + i) for i in range(3)] + [(IV + i, ILV + i) for i in range(3)] + [(IM, ILM)]
+
+
 def case_text(base, forces=(), steering="optimal", adjoints="full", electric="", fixed=""):
     text = base.replace("FORCES\n", "".join(FORCE_TEXT[f] for f in forces))
     text = text.replace("ADJ", adjoints).replace("STEER", steering)
@@ -111,4 +133,4 @@ def case_text(base, forces=(), steering="optimal", adjoints="full", electric="",
     return text
 
 
-__all__ = ["Stage", "case_text", "HELIO", "GEO", "IC", "ILC", "ILM", "ILR", "ILV", "IM", "IMD", "IR", "IV", "NY"]
+__all__ = ["Stage", "case_text", "dH", "adjoint_step", "ADJOINT_PAIRS", "HELIO", "GEO", "IC", "ILC", "ILM", "ILR", "ILV", "IM", "IMD", "IR", "IV", "NY"]

@@ -16,10 +16,12 @@ Truth here is the calculus itself:
 import numpy as np
 import pytest
 
-from dyn_helpers import GEO, HELIO, ILC, ILM, ILR, ILV, IM, IR, IV, NY, Stage, case_text
+from differences import central_difference
+from dyn_helpers import (ADJOINT_PAIRS, GEO, HELIO, IC, ILC, ILM, ILV, IM, IR, IV, NY, Stage, adjoint_step,
+                         case_text, dH)
 
 # H's derivatives are checked on the state slots; each with its adjoint slot and sign
-PAIRS = [(IR + i, ILR + i) for i in range(3)] + [(IV + i, ILV + i) for i in range(3)] + [(IM, ILM), (14, ILC)]
+PAIRS = ADJOINT_PAIRS + [(IC, ILC)]  # and lambda_c = -dH/dc
 
 SOLAR = "  electric:\n    solar: true\n    tankage: 0.03\n"
 
@@ -35,19 +37,6 @@ STRUCTURES = [
 ]
 
 
-def dH(stage, y, yp, ym, h):
-    """(H(yp) - H(ym)) / 2h for perturbations of state slots, the costates held: the rate
-    differences contracted with the costates (no cancellation of H's large terms)."""
-    df = stage.rhs(yp) - stage.rhs(ym)
-    return (y[ILR:ILR + 3] @ df[IR:IR + 3] + y[ILV:ILV + 3] @ df[IV:IV + 3] + y[ILM] * df[IM]
-            + y[ILC] * df[14]) / (2 * h)
-
-
-def _step(y, i):
-    return 1e-6 * max(abs(y[i]), 1e-3 * np.linalg.norm(y[3 * (i // 3):3 * (i // 3) + 3]) if i < 6 else abs(y[i]),
-                      1e-12)
-
-
 @pytest.mark.parametrize("label,base,forces,electric", STRUCTURES, ids=[s[0] for s in STRUCTURES])
 @pytest.mark.parametrize("engine", [1, 0])
 def test_adjoint_equations_are_minus_dH_dstate(label, base, forces, electric, engine):
@@ -57,11 +46,7 @@ def test_adjoint_equations_are_minus_dH_dstate(label, base, forces, electric, en
     y[ILC] = 0.3  # a nonzero lambda_c (it does not feed back)
     f = stage.rhs(y)
     for s_slot, a_slot in PAIRS:
-        h = _step(y, s_slot)
-        yp, ym = y.copy(), y.copy()
-        yp[s_slot] += h
-        ym[s_slot] -= h
-        g = dH(stage, y, yp, ym, h)
+        g = dH(stage, y, s_slot, adjoint_step(y, s_slot))
         scale = max(abs(g), abs(f[a_slot]), 1e-300)
         # central differences of H carry a relative error of about 1e-8 (step 1e-6)
         assert f[a_slot] == pytest.approx(-g, rel=1e-6, abs=1e-9 * scale), (label, s_slot)
@@ -77,10 +62,7 @@ def test_generated_jacobian_against_finite_differences(label, base, forces, elec
     f0 = stage.rhs(y)
     for j in range(NY):
         h = 1e-6 * max(abs(y[j]), 1e-12)
-        yp, ym = y.copy(), y.copy()
-        yp[j] += h
-        ym[j] -= h
-        col = (stage.rhs(yp) - stage.rhs(ym)) / (2 * h)
+        col = central_difference(stage.rhs, y, j, h)
         for i in range(NY):
             size = max(abs(col[i]), abs(A[i, j]), abs(f0[i]) / max(abs(y[j]), 1e-300) * 1e-6, 1e-300)
             # to 1e-5 of the entry's natural size |f_i| / |y_j| (the differences' own error)
@@ -99,10 +81,7 @@ def test_nbody_adjoints_leave_out_the_earth_and_air_terms():
     # and the variational equations differentiate that rhs as it is
     A = full.jacobian(y)
     h = 1e-6 * abs(y[IR])
-    yp, ym = y.copy(), y.copy()
-    yp[IR] += h
-    ym[IR] -= h
-    col = (full.rhs(yp) - full.rhs(ym)) / (2 * h)
+    col = central_difference(full.rhs, y, IR, h)
     assert np.allclose(A[:, IR], col, rtol=1e-5, atol=1e-9 * np.abs(col).max())
 
 

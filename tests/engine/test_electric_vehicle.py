@@ -19,7 +19,7 @@ import pytest
 
 from workbench.case import load_case, loads_case
 from workbench.case.model import PluginUse
-from workbench.constants import AU, G0, MU_SUN
+from workbench.constants import AU, G0
 from workbench.engine.flight import FlightModel
 from workbench.dynamics.compose import Composer
 from workbench.kernels.electric import solar_power_ratio

@@ -1,7 +1,6 @@
 """User events (LOOKX/XLOOK/ENDX/LOOKSW/SWLOOK) and the alternative costate input."""
 
 import math
-from dataclasses import replace
 
 import numpy as np
 import pytest

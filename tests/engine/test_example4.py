@@ -115,3 +115,38 @@ def test_level2_from_the_manuals_first_guesses():
     assert math.degrees(res.solution["earth_fixed.elevation"]) == pytest.approx(89.364, abs=0.02)
     assert res.solution["stage[1].duration"] == pytest.approx(222.65, abs=1.0)
     assert res.final_flight.payload_ratio == pytest.approx(0.03334, abs=1e-4)
+
+
+def _solved(text, adjoints):
+    from dataclasses import replace
+
+    from workbench.case import loads_case
+
+    case = loads_case(text, "example4.yaml")
+    case = replace(case, adjoints=adjoints, level1=replace(case.level1, tolerance=1e-10))
+    result = run(case)
+    assert result.status == "converged"
+    return result
+
+
+def test_reduced_and_full_adjoints():
+    """NBODY ignored the Earth and air terms in its costate equations (l. 462); the case asks
+    for that (``adjoints: nbody``). The manual's Example 4 flies its optimal stage in vacuum
+    around a spherical Earth, so the full adjoints are the same equations there: the two
+    solutions are identical. With the oblate Earth (J2-J4) they differ: the full adjoints
+    steer differently (psi0 by 0.008 deg) and the payload gains 1.1e-10 (0.19 g of 339 t, the
+    true extremal being the better one), both solved to tau < 1e-10."""
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[2] / "cases" / "nbody" / "example4_nuclear_shuttle.yaml").read_text()
+    assert "adjoints: nbody" in text
+    nbody, full = _solved(text, "nbody"), _solved(text, "full")
+    assert full.headline()["payload_ratio"] == nbody.headline()["payload_ratio"]
+    assert full.solution == nbody.solution
+    oblate = text.replace("    - use: earth-rotation    # 7.29211515e-5 rad/s (Table I)\n",
+                          "    - use: earth-rotation    # 7.29211515e-5 rad/s (Table I)\n    - use: oblate-earth\n")
+    nbody, full = _solved(oblate, "nbody"), _solved(oblate, "full")
+    d_psi = math.degrees(full.solution["psi0"] - nbody.solution["psi0"])
+    d_pay = full.headline()["payload_ratio"] - nbody.headline()["payload_ratio"]
+    assert 1e-3 < abs(d_psi) < 0.1  # deg: the J2 terms in the costates move the initial steering
+    assert 0.0 < d_pay < 1e-8  # the full adjoints' extremal carries (slightly) more payload

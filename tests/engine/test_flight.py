@@ -6,16 +6,16 @@ two-body energy and angular momentum; eq. (68a)'s left side, a constant of the m
 in the two-body case (TN D-7543 l. 611-613).
 """
 
-import math
 from dataclasses import replace
 from types import MappingProxyType
 
 import numpy as np
 import pytest
 
+from differences import partials_and_differences
 from workbench.case.model import PluginUse
 from workbench.engine.flight import FlightModel
-from workbench.kernels.layout import ILR, ILV, IM, IR, IV
+from workbench.kernels.layout import ILR, ILV, IR, IV
 
 
 def with_integrator(case, name, **options):
@@ -105,17 +105,11 @@ def test_integrated_sensitivities_match_finite_differences(example1, integrator)
     model = FlightModel(case)
     names = list(case.level1.vary)
     inputs = dict(case.inputs)
-    f = model.fly(inputs, names)
     outs = ["r", "v", "gamma", "theta", "mass"]
-    G = np.array([f.gradient(n) @ f.sens for n in outs])
+    _, G, D = partials_and_differences(model, inputs, names, outs, 1e-5)
     for j, name in enumerate(names):
-        h = 1e-5 * abs(inputs[name])
-        up, dn = dict(inputs), dict(inputs)
-        up[name] += h
-        dn[name] -= h
-        fu, fd = model.fly(up), model.fly(dn)
         for i, out in enumerate(outs):
-            fdv = (fu.value(out) - fd.value(out)) / (2 * h)
+            fdv = D[i, j]
             scale = max(abs(fdv), abs(G[i, j]))
             assert abs(G[i, j] - fdv) <= 2e-4 * scale + 1e-12, (out, name, G[i, j], fdv)
 

@@ -6,7 +6,6 @@ end state as the target, start the iteration from perturbed costates and require
 known costates back.
 """
 
-import math
 from dataclasses import replace
 from types import MappingProxyType
 

@@ -9,7 +9,6 @@ tolerances (5e-4 in payload ratio, 15 m/s in launch speed) hold both.
 
 from pathlib import Path
 
-import pytest
 
 from workbench.case import load_case
 from workbench.runners import run
