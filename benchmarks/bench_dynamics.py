@@ -36,7 +36,7 @@ sys.path.insert(0, str(ROOT / "plugins" / "example_thirdparty"))
 
 from workbench.case import load_case, loads_case  # noqa: E402
 from workbench.engine.flight import FlightModel  # noqa: E402
-from workbench.kernels.layout import IM, IR, IV, NY  # noqa: E402
+from workbench.kernels.layout import IV, NY  # noqa: E402
 from workbench.kernels.signatures import RHS_T  # noqa: E402
 
 EXAMPLE1 = ROOT / "cases" / "nbody" / "example1_jupiter_rendezvous_start.yaml"

@@ -3,8 +3,8 @@
 Prints, measured in this run: the JIT warm-up (compile into an empty cache, in a
 subprocess, and load from the disk cache), the warm level-1 solve, trajectories and
 right-hand-side evaluations, the time per state-and-costate trajectory with and without
-the four sensitivity columns, and the same trajectory with scipy's DOP853 reference as a
-ratio. Usage: python benchmarks/bench_level1.py [repeats]
+the four sensitivity columns, and the same trajectory with the compiled RK8(7) at rtol
+1e-10 as a ratio. Usage: python benchmarks/bench_level1.py [repeats]
 """
 
 from __future__ import annotations
@@ -32,10 +32,12 @@ def best_of(fn, n):
 
 
 def cold_start_seconds(cache_dir: str | None) -> float:
-    """Wall time of one solve in a fresh interpreter (compile when cache_dir is empty)."""
+    """Wall time of one solve in a fresh interpreter (compile when cache_dir is empty: the
+    numba cache and the generated dynamics modules both start there)."""
     env = dict(os.environ)
     if cache_dir:
         env["NUMBA_CACHE_DIR"] = cache_dir
+        env["WORKBENCH_CACHE_DIR"] = os.path.join(cache_dir, "dynamics")
     code = ("import time; t0 = time.perf_counter();"
             "from workbench.case import load_case; from workbench.runners import run;"
             f"run(load_case({str(CASE)!r})); print(time.perf_counter() - t0)")
@@ -63,10 +65,10 @@ def main(repeats: int = 50) -> None:
     sens_best, sens_med = best_of(lambda: model.fly(inputs, names), repeats * 4)
     f = model.fly(inputs)
     fs = model.fly(inputs, names)
-    ref_case = replace(case, integrator=PluginUse("dop853", MappingProxyType({"rtol": 1e-10, "atol": 1e-10})))
+    ref_case = replace(case, integrator=PluginUse("dp87", MappingProxyType({"rtol": 1e-10, "atol": 1e-10})))
     ref_model = FlightModel(ref_case)
     ref_model.fly(inputs)
-    ref_best, _ = best_of(lambda: ref_model.fly(inputs), 3)
+    ref_best, _ = best_of(lambda: ref_model.fly(inputs), repeats)
 
     print("NBODY Example 1 start problem (level 1, NOPT = 2, integrated partials)")
     print(f"  JIT warm-up: compile into an empty cache {compile_s:.1f} s; load from disk cache {cached_s:.2f} s "
@@ -78,8 +80,8 @@ def main(repeats: int = 50) -> None:
           f"{traj_best / f.rhs_evaluations * 1e9:.0f} ns per evaluation)")
     print(f"  with 4 sensitivity columns: best {sens_best * 1e3:.3f} ms, median {sens_med * 1e3:.3f} ms "
           f"({fs.steps} steps, {fs.rhs_evaluations} rhs evaluations)")
-    print(f"  DOP853 reference (scipy, rtol 1e-10) on the same trajectory: {ref_best * 1e3:.1f} ms, "
-          f"{ref_best / traj_best:.0f} times the compiled RK4")
+    print(f"  RK8(7) (dp87, rtol 1e-10) on the same trajectory: {ref_best * 1e3:.3f} ms, "
+          f"{ref_best / traj_best:.1f} times NBODY's RK4 at EREF {case.integrator.options.get('eref', 1e-4):g}")
 
 
 if __name__ == "__main__":

@@ -15,23 +15,33 @@ from .options import Option
 
 
 @runtime_checkable
-class ForceModel(Protocol):
-    """A force model contributes terms to the compiled equations of motion.
+class DynamicsPlugin(Protocol):
+    """A force term, control law, propulsion model, formulation or service (atmosphere):
+    its part of a stage's dynamics as compiled kernels and data.
 
-    ``configure`` writes the model's constants into the stage parameter vector
-    (:mod:`workbench.kernels.layout`), which switches the corresponding compiled terms on.
+    ``contribute(ctx, label)`` returns a :class:`workbench.plugin.Contribution`: the
+    kernels (:class:`~workbench.plugin.ForceKernels`, ``ControlKernels``,
+    ``PropulsionKernels``, ``ServiceKernels``), the size of its parameter block and
+    ``pack(inputs, y0)`` filling it per flight, its discrete state, events and
+    quantities. The engine composes the contributions of a stage into one generated
+    right-hand side (:mod:`workbench.dynamics.codegen`); built-in plugins take the same
+    path. Force terms subclass :class:`workbench.plugin.ForceTerm`, which implements
+    ``contribute`` from class data.
     """
 
     description: ClassVar[str]
     options: ClassVar[tuple[Option, ...]]
 
-    def configure(self, p: np.ndarray) -> None: ...
+    def contribute(self, ctx, label: str): ...
 
 
 @runtime_checkable
 class Integrator(Protocol):
     """Advances a :class:`workbench.engine.segment.Segment` in place; returns a status
-    code (DONE, EVENT, MAX_STEPS, FAILED of :mod:`workbench.kernels.rk4_nbody`)."""
+    code (:mod:`workbench.kernels.layout`). ``segment.args()`` is what every compiled
+    integrator takes first: the stage's generated functions as one array of addresses,
+    the state, parameters, discrete state and the event tables; the integrator knows no
+    physics (see :mod:`workbench.kernels.erk` for the pattern)."""
 
     description: ClassVar[str]
     options: ClassVar[tuple[Option, ...]]
@@ -56,18 +66,12 @@ class Solver(Protocol):
 
 
 @runtime_checkable
-class Atmosphere(Protocol):
-    """An atmosphere model for the ``aerodynamics`` force.
-
-    ``kernel`` is the model code the compiled right-hand side understands
-    (:data:`workbench.kernels.earth_forces.ATM_US1962`, ...): a new model is a kernel change,
-    like a new force term. ``state(altitude)`` gives ``(T, p, rho, a)`` in K, Pa, kg/m^3,
-    m/s for an altitude in m (scalar or array), for reports and checks.
+class Atmosphere(DynamicsPlugin, Protocol):
+    """An atmosphere model for the ``aerodynamics`` force: a service whose kernel
+    (``ServiceKernels(evaluate, 8)``) gives (T, p, rho, a) and their altitude derivatives
+    once per right-hand-side evaluation, and ``state(altitude)`` giving ``(T, p, rho, a)``
+    in K, Pa, kg/m^3, m/s for an altitude in m (scalar or array), for reports and checks.
     """
-
-    description: ClassVar[str]
-    options: ClassVar[tuple[Option, ...]]
-    kernel: ClassVar[int]
 
     def state(self, altitude): ...
 
