@@ -680,8 +680,21 @@ def digest(source: str, files) -> str:
     return h.hexdigest()[:20]
 
 
+#: modules already imported in this process, by (source, kernel files): a flight reads its
+#: module many times (every quantity, every summary), and the digest reads every kernel file
+_LOADED: dict = {}
+
+
 def load(source: str, files):
     """Import the module for ``source`` from the cache folder (written once, atomically)."""
+    memo = (source, tuple(sorted(files)))
+    mod = _LOADED.get(memo)
+    if mod is None:
+        mod = _LOADED[memo] = _import(source, files)
+    return mod
+
+
+def _import(source: str, files):
     key = digest(source, files)
     name = f"wb_dynamics_{key}"
     if name in sys.modules:

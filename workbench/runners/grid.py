@@ -123,19 +123,23 @@ def run_grid(case: Case, registry: Registry, observer=None, should_stop=None) ->
     executor = _Inline(runner, registry, should_stop) if workers <= 1 else _pool(case, registry, workers)
     try:
         futures: dict[Future, tuple] = {}
+        # the pool's workers as last seen: a broken pool may drop its own table before the
+        # error reaches us, and the dead worker's exit code is what the message names
+        seen: dict = {}
 
         def submit(idx):
             try:
                 futures[executor.submit(_solve_task, executor.token, task_of(idx))] = idx
             except BrokenProcessPool as exc:  # a worker died since the last result came back
-                raise _WorkerDied(_dead_workers(executor)) from exc
+                raise _WorkerDied(_dead_workers(executor, seen)) from exc
+            seen.update(getattr(executor, "_processes", None) or {})
 
         def collect(f):
             idx = futures.pop(f)
             try:
                 pt = f.result()
             except BrokenProcessPool as exc:
-                raise _WorkerDied(_dead_workers(executor)) from exc
+                raise _WorkerDied(_dead_workers(executor, seen)) from exc
             except (Cancelled, KeyboardInterrupt):
                 raise
             except Exception as exc:  # noqa: BLE001 - the point failed; the grid goes on
@@ -190,10 +194,12 @@ class _WorkerDied(Exception):
         self.text = text
 
 
-def _dead_workers(executor) -> str:
-    """Which workers died and how, as far as the pool tells (its process table is private)."""
-    codes = [(pid, p.exitcode) for pid, p in dict(getattr(executor, "_processes", None) or {}).items()
-             if p.exitcode not in (None, 0)]
+def _dead_workers(executor, seen=None) -> str:
+    """Which workers died and how, as far as the pool tells (its process table is private;
+    ``seen`` holds the workers of earlier looks at it)."""
+    table = dict(seen or {})
+    table.update(getattr(executor, "_processes", None) or {})
+    codes = [(pid, p.exitcode) for pid, p in table.items() if p.exitcode not in (None, 0)]
     if not codes:
         return "a worker process died"
     # a broken pool terminates (SIGTERM) the workers still alive: they are not the cause
