@@ -6,8 +6,10 @@ Prints, measured in this run:
   runs, trajectories, time per trajectory;
 * a 4 x 4 grid (Isp x target travel angle, 16 points) of Example 1's start problem with 1
   worker and with 2 workers and the speed-up, twice: with the compiled NBODY RK4 (about
-  1 ms a trajectory, so the process pool's start-up and messages weigh) and with scipy's
-  DOP853 reference integrator (tens of ms a trajectory: a stand-in for expensive models).
+  1 ms a trajectory, so the process pool's start-up and messages weigh) and with the
+  compiled DOP853 at a tight tolerance (a few ms a trajectory; once the integrators were
+  compiled there is no cheap stand-in left for an expensive model, and the pool pays only
+  where a point costs much more than its messages).
 
 Runs alternate between 1 and 2 workers and each figure is the median, so both see the
 same machine load. Usage: python benchmarks/bench_sweeps.py [repeats]
@@ -95,9 +97,9 @@ def main(repeats: int = 5) -> None:
 
     text = START.read_text().split("\noutput:")[0] + GRID
     grid = loads_case(text, "grid.yaml")
-    ref = replace(grid, integrator=PluginUse("dop853", MappingProxyType({"rtol": 1e-10, "atol": 1e-10})))
+    ref = replace(grid, integrator=PluginUse("dop853", MappingProxyType({"rtol": 1e-13, "atol": 1e-13})))
     run(replace(grid, sweep=replace(grid.sweep, workers=1)))
-    for title, case in (("NBODY RK4 (compiled)", grid), ("DOP853 reference (scipy)", ref)):
+    for title, case in (("NBODY RK4 (compiled)", grid), ("DOP853 (compiled, tight tolerance)", ref)):
         t1, t2, r, same = grid_speedup(case, repeats if case is grid else max(2, repeats // 2))
         print(f"Grid 4 x 4 (stage[1].isp x target.theta), {title}: {len(r.points)} points, "
               f"{r.trajectories} trajectories")
