@@ -90,6 +90,30 @@ def test_one_bad_item_is_reported_and_the_rest_converts(item, message):
     assert case.yaml.index("# Not converted") < case.yaml.index("schema: 1")
 
 
+def test_a_bad_sweep_location_leaves_the_others_paired_with_their_own_values():
+    """SVALUE(i) belongs to IAA(i): a bad IAA(2) drops its own sought value only (a sweep
+    to gamma = 13000 deg from SVALUE(2) would load and run)."""
+    result = import_text(deck("IAA=866, 1062, 868, SVALUE=7.7E11, 13000, 0"), "bad.nml")
+    [message] = result.messages()
+    assert message.startswith(f"bad.nml:{LAST}: IAA(2): location 1062 (KBODYS")
+    sweep = result.cases[0].case.sweep
+    assert sweep.scheme == "multidimensional"
+    assert dict(zip(sweep.quantities, sweep.values[0])) == {"target.r": 7.7e11, "target.gamma": 0.0}  # S2, SI
+
+
+def test_a_sweep_whose_only_location_is_bad_is_left_out():
+    result = import_text(deck("IAA=1062, SVALUE=5"), "bad.nml")
+    assert len(result.messages()) == 1 and "IAA(1): location 1062" in result.messages()[0]
+    assert result.cases[0].case is not None and result.cases[0].case.sweep is None
+
+
+def test_a_missing_value_is_reported_once_with_its_line():
+    result = import_text(deck(replace={5: "ISPP=5000"}), "bad.nml")
+    assert result.messages() == [
+        "bad.nml:7: ISP(1): a thrusting stage needs ISP(1) > 0 s (l. 1300), none given",
+        "bad.nml:8: ISPP: unknown variable (not an input of TN D-7543, l. 1265-1544); did you mean ISP?"]
+
+
 def test_a_wrong_typed_value_leaves_the_rest_as_the_good_deck():
     """WEIGHT(3) = .TRUE. is dropped: the case is the good deck's but for gamma's weight,
     which falls back to the default of eq. (94)."""

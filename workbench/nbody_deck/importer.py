@@ -246,6 +246,7 @@ class _Converter:
         self.nopt_of: dict[int, int] = {}
         self.has_level1 = self.has_level2 = self.has_sweep = False
         self.skip: set[str] = set()  # variables already reported, left out of simple()
+        self.reported: set[tuple] = set()  # key paths left out because their problem is reported
         self.sections: dict = {}  # vehicle sections of the electric model -> present
         self.line0 = 1
         self.targets: tuple[str, ...] = ()
@@ -453,6 +454,7 @@ class _Converter:
             isp = s.get("ISP", i)
             if form and isp <= 0:
                 self.origin[sp + ("isp",)] = (self.line("ISP", i), f"ISP({i})")  # the loader's complaint is this
+                self.reported.add(sp + ("isp",))  # reported here: not again when the loader misses it
                 self.fail(self.line("ISP", i) or self.line(form, None if form == "POWER" else i), f"ISP({i})",
                           f"a thrusting stage needs ISP({i}) > 0 s (l. 1300), "
                           f"{'got ' + repr(isp) if s.given('ISP', i) else 'none given'}")
@@ -777,7 +779,7 @@ class _Converter:
                 self.fail(self.line("NSWEEP"), "NSWEEP", "give NSWEEP (manual sweep) or IAA with SVALUE (automatic "
                           "sweep), not both (l. 1528-1539)")
                 nsweep = 0
-            self.automatic_sweep(z, svalue)
+            self.automatic_sweep(z, svalue, len(iaa))
         elif z:
             self.level2(z)
         if nsweep:
@@ -810,10 +812,14 @@ class _Converter:
             self.origin[("level2", "vary", j)] = (self.line("IAA", i), f"IAA({i})")
         self.has_level2 = True
 
-    def automatic_sweep(self, z, svalue):
+    def automatic_sweep(self, z, svalue, n_iaa):
+        """IAA with SVALUE. ``z``: the IAA entries that name a quantity, with their
+        indices (a bad location is reported already); SVALUE(i) belongs to IAA(i)."""
+        if not z:
+            return  # every IAA location was bad: no sweep rather than one on the wrong quantity
         self.has_sweep = True
         line = self.line("IAA")
-        if len(z) == 1:
+        if n_iaa == 1:
             q = z[0][0]
             unit = Q.get(q).unit
             self.put(("sweep", "scheme"), "automatic", "IAA", line, "IAA with SVALUE: a single quantity")
@@ -822,12 +828,13 @@ class _Converter:
                      "SVALUE: printed in full; the sweep ends at the last")
             return
         self.put(("sweep", "scheme"), "multidimensional", "IAA", line, "IAA with SVALUE: eq. (135)")
-        if len(svalue) != len(z):
+        if len(svalue) != n_iaa:
             self.fail(self.line("SVALUE"), "SVALUE", f"the multidimensional sweep needs one sought value per IAA "
-                      f"({len(z)}), got {len(svalue)} (l. 1538-1539)")
-        for (q, i), v in zip(z, svalue):
-            self.put(("sweep", "to", q), quantity(v, Q.get(q).unit), f"SVALUE({i})", self.line("SVALUE", i),
-                     f"IAA({i}), SVALUE({i})")
+                      f"({n_iaa}), got {len(svalue)} (l. 1538-1539)")
+        for q, i in z:
+            if i <= len(svalue):
+                self.put(("sweep", "to", q), quantity(svalue[i - 1], Q.get(q).unit), f"SVALUE({i})",
+                         self.line("SVALUE", i), f"IAA({i}), SVALUE({i})")
 
     def manual_sweep(self, nsweep):
         try:
@@ -923,7 +930,7 @@ class _Converter:
     # -- YAML and its check by the case loader --
     def load(self, name) -> tuple[str, Case | None]:
         file = self.deck.file  # the case comes from the deck; its own YAML lines are traced back below
-        dropped = set()
+        dropped = {_render(path) for path in self.reported}
         for _ in range(40):
             text = dump(self.doc, self.comments)
             try:
