@@ -1,4 +1,4 @@
-"""Command line: ``workbench run | validate | plugins | quantities | import-nbody | export-nbody | tui``.
+"""Command line: ``workbench run | validate | plugins | quantities | ephemeris | import-nbody | export-nbody | tui``.
 
 Data (full-output blocks, the one-line summary, tables) go to stdout, diagnostics to
 stderr. Exit codes: 0 converged (or a single trajectory completed), 1 not converged or
@@ -12,6 +12,7 @@ a second signal aborts at once, and never leaves a truncated file).
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import signal
 import sys
@@ -143,6 +144,39 @@ def cmd_quantities(args) -> int:
     if al:
         out.print("aliases: " + ", ".join(f"{a} = {n}" for a, n in sorted(al.items())))
     out.print("stage quantities exist for every stage: stage[2].isp, stage[3].duration, ...")
+    return 0
+
+
+def cmd_ephemeris(args) -> int:
+    """Position and velocity of a body about another at an epoch (SI), from an ephemeris plugin."""
+    import json
+
+    from . import epochs
+
+    registry = default_registry()
+    try:
+        if args.epoch.upper().startswith("JD"):
+            t = epochs.from_julian(float(args.epoch[2:]), 0.0, args.scale or "TDB")
+        else:
+            t = epochs.parse(args.epoch, args.scale)
+    except ValueError as exc:
+        raise WorkbenchError(f"EPOCH: {exc} (or JD2461000.5 for a Julian date)") from None
+    eph = registry.get("ephemerides", args.source)(frame=args.frame)
+    s = eph.state(args.body, args.center, t)
+    data = {"body": args.body, "center": args.center, "source": args.source, "frame": args.frame,
+            "epoch": {"tdb": epochs.iso(t, "TDB"), "utc": epochs.iso(t, "UTC"), "tdb_seconds_past_j2000": t,
+                      "julian_date_tdb": epochs.julian_date(t)},
+            "position_m": [float(x) for x in s[:3]], "velocity_m_s": [float(x) for x in s[3:]],
+            "distance_m": float(math.sqrt(sum(x * x for x in s[:3]))),
+            "speed_m_s": float(math.sqrt(sum(x * x for x in s[3:])))}
+    if args.json:
+        print(json.dumps(data, indent=2))
+        return 0
+    out.print(f"{args.body} about {args.center} ({args.source}, {args.frame}) at {data['epoch']['tdb']} "
+              f"= {data['epoch']['utc']} (JD {data['epoch']['julian_date_tdb']:.6f} TDB)")
+    for label, vec, unit in (("R", s[:3], "m"), ("V", s[3:], "m/s")):
+        out.print(f"  {label} = [{vec[0]: .9e}, {vec[1]: .9e}, {vec[2]: .9e}] {unit}")
+    out.print(f"  r = {data['distance_m']:.9e} m   v = {data['speed_m_s']:.6f} m/s")
     return 0
 
 
@@ -365,6 +399,17 @@ def main(argv=None) -> int:
     p = sub.add_parser("quantities", help="list the quantity catalogue")
     p.add_argument("--kind", choices=("input", "state", "vehicle"))
     p.set_defaults(fn=cmd_quantities)
+    p = sub.add_parser("ephemeris", help="position and velocity of a body at an epoch (SI)")
+    p.add_argument("body", help="sun, mercury, ..., earth, earth-moon, moon, mars, ..., pluto")
+    p.add_argument("epoch", help="an ISO date (2030-07-01T12:00:00, optionally ending in TDB, TT or UTC) "
+                   "or JD<julian date>")
+    p.add_argument("--center", default="sun", help="the body the state is about (default sun)")
+    p.add_argument("--source", default="jpl-de", help="ephemeris plugin: jpl-de (DE421) or nbody-table1")
+    p.add_argument("--frame", default="ecliptic", choices=("icrf", "ecliptic", "of-date"),
+                   help="ICRF, the ecliptic of J2000 (default), or NBODY's mean ecliptic and equinox of date")
+    p.add_argument("--scale", choices=("TDB", "TT", "UTC"), help="time scale of EPOCH (default TDB)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(fn=cmd_ephemeris)
     p = sub.add_parser("import-nbody", help="convert an NBODY input deck (NAMELIST) to case YAML")
     p.add_argument("deck")
     p.add_argument("-o", "--output", metavar="CASE.yaml", help="write here (stacked cases: CASE-2.yaml, ...); "

@@ -29,7 +29,13 @@ KINDS = {
     "optimizers": "level-2 parameter optimizers",
     "modes": "analysis modes (runners: trajectory, level 1, ...)",
     "atmospheres": "atmosphere models: a compiled service for the aerodynamics force, and a Python state",
+    "ephemerides": "ephemerides of the solar-system bodies, evaluated in compiled code (NBODY's mean elements, JPL DE)",
 }
+
+
+def singular(kind: str) -> str:
+    """``forces`` -> ``force``, ``ephemerides`` -> ``ephemeris`` (for messages)."""
+    return "ephemeris" if kind == "ephemerides" else kind[:-1]
 
 
 class Registry:
@@ -55,21 +61,21 @@ class Registry:
         if kind not in self._eps:
             raise PluginError(f"unknown plugin kind {kind!r} (kinds: {', '.join(KINDS)})")
         if not isinstance(name, str):
-            raise PluginError(f"expected a {kind[:-1]} plugin name, got {name!r}")
+            raise PluginError(f"expected a {singular(kind)} plugin name, got {name!r}")
         key = (kind, name)
         if key in self._loaded:
             return self._loaded[key]
         ep = self._eps[kind].get(name)
         if ep is None:
             installed = ", ".join(self.names(kind)) or "none"
-            raise PluginError(f"unknown {kind[:-1]} plugin {name!r} (installed: {installed})")
+            raise PluginError(f"unknown {singular(kind)} plugin {name!r} (installed: {installed})")
         try:
             cls = ep.load()
         except KeyboardInterrupt:
             raise
         except BaseException as exc:  # noqa: BLE001 - a broken third-party plugin must not stop the
             # program, not even one that calls sys.exit() at import (SystemExit is no Exception)
-            raise PluginError(f"{kind[:-1]} plugin {name!r} ({ep.value}) failed to load: "
+            raise PluginError(f"{singular(kind)} plugin {name!r} ({ep.value}) failed to load: "
                               f"{type(exc).__name__}: {exc}") from None
         self._loaded[key] = cls
         return cls

@@ -14,7 +14,7 @@ from types import MappingProxyType
 from .. import quantities as Q
 from ..errors import MAX_INPUT_BYTES, CaseError, PluginError, WorkbenchError, read_text
 from ..options import validate as validate_options
-from ..registry import Registry, default_registry
+from ..registry import Registry, default_registry, singular
 from ..units import UnitError, parse_value
 from ..yamlio import load as load_yaml
 from . import electric as electric_sections
@@ -134,9 +134,9 @@ class _Ctx:
         if isinstance(block, str):
             block = {"use": block}
         if not isinstance(block, dict) or "use" not in block:
-            self.fail(mapping, key, path, f"expected a mapping with 'use: <{kind[:-1]} name>'")
+            self.fail(mapping, key, path, f"expected a mapping with 'use: <{singular(kind)} name>'")
         if not isinstance(block["use"], str):
-            self.fail(block, "use", f"{path}.use", f"expected a {kind[:-1]} plugin name (installed: "
+            self.fail(block, "use", f"{path}.use", f"expected a {singular(kind)} plugin name (installed: "
                       f"{', '.join(registry.names(kind)) or 'none'}), got {block['use']!r}")
         try:
             cls = registry.get(kind, block["use"])

@@ -8,15 +8,15 @@ from textual.containers import Horizontal, VerticalScroll
 from textual.widgets import Static, Tree
 
 from ...errors import WorkbenchError
-from ...registry import KINDS
+from ...registry import KINDS, singular
 
 
 def describe(registry, kind: str, name: str) -> str:
     try:
         cls = registry.get(kind, name)
     except WorkbenchError as exc:
-        return f"{name} ({kind[:-1]}): broken\n\n{exc}"
-    lines = [f"{name}  ({kind[:-1]})", "", getattr(cls, "description", "") or "", ""]
+        return f"{name} ({singular(kind)}): broken\n\n{exc}"
+    lines = [f"{name}  ({singular(kind)})", "", getattr(cls, "description", "") or "", ""]
     options = getattr(cls, "options", ())
     lines.append("Options:" if options else "Options: none")
     lines += [f"  {opt.describe()}" for opt in options]

@@ -1,0 +1,2 @@
+"""Built-in ephemerides (plugin kind ``ephemerides``): NBODY's analytic mean elements and
+the JPL DE kernels."""
