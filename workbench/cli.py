@@ -352,6 +352,8 @@ def _print_result(args, case, result) -> None:
     h = result.headline()
     out.print("")
     out.print(f"status: {result.status}  ({result.message})")
+    for line in report.epoch_lines(result.final_flight):
+        out.print(line)
     out.print(f"runs: {result.runs}  trajectories: {result.trajectories}  "
               f"wall: {result.wall_s:.3f} s  rhs evaluations: {result.rhs_evaluations}")
     for name, value in result.solution.items():

@@ -27,6 +27,7 @@ BODIES = {
     "neptune": (19260.0, 8.61e10, 2.4764e7),
     "pluto": (1812000.0, 3.81e10, 1.1883e6),
     "earth": (332945.6, 9.25e8, EARTH_RADIUS),
+    "moon": (332945.6 * 81.3010, 1.60e8, 1.7374e6),  # Table I gives the Earth/Moon mass ratio 81.3010
 }
 
 

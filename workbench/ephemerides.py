@@ -20,7 +20,7 @@ from .kernels import ephemeris as K
 FRAMES = {"icrf": K.FRAME_ICRF, "ecliptic": K.FRAME_ECLIPTIC, "of-date": K.FRAME_OF_DATE}
 #: NBODY's body indexes (NUMBOD, l. 1272-1281) and the Moon
 NBODY_INDEX = {"sun": 1, "mercury": 2, "venus": 3, "earth-moon": 4, "mars": 5, "jupiter": 6, "saturn": 7,
-               "uranus": 8, "neptune": 9, "pluto": 10, "earth": 11}
+               "uranus": 8, "neptune": 9, "pluto": 10, "earth": 11, "moon": 12}  # Table I's 12th row
 
 
 class EphemerisError(WorkbenchError):
@@ -69,6 +69,22 @@ class Ephemeris:
             parts.append(d)
             at += d.size
         return np.concatenate([np.array(head + offsets)] + parts)
+
+    def window_block(self, bodies: Sequence[str], inputs) -> np.ndarray:
+        """The block of ``bodies`` for a flight: from two days before the epoch
+        (``inputs['epoch']``) to 30 days past the end of the last stage, in whole days (so
+        that the perturbed flights of a level-1 iteration share one packed block)."""
+        t0 = float(inputs.get("epoch", 0.0))
+        span = sum(v for k, v in inputs.items() if k.startswith("stage[") and k.endswith("].duration"))
+        lo = np.floor(t0 / 86400.0 - 2.0) * 86400.0
+        hi = np.ceil((t0 + span) / 86400.0 + 30.0) * 86400.0
+        key = (tuple(bodies), lo, hi)
+        cache = self.__dict__.setdefault("_blocks", {})
+        if key not in cache:
+            if len(cache) > 16:
+                cache.clear()
+            cache[key] = self.block(bodies, lo, hi)
+        return cache[key]
 
     def state(self, body: str, center: str, t, frame: str | None = None) -> np.ndarray:
         """(6,) or (n, 6): position (m) and velocity (m/s) of ``body`` about ``center`` at TDB

@@ -17,7 +17,7 @@ INT_LIMIT = 2**63 - 1  # the largest integer a compiled (int64) kernel argument 
 @dataclass(frozen=True)
 class Option:
     name: str
-    type: type = float  # float, int, bool, str
+    type: type = float  # float, int, bool, str, list (of names; ``choices`` bounds its items)
     default: Any = None
     unit: str = ""  # unit of a bare number; strings with units are converted to SI
     low: float | None = None  # bounds in SI
@@ -48,6 +48,15 @@ class Option:
             if not isinstance(raw, bool):
                 raise ValueError(f"expected true or false, got {raw!r}")
             return raw
+        if self.type is list:
+            if not isinstance(raw, list) or not raw or not all(isinstance(x, str) for x in raw):
+                raise ValueError(f"expected a list of names, got {raw!r}")
+            bad = [x for x in raw if self.choices and x not in self.choices]
+            if bad:
+                raise ValueError(f"unknown {', '.join(map(repr, bad))} (valid: {', '.join(self.choices)})")
+            if len(set(raw)) != len(raw):
+                raise ValueError(f"a name is listed twice in {raw!r}")
+            return tuple(raw)
         if self.type is str:
             if not isinstance(raw, str):
                 raise ValueError(f"expected text, got {raw!r}")

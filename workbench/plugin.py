@@ -159,6 +159,7 @@ class StageContext:
     case: Any
     stage: Any  # the StageSpec, None for case-level contributions
     services: Mapping[str, "Contribution"] = field(default_factory=dict)
+    ephemeris: Any = None  # the case's ephemeris plugin instance (model.ephemeris), if it has one
 
 
 @dataclass
@@ -182,6 +183,9 @@ class Contribution:
     header: Callable[[Mapping[str, float]], Mapping[str, float]] | None = None  # mu, radius, omega
     services: Mapping[str, "Contribution"] = field(default_factory=dict)
     label: str = ""  # the addressable prefix of its options, e.g. "forces.oblate-earth"
+    # variable-length data per flight (an ephemeris window, a table): appended after p's fixed
+    # part, its offset written into the block's first slot p[o] (the kernels read int(p[o]))
+    tail: Callable[[Mapping[str, float], Any], Sequence[float]] | None = None
     category: str = "gravity"  # force terms: gravity | thrust | surface (for the summary c)
 
 

@@ -172,6 +172,15 @@ for i, ax in enumerate("xyz"):
 for i, ax in enumerate("xyz"):
     _inp(f"initial.v{ax}", "m/s", "m/s", f"initial velocity, {ax} component", f"V, {2161 + 2 * i}", 1e4)
 
+# --- inputs: the solar system (epochs as TDB seconds past J2000, workbench.epochs) -------
+_inp("epoch", "s", "d", "departure epoch, TDB past J2000 (the case's epoch: an ISO date or DTOFFJ + TOFFT)",
+     "DTOFFJ, 11", 1e8, ("departure_epoch",))
+_inp("departure.distance", "m", "m", "EPHEM departure: distance ahead of the departure body along its velocity "
+     "(a sphere-of-influence start keeps the body's attraction finite)", "", 1e9)
+_inp("departure.speed", "m/s", "m/s", "EPHEM departure: excess speed along the departure body's velocity", "", 1e3)
+_inp("origin.body", "1", "1", "body the coordinates are centred on after an origin shift (NUMBOD index: "
+     "1 Sun ... 11 Earth, 12 Moon); set by the flight, not by cases", "", 1.0)
+
 # --- inputs: costates (LAMDA) and the alternative set (PS, DPS, KAPPA, DKAPPA, LAM) ---
 for i, ax in enumerate("xyz"):
     _inp(f"costate.lambda_v.{ax}", "kg s/m", "kg s/m",

@@ -49,7 +49,8 @@ def block(flight, i: int, body: str = "SUN") -> list[str]:
         return liftoff_block(flight, i)
     t = float(flight.t[i])
     q = flight.values_at(i, _BLOCK)
-    p = flight.params[min(int(flight.stage_of[i]), len(flight.params) - 1)]
+    p = flight.params_at(i)
+    body = flight.center_at(i) or body
     R = np.array([q["x"], q["y"], q["z"]])
     V = np.array([q["vx"], q["vy"], q["vz"]])
     el = elements(R, V, p[P_MU])
@@ -132,7 +133,7 @@ def stage_header(flight, k: int, i: int) -> str:
 
 _INTERRUPT = {"engine-switch": "engine switch, kappa = 0 (C(LOOKX(5)) = 0)",
               "fixed-angle": "fixed thrust angle switch, eq. (50) (C(LOOKX(3)))"}
-_SHOWN_EVENTS = ("engine-switch", "fixed-angle", "user")
+_SHOWN_EVENTS = ("engine-switch", "fixed-angle", "user", "origin-shift")
 
 
 def full_output(flight, steps: int = 0, body: str = "SUN") -> list[str]:
@@ -163,6 +164,8 @@ def full_output(flight, steps: int = 0, body: str = "SUN") -> list[str]:
         if interrupt:
             out.append("TRAJECTORY INTERRUPT -- " + _INTERRUPT.get(slot.tag) if slot.tag in _INTERRUPT
                        else "TRAJECTORY INTERRUPT -- " + _event_text(flight, i, slot))
+        if slot is not None and slot.tag == "origin-shift":
+            out.append(origin_shift_line(flight, i))
         out.append("")
         s = stage_end.get(round(float(flight.t[i]), 6))
         if s is not None and (kind == L.REC_END or (slot is not None and slot.tag == "user")):
@@ -171,6 +174,35 @@ def full_output(flight, steps: int = 0, body: str = "SUN") -> list[str]:
                 out.extend(electric_lines(flight))
             out.append("")
     return out
+
+
+def epoch_lines(flight) -> list[str]:
+    """Departure and arrival as calendar dates next to the flight time, and the origin shifts."""
+    if flight is None or getattr(flight, "epoch", None) is None or not flight.params:
+        return []
+    from . import epochs
+
+    t = flight.final_t
+    out = [f"departure: {epochs.iso(flight.epoch, 'TDB')} ({epochs.iso(flight.epoch, 'UTC')})  "
+           f"arrival: {epochs.iso(flight.epoch + t, 'TDB')} after {t / 86400.0:.4f} d"]
+    for ts, a, b in flight.shifts:
+        out.append(f"origin shift: {a} -> {b} at {ts / 86400.0:.4f} d ({epochs.iso(flight.epoch + ts, 'TDB')})")
+    return out
+
+
+def origin_shift_line(flight, i) -> str:
+    """NBODY's message at a sphere-of-influence crossing (l. 981): the origin moves to the
+    dominant body and the integration restarts (the next block is in the new origin)."""
+    t = float(flight.t[i])
+    shift = next(((a, b) for ts, a, b in flight.shifts if abs(ts - t) <= 1e-9 * max(1.0, abs(t))), None)
+    if shift is None:
+        return "ORIGIN SHIFT"
+    line = f"ORIGIN SHIFTED FROM {shift[0].upper()} TO {shift[1].upper()} AT TIME= {g(t)}"
+    if flight.epoch is not None:
+        from . import epochs
+
+        line += f"  ({epochs.iso(flight.epoch + t, 'TDB')})"
+    return line + f"  REFERENCE BODY IS {shift[1][:4].upper()}"
 
 
 def _event_text(flight, i, slot) -> str:
@@ -249,8 +281,13 @@ def setup_lines(setup: dict) -> list[str]:
 
 
 def summary_row(rec) -> list[str]:
-    """Cells of one one-line-summary record in display units."""
-    return ([str(rec.run), rec.flag, str(rec.switches), f"{rec.error:.6f}", f"{rec.time:.4E}"]
+    """Cells of one one-line-summary record in display units; the N cell says how many
+    origin shifts the trajectory made besides its engine switches."""
+    n = str(rec.switches)
+    shifts = getattr(rec, "shifts", ())
+    if shifts:
+        n += " +" + ",".join(f"{b[:4].upper()}" for _, _, b in shifts)
+    return ([str(rec.run), rec.flag, n, f"{rec.error:.6f}", f"{rec.time:.4E}"]
             + [f"{shown(k, v):.6G}" for k, v in rec.x.items()]
             + [f"{shown(k, v):.6G}" for k, v in rec.y.items()])
 

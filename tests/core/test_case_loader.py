@@ -74,7 +74,7 @@ def test_all_propulsion_replaces_lambda1():
     ("      isp: 5000 s", "      isp: 5 km",
      "cases/x.yaml:12: vehicle.stages[1].isp: unit 'km' does not fit a quantity in 's'"),
     ("    - use: point-mass", "    - use: point-masss",
-     "cases/x.yaml:6: model.forces[1].use: unknown force plugin 'point-masss' (installed: aerodynamics, earth-rotation, oblate-earth, point-mass, third-body)"),
+     "cases/x.yaml:6: model.forces[1].use: unknown force plugin 'point-masss' (installed: aerodynamics, earth-rotation, n-body, oblate-earth, point-mass, third-body)"),
     ("      body: sun", "      body: vulcan",
      "cases/x.yaml:7: model.forces[1].body: expected one of sun, mercury, venus"),
     ("    r: 7.0528e11 m", "    rr: 7.0528e11 m",

@@ -34,6 +34,9 @@ costates:
   lambda_m: 63.3
 """
 
+# the same with the departure epoch the n-body force needs (the planets from DE421)
+HELIO_NBODY = "epoch: 2030-07-01T00:00:00 TDB\n" + HELIO
+
 GEO = """
 name: geo
 model:
@@ -72,6 +75,7 @@ FORCE_TEXT = {
     "aerodynamics": "    - use: aerodynamics\n      atmosphere: us1962\n",
     "third-body": "    - use: third-body\n      body: jupiter\n      distance: 7.8e11 m\n      period: 4332 d\n"
                   "      phase: 40 deg\n      inclination: 1.3 deg\n",
+    "n-body": "    - use: n-body\n      bodies: [earth, mars, jupiter]\n      xmass: 1.0\n",
     "third-body-geo": "    - use: third-body\n      body: earth-moon\n      mu: 4.9028e12\n      distance: 3.844e8 m\n"
                       "      period: 27.32 d\n      phase: 30 deg\n      inclination: 5 deg\n",
 }
@@ -111,4 +115,4 @@ def case_text(base, forces=(), steering="optimal", adjoints="full", electric="",
     return text
 
 
-__all__ = ["Stage", "case_text", "HELIO", "GEO", "IC", "ILC", "ILM", "ILR", "ILV", "IM", "IMD", "IR", "IV", "NY"]
+__all__ = ["Stage", "case_text", "HELIO", "HELIO_NBODY", "GEO", "IC", "ILC", "ILM", "ILR", "ILV", "IM", "IMD", "IR", "IV", "NY"]

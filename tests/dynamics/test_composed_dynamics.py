@@ -16,7 +16,7 @@ Truth here is the calculus itself:
 import numpy as np
 import pytest
 
-from dyn_helpers import GEO, HELIO, ILC, ILM, ILR, ILV, IM, IR, IV, NY, Stage, case_text
+from dyn_helpers import GEO, HELIO, HELIO_NBODY, ILC, ILM, ILR, ILV, IM, IR, IV, NY, Stage, case_text
 
 # H's derivatives are checked on the state slots; each with its adjoint slot and sign
 PAIRS = [(IR + i, ILR + i) for i in range(3)] + [(IV + i, ILV + i) for i in range(3)] + [(IM, ILM), (14, ILC)]
@@ -28,6 +28,7 @@ STRUCTURES = [
     ("helio third body", HELIO, ("third-body",), ""),
     ("helio solar power", HELIO, (), SOLAR),
     ("helio solar, third body", HELIO, ("third-body",), SOLAR),
+    ("helio n-body (DE421)", HELIO_NBODY, ("n-body",), ""),
     ("geo oblate", GEO, ("oblate-earth",), ""),
     ("geo air", GEO, ("earth-rotation", "aerodynamics"), ""),
     ("geo moon", GEO, ("third-body-geo",), ""),

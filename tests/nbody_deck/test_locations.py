@@ -62,9 +62,9 @@ def test_the_locations_the_examples_use():
 
 
 def test_every_catalogue_location_is_the_table_iii_word_of_the_same_name():
-    """151 COMMON words name a quantity; each quantity exists and its catalogue entry names
+    """152 COMMON words name a quantity (DTOFFJ, 11: the departure epoch); each quantity exists and its catalogue entry names
     the FORTRAN variable Table III puts at that location."""
-    assert len(L.BY_LOCATION) == 151
+    assert len(L.BY_LOCATION) == 152
     for loc, name in L.BY_LOCATION.items():
         Q.get(name)
         assert table3.word(loc).name == L.FORTRAN_NAME[loc], (loc, name)

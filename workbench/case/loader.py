@@ -20,7 +20,7 @@ from ..yamlio import load as load_yaml
 from . import electric as electric_sections
 from . import launch
 from . import thrust_program
-from .model import (Case, EventSpec, Level1Spec, Level2Spec, Level2Variable, MatchSpec, PluginUse,
+from .model import (ArrivalSpec, Case, EventSpec, Level1Spec, Level2Spec, Level2Variable, MatchSpec, PluginUse,
                     StageSpec, SweepSpec)
 
 SCHEMA = 1
@@ -37,7 +37,7 @@ PRESETS = {
 SUPPORTED_PRESETS = (0, 1, 2, 3, 4, 5, 6, 7)
 # level1.optimize (OPTC, OPTA, OPTVB1, OPTVB2, l. 1507-1512)
 OPTIMIZE_KEYS = ("flow_rate", "isp", "launch_speed", "retro_speed")
-TOP_KEYS = ("schema", "name", "description", "reference", "model", "vehicle", "initial_state",
+TOP_KEYS = ("schema", "name", "description", "reference", "epoch", "model", "vehicle", "initial_state",
             "costates", "events", "level1", "level2", "sweep", "output")
 # keys of the sweep section by scheme (besides the common ones)
 _SWEEP_STEP_KEYS = ("target_error", "max_error", "first_step", "max_growth", "max_cutbacks")
@@ -191,7 +191,7 @@ def _case(data, marks, file, registry) -> Case:
 
     # --- model -------------------------------------------------------------------
     model = ctx.mapping(data, "model", "model")
-    ctx.known(model, ("dimensions", "forces", "integrator", "formulation", "adjoints"), "model")
+    ctx.known(model, ("dimensions", "forces", "integrator", "formulation", "adjoints", "ephemeris"), "model")
     dims = model.get("dimensions", 2)
     if dims not in (2, 3):
         ctx.fail(model, "dimensions", "model.dimensions", f"expected 2 or 3, got {dims!r}")
@@ -211,6 +211,7 @@ def _case(data, marks, file, registry) -> Case:
                          default={"use": "dp87"})
     formulation = ctx.use(model, "formulation", "model.formulation", "formulations", registry,
                           default={"use": "cowell"})
+    ephemeris, epoch = _solar_system(ctx, data, model, forces, registry, inputs)
     adjoints = model.get("adjoints", "full")
     if adjoints not in ("full", "nbody"):
         ctx.fail(model, "adjoints", "model.adjoints",
@@ -288,9 +289,20 @@ def _case(data, marks, file, registry) -> Case:
 
     # --- initial state ---------------------------------------------------------------
     init = ctx.mapping(data, "initial_state", "initial_state", required=True)
-    ctx.known(init, ("position", "velocity", "earth_fixed"), "initial_state")
-    initial_form = "earth-fixed" if "earth_fixed" in init else "cartesian"
-    if initial_form == "earth-fixed":
+    ctx.known(init, ("position", "velocity", "earth_fixed", "ephemeris"), "initial_state")
+    initial_form = "earth-fixed" if "earth_fixed" in init else "ephemeris" if "ephemeris" in init else "cartesian"
+    departure_body = ""
+    if initial_form == "ephemeris":
+        if "position" in init or "velocity" in init or "earth_fixed" in init:
+            ctx.fail(init, "ephemeris", "initial_state.ephemeris",
+                     "give ephemeris (EPHEM = T) or position and velocity or earth_fixed, not two of them")
+        departure_body = _ephemeris_body(ctx, init, "ephemeris", "initial_state.ephemeris", ephemeris,
+                                         central_body, registry, epoch)
+        raw = init["ephemeris"] if isinstance(init["ephemeris"], dict) else {}
+        inputs["departure.distance"] = ctx.number(raw, "distance", "initial_state.ephemeris.distance", "m",
+                                                  default=0.0)
+        inputs["departure.speed"] = ctx.number(raw, "speed", "initial_state.ephemeris.speed", "m/s", default=0.0)
+    elif initial_form == "earth-fixed":
         if "position" in init or "velocity" in init:
             ctx.fail(init, "earth_fixed", "initial_state.earth_fixed",
                      "give position and velocity or earth_fixed, not both")
@@ -373,7 +385,8 @@ def _case(data, marks, file, registry) -> Case:
     # --- level 1 --------------------------------------------------------------------
     level1 = None
     if "level1" in data:
-        level1 = _level1(ctx, data, dims, stages, form, registry, electric)
+        level1 = _level1(ctx, data, dims, stages, form, registry, electric,
+                         (ephemeris, central_body, epoch))
 
     # --- level 2 and sweeps -----------------------------------------------------------
     level2 = _level2(ctx, data, inputs, level1, registry) if "level2" in data else None
@@ -396,7 +409,56 @@ def _case(data, marks, file, registry) -> Case:
                 events=tuple(events), level1=level1, level2=level2, sweep=sweep,
                 output_steps=steps, output_interval=interval,
                 reference=str(data.get("reference", "")), raw=MappingProxyType(data),
-                initial_form=initial_form, mach_tables=mach_tables, electric=electric)
+                initial_form=initial_form, mach_tables=mach_tables, electric=electric,
+                ephemeris=ephemeris, departure_body=departure_body)
+
+
+def _solar_system(ctx, data, model, forces, registry, inputs):
+    """``epoch`` (the input ``epoch``, TDB s past J2000) and ``model.ephemeris`` (jpl-de in the
+    ecliptic of J2000 by default wherever a case has an epoch, an n-body force or an EPHEM
+    start or arrival)."""
+    from .. import epochs
+
+    epoch = None
+    if "epoch" in data:
+        raw = data["epoch"]
+
+        def where(key, message):
+            container = raw if isinstance(raw, dict) and key is not None else data
+            ctx.fail(container, key if key is not None and isinstance(raw, dict) else "epoch",
+                     f"epoch.{key}" if key is not None and isinstance(raw, dict) else "epoch", message)
+
+        epoch = epochs.from_case(raw, where)
+        inputs["epoch"] = epoch
+    needs = (epoch is not None or any(f.name == "n-body" for f in forces)
+             or "ephemeris" in ctx.mapping(data, "initial_state", "initial_state")
+             or "arrival" in ctx.mapping(data, "level1", "level1"))
+    ephemeris = ctx.use(model, "ephemeris", "model.ephemeris", "ephemerides", registry,
+                        default={"use": "jpl-de"} if needs else None)
+    if any(f.name == "n-body" for f in forces) and epoch is None:
+        i = next(i for i, f in enumerate(forces) if f.name == "n-body")
+        ctx.fail(model["forces"], i, f"model.forces[{i + 1}]", "n-body perturbations need the departure epoch: "
+                 "add epoch: (an ISO date, or julian_day and fraction as NBODY's DTOFFJ, TOFFT)")
+    return ephemeris, epoch
+
+
+def _ephemeris_body(ctx, mapping, key, path, ephemeris, central, registry, epoch):
+    """A body of the case's ephemeris (EPHEM's departure or arrival planet), not the centre."""
+    name = mapping.get(key)
+    if isinstance(name, dict):
+        ctx.known(name, ("body", "distance", "speed"), path)
+        mapping, key, path, name = name, "body", f"{path}.body", name.get("body")
+    cls = registry.get("ephemerides", ephemeris.name)
+    if not isinstance(name, str) or name not in cls.bodies:
+        ctx.fail(mapping, key, path, f"expected a body of the {ephemeris.name} ephemeris "
+                 f"({', '.join(cls.bodies)}), got {name!r}")
+    if name == central:
+        ctx.fail(mapping, key, path, f"{name} is the central body (model.forces point-mass): "
+                 "the state about itself is zero")
+    if epoch is None:
+        ctx.fail(mapping, key, path, "an ephemeris state needs the departure epoch: add epoch: (an ISO date, "
+                 "or julian_day and fraction as NBODY's DTOFFJ, TOFFT)")
+    return name
 
 
 def _state_quantity(ctx, mapping, key, path):
@@ -431,10 +493,10 @@ def preset_fill(nopt: int, dims: int) -> tuple[list[str], list[str]]:
     return list(vary), list(match)
 
 
-def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spec:
+def _level1(ctx, data, dims, stages, form, registry, electric=None, solar=(None, "sun", None)) -> Level1Spec:
     l1 = ctx.mapping(data, "level1", "level1")
     ctx.known(l1, ("preset", "nopt", "vary", "match", "tolerance", "erstar", "maxnum", "partials",
-                   "perturbation", "search_step", "solver", "nbvp", "optimize"), "level1")
+                   "perturbation", "search_step", "solver", "nbvp", "optimize", "arrival"), "level1")
     if "preset" in l1 and "nopt" in l1:
         ctx.fail(l1, "nopt", "level1.nopt", "give preset or nopt, not both")
     if "nopt" in l1:
@@ -469,6 +531,9 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spe
     if not isinstance(match_raw, dict):
         ctx.fail(l1, "match", "level1.match", "expected a mapping quantity: target")
     vary_auto, match_auto = preset_fill(nopt, dims)
+    arrival = _arrival(ctx, l1, dims, match_raw, *solar, registry) if "arrival" in l1 else None
+    if arrival is not None:  # EPHEM: the targets come from the ephemeris (l. 1503)
+        match_auto = match_auto + [q for q in arrival.quantities if q not in match_auto]
     if vary_auto and not first.coast:
         # all-propulsion (COAST=F): the initial flow rate or T/W replaces lambda_1 (Table IV note b)
         vary_auto[0] = f"stage[{first.index}].{first.thrust_input}"
@@ -488,12 +553,17 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spe
             ctx.fail(extra, i, f"level1.vary[{i + 1}]", f"{q.name!r} is varied twice")
         vary.append(q.name)
     for name in match_auto:
+        if arrival is not None and name in arrival.quantities:
+            continue
         if name not in match_raw and name not in PRESET_DEFAULT_TARGETS:
             ctx.fail(l1, "match", "level1.match",
                      f"preset NOPT {nopt} needs a target for {name!r} (targets: {', '.join(match_auto)})")
     matches = []
     order = match_auto + [k for k in match_raw if Q.canonical(str(k)) not in match_auto]
     for key in order:
+        if arrival is not None and key in arrival.quantities:  # filled from the ephemeris per flight
+            matches.append(MatchSpec(key, 0.0, None, arrival.line))
+            continue
         if key not in match_raw:  # a preset's default target
             matches.append(MatchSpec(key, PRESET_DEFAULT_TARGETS[key], None, ctx.marks.line(l1, "match")))
             continue
@@ -537,7 +607,29 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spe
         maxnum=maxnum, partials=partials,
         perturbation=ctx.number(l1, "perturbation", "level1.perturbation", "1", default=-1e-4),
         search_step=ctx.number(l1, "search_step", "level1.search_step", "1", default=-1e-2),
-        solver=solver, nbvp=nbvp, optimize=optimize)
+        solver=solver, nbvp=nbvp, optimize=optimize, arrival=arrival)
+
+
+ARRIVAL_TARGETS = ("position", "velocity", "both")
+
+
+def _arrival(ctx, l1, dims, match_raw, ephemeris, central, epoch, registry) -> ArrivalSpec:
+    """``level1.arrival: {body, targets}`` (EPHEM = T, l. 1402-1408, 1503): the arrival body's
+    position (x, y, z), velocity (vx, vy, vz) or both as the level-1 targets."""
+    a = ctx.mapping(l1, "arrival", "level1.arrival")
+    ctx.known(a, ("body", "targets", "distance", "speed"), "level1.arrival")
+    body = _ephemeris_body(ctx, a, "body", "level1.arrival.body", ephemeris, central, registry, epoch)
+    which = ctx.choice(a, "targets", "level1.arrival.targets", ARRIVAL_TARGETS, "both")
+    axes = "xy" if dims == 2 else "xyz"
+    names = ([f"v{x}" for x in axes] if which in ("velocity", "both") else []) + \
+        (list(axes) if which in ("position", "both") else [])
+    for n in names:
+        if n in match_raw:
+            ctx.fail(match_raw, n, f"level1.match.{n}", f"the target of {n} comes from the ephemeris "
+                     f"(level1.arrival: {body}); remove it here")
+    return ArrivalSpec(body, tuple(names), ctx.marks.line(l1, "arrival"),
+                       ctx.number(a, "distance", "level1.arrival.distance", "m", default=0.0),
+                       ctx.number(a, "speed", "level1.arrival.speed", "m/s", default=0.0))
 
 
 def _optimize(ctx, l1, stages, electric, vary, matches) -> tuple[str, ...]:

@@ -91,6 +91,20 @@ class MatchSpec:
 
 
 @dataclass(frozen=True)
+class ArrivalSpec:
+    """EPHEM = T's arrival (l. 1402-1408, 1503): the targets of ``quantities`` (x, y, z and/or
+    vx, vy, vz) are the arrival body's state about the central body at epoch + flight time,
+    from the case's ephemeris; they move with the epoch and the flight time."""
+
+    body: str
+    quantities: tuple[str, ...]
+    line: int | None = None
+    distance: float = 0.0  # m, the target point this far ahead of the body along its velocity (a
+    # sphere-of-influence point where a capture begins: the body's own attraction stays finite)
+    speed: float = 0.0  # m/s, excess speed along the body's velocity
+
+
+@dataclass(frozen=True)
 class Level1Spec:
     preset: int  # NBODY NOPT: 0 free, 1 Cartesian rendezvous, 2 polar rendezvous, 6/7 free
     vary: tuple[str, ...]
@@ -107,6 +121,7 @@ class Level1Spec:
     # OPTC, OPTA, OPTVB1, OPTVB2 as given (flow_rate, isp, launch_speed, retro_speed); their
     # (unknown, condition = 0) pairs are already in vary and match
     optimize: tuple[str, ...] = ()
+    arrival: ArrivalSpec | None = None  # EPHEM arrival targets from the ephemeris
 
 
 @dataclass(frozen=True)
@@ -195,12 +210,16 @@ class Case(_Picklable):
     output_interval: float = 0.0  # DELMAX, s
     reference: str = ""
     raw: MappingProxyType | None = None  # the parsed YAML, for round trips
-    initial_form: str = "cartesian"  # or "earth-fixed" (MODEI = 4: inputs earth_fixed.*)
+    initial_form: str = "cartesian"  # or "earth-fixed" (MODEI = 4: inputs earth_fixed.*), "ephemeris"
     # Mach tables CD0C, CDIC, CLC of eqs. (24)-(26), NBODY word order M1, a, b, c, M2, ...
     mach_tables: tuple[tuple[float, ...], ...] = ((), (), ())
     electric: ElectricSpec | None = None  # the electric-spacecraft model, if any
     formulation: PluginUse = field(default_factory=lambda: PluginUse("cowell"))
     adjoints: str = "full"  # or "nbody": NBODY's reduced adjoint equations (l. 462)
+    # the solar system: the ephemeris (model.ephemeris) of EPHEM starts and targets and of the
+    # n-body force; the departure epoch is the input ``epoch`` (TDB s past J2000)
+    ephemeris: PluginUse | None = None
+    departure_body: str = ""  # initial_form "ephemeris" (EPHEM = T): R, V of this body at the epoch
 
     @property
     def mode(self) -> str:

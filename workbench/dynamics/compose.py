@@ -170,6 +170,13 @@ class StageDynamics:
             p[s.o_user + 2 * j] = target
             p[s.o_user + 2 * j + 1] = armed
         p[s.o_core] = 1e-4 * y0[IM]  # the mass floor: all but 1e-4 of the stage's mass burnt
+        tails = [(pl, np.asarray(pl.c.tail(inputs, y0), dtype=float)) for pl in s.placed() if pl.c.tail is not None]
+        if tails:  # variable-length data behind the fixed part; the structure (and code) stays the same
+            at = p.size
+            for pl, data in tails:
+                p[pl.o] = float(at)
+                at += data.size
+            p = np.concatenate([p] + [d for _, d in tails])
         return p
 
     def discrete(self, d_prev: np.ndarray | None = None) -> np.ndarray:
@@ -228,6 +235,9 @@ class Composer:
             self.forces.append(ForceUse(use.name, label, plugin))
         self._services: dict[tuple[str, str], Contribution] = {}
         self._stages: dict = {}
+        # the case's ephemeris (model.ephemeris): departure states, arrival targets, n-body data
+        eph = getattr(case, "ephemeris", None)
+        self.ephemeris = registry.get("ephemerides", eph.name)(**eph.options) if eph is not None else None
 
     # -- services -------------------------------------------------------------------------
     def service(self, kind: str, name: str) -> Contribution:
@@ -269,7 +279,7 @@ class Composer:
         for f in self.forces:
             for n, (kind, name) in getattr(f.plugin, "service_uses", lambda: {})().items():
                 services_needed[n] = self.service(kind, name)
-        ctx = StageContext(case, stage, services_needed)
+        ctx = StageContext(case, stage, services_needed, self.ephemeris)
         forces, header_from, owners_by_name = [], [], {}
         for f in self.forces:
             c = f.plugin.contribute(ctx, f.label)

@@ -84,6 +84,28 @@ class Flight:
     arrival_speed: float = 0.0  # v_s,a of an analytic capture (eq. (63)): V~ of eq. (62) at arrival
     inputs: dict = field(default_factory=dict)  # the inputs flown (SI, by quantity name)
     liftoff_pressure: float = 0.0  # sea-level pressure of an Earth-fixed start (T/W of eq. (22)), Pa
+    # sphere-of-influence origin shifts: the parameter vector of each segment (params[k] is
+    # segment k's; without shifts a segment is a stage), the segment of each record, its centre
+    param_of: np.ndarray | None = None
+    centers: list[str] = field(default_factory=list)  # the central body of each segment
+    shifts: list[tuple[float, str, str]] = field(default_factory=list)  # (t, from, to)
+    epoch: float | None = None  # departure epoch, TDB s past J2000 (None: no calendar)
+
+    def params_at(self, i: int) -> np.ndarray:
+        """The parameter vector record i was integrated with."""
+        if self.param_of is not None:
+            return self.params[int(self.param_of[i])]
+        return self.params[min(int(self.stage_of[i]), len(self.params) - 1)]
+
+    def center_at(self, i: int) -> str:
+        """The central body of record i (the case's, or the one an origin shift moved to)."""
+        if self.param_of is not None and self.centers:
+            return self.centers[int(self.param_of[i])]
+        return self.centers[0] if self.centers else ""
+
+    @property
+    def final_center(self) -> str:
+        return self.center_at(len(self.t) - 1)
 
     @property
     def final_t(self) -> float:
@@ -124,7 +146,7 @@ class Flight:
         """(t, y, p, d, dynamics) of record i in its stage's layout."""
         k = min(int(self.stage_of[i]), len(self.dynamics) - 1)
         dyn = self.dynamics[k]
-        return float(self.t[i]), np.ascontiguousarray(self.y[i]), self.params[k], \
+        return float(self.t[i]), np.ascontiguousarray(self.y[i]), self.params_at(i), \
             np.ascontiguousarray(self.d[i, :dyn.n_d]), dyn
 
     def value_at(self, i: int, name: str) -> float:
@@ -276,6 +298,7 @@ class FlightModel:
         # NBODY's electric spacecraft (power, launch, spiral, capture, mass budget)
         self.electric = electric_vehicle.ElectricVehicle(case) if case.electric is not None else None
         self._atmosphere = self.composer.atmosphere_plugin()
+        self.ephemeris = self.composer.ephemeris  # model.ephemeris (EPHEM starts, targets, n-body)
 
     # -- inputs -> compiled data ------------------------------------------------------
     def stage_params(self, i: int, inputs: Mapping[str, float] | None = None,
@@ -340,9 +363,14 @@ class FlightModel:
             d = self.departure(inputs, y[IC], y[IMD])
             y[IR:IR + 3], y[IV:IV + 3], y[IM] = d.R, d.V, d.mass
         else:
-            for k, ax in enumerate("xyz"):
-                y[IR + k] = inputs[f"initial.{ax}"]
-                y[IV + k] = inputs[f"initial.v{ax}"]
+            if self.case.initial_form == "ephemeris":  # EPHEM = T: the departure body's state (l. 1402)
+                y[IR:IV + 3] = self.body_state(self.case.departure_body, self.case.central_body, inputs["epoch"],
+                                               inputs.get("departure.distance", 0.0),
+                                               inputs.get("departure.speed", 0.0))
+            else:
+                for k, ax in enumerate("xyz"):
+                    y[IR + k] = inputs[f"initial.{ax}"]
+                    y[IV + k] = inputs[f"initial.v{ax}"]
             y[IM] = m0
             y[IC], y[IMD] = self._thrust(1, inputs, m0, y)
         if self.electric is not None and self.electric.spec.launch:
@@ -352,6 +380,35 @@ class FlightModel:
         if self.costate_stage == 1:
             self._set_costates(y, inputs)
         return y
+
+    def body_state(self, body: str, center: str, t_abs: float, distance: float = 0.0,
+                   speed: float = 0.0) -> np.ndarray:
+        """(R, V) of ``body`` about ``center`` at TDB seconds past J2000 from the case's ephemeris,
+        in the case's frame, moved ``distance`` and sped up by ``speed`` along the body's
+        velocity about the Sun; the case's dimensions (2: the x-y plane) are kept."""
+        s = np.array(self.ephemeris.state(body, center, t_abs), dtype=float)
+        if distance or speed:
+            helio = self.ephemeris.state(body, "sun" if body != "sun" else "earth", t_abs)
+            u = helio[3:] / np.linalg.norm(helio[3:])
+            s[:3] += distance * u
+            s[3:] += speed * u
+        if self.case.dimensions == 2:
+            s[2] = s[5] = 0.0
+        return s
+
+    def arrival_targets(self, inputs: Mapping[str, float], center: str | None = None,
+                        t_final: float | None = None) -> dict[str, float]:
+        """EPHEM's arrival targets (l. 1503): the arrival body's x, y, z, vx, vy, vz about
+        ``center`` (the case's central body by default) at epoch + the flight time."""
+        arr = self.case.level1.arrival if self.case.level1 is not None else None
+        if arr is None:
+            return {}
+        if t_final is None:
+            t_final = sum(inputs[f"stage[{s.index}].duration"] for s in self.case.stages)
+        s = self.body_state(arr.body, center or self.case.central_body, inputs["epoch"] + t_final,
+                            arr.distance, arr.speed)
+        values = dict(zip(("x", "y", "z", "vx", "vy", "vz"), map(float, s)))
+        return {q: values[q] for q in arr.quantities}
 
     def seed_costates(self, inputs: dict, vary: Sequence[str]) -> dict:
         """With the alternative set and a level 1 that iterates LAMDA itself (NOPT 1-5), the
@@ -478,6 +535,10 @@ class FlightModel:
             t, launch = dep.t0, dep.site
         stages: list[StageSummary] = []
         params: list[np.ndarray] = []
+        centers: list[str] = []
+        param_starts: list[int] = []
+        shifts: list[tuple[float, str, str]] = []
+        center = case.central_body
         ok, message = True, "ok"
         for i, st in enumerate(case.stages, start=1):
             dyn = self.dynamics[i - 1]
@@ -486,8 +547,10 @@ class FlightModel:
                 y[:NY] = self.stage_entry(i, y_prev, inputs)
                 if k:
                     self._map_stage_entry(i, y, y_prev, inputs, sens)
-            p = dyn.pack(inputs, y[:NY])
+            p = dyn.pack(self._centred(inputs, center), y[:NY])
             params.append(p)
+            centers.append(center)
+            param_starts.append(rec.n)
             duration = inputs[f"stage[{i}].duration"]
             t_start = 0.0 if i == 1 else t  # stage 1 includes the vertical rise
             t_end = t_start + duration
@@ -501,10 +564,24 @@ class FlightModel:
                           t_print=_next_print(t, case.output_interval))
             seg.h = (st.step or duration / 100.0) if getattr(self.integrator, "uses_stage_step", True) else 0.0
             m_start = inputs["stage[1].mass"] if i == 1 else y[IM]
-            status = self.integrator.integrate(seg)
+            while True:
+                status = self.integrator.integrate(seg)
+                t = float(rec.floats[L.F_T])
+                if status != L.EVENT or dyn.structure.events[int(rec.counters[L.C_EVENT])].tag != "origin-shift":
+                    break
+                # a sphere-of-influence crossing (l. 981): move the origin, go on to the stage's end
+                slot = dyn.structure.events[int(rec.counters[L.C_EVENT])]
+                new = self._dominant(slot, center, inputs, t, ys[:NY])
+                p = self._origin_shift(dyn, ys, ks, t, p, d, seg.work, inputs, center, new)
+                shifts.append((t, center, new))
+                center = new
+                params.append(p)
+                centers.append(center)
+                param_starts.append(rec.n)
+                seg = Segment(dyn, ys, t, t_end, p, d, ks, rec, print_dt=case.output_interval,
+                              t_print=_next_print(t, case.output_interval))
             if ys is not y:
                 y[:NY] = ys
-            t = float(rec.floats[L.F_T])
             end_flight = False
             if status == L.EVENT:
                 slot = dyn.structure.events[int(rec.counters[L.C_EVENT])]
@@ -528,6 +605,9 @@ class FlightModel:
         stage_of = np.zeros(n, dtype=np.int64)
         for s_i, first in enumerate(stage_starts[1:]):
             stage_of[first:] = s_i
+        param_of = np.zeros(n, dtype=np.int64)
+        for s_i, first in enumerate(param_starts):
+            param_of[first:] = s_i
         kinds = rec.i[:n, L.RI_KIND].copy()
         evs = rec.i[:n, L.RI_EVENT].copy()
         events, switches = [], 0
@@ -547,7 +627,8 @@ class FlightModel:
                         rhs_evaluations=int(rec.counters[L.C_FEV]), events=events,
                         tankage_factor=inputs.get("vehicle.tankage_factor", 0.0), structure_factor=k_s,
                         launch=launch, inputs=dict(inputs),
-                        liftoff_pressure=self.pressure(0.0) if launch is not None else 0.0)
+                        liftoff_pressure=self.pressure(0.0) if launch is not None else 0.0,
+                        param_of=param_of, centers=centers, shifts=shifts, epoch=inputs.get("epoch"))
         if rec.counters[L.C_OVERFLOW]:
             # the integrator stops recording when the buffer is full: the last record is not the end
             flight.ok, flight.message = False, (f"more than {rec.t.shape[0]} recorded points: the end of the "
@@ -560,6 +641,80 @@ class FlightModel:
             except ValueError as exc:  # e.g. a retro speed below the sphere-of-influence escape
                 flight.ok, flight.message = False, f"arrival: {exc}"
         return flight
+
+    # -- sphere-of-influence origin shifts (l. 981, fig. 1(b)) --------------------------------
+    def _centred(self, inputs: Mapping[str, float], center: str) -> Mapping[str, float]:
+        """The inputs a stage packs its parameters from, with the origin an origin shift moved to."""
+        from ..ephemerides import NBODY_INDEX
+
+        if center == self.case.central_body:
+            return inputs
+        return {**inputs, "origin.body": float(NBODY_INDEX[center])}
+
+    def _dominant(self, slot, center: str, inputs, t: float, y: np.ndarray) -> str:
+        """The new origin at a crossing: the body entered, or, leaving the central body's
+        sphere, the listed body with the smallest sphere of influence that holds the vehicle."""
+        from ..constants import BODIES
+
+        bodies = self._shift_bodies()
+        entered = bodies[slot.decl.index]
+        if entered != center:
+            return entered
+        t_abs = inputs.get("epoch", 0.0) + t
+        inside = [b for b in bodies if b != center and
+                  np.linalg.norm(y[IR:IR + 3] - self.body_state(b, center, t_abs)[:3]) < BODIES[b][1]]
+        return min(inside, key=lambda b: BODIES[b][1]) if inside else "sun"
+
+    def _shift_bodies(self) -> tuple[str, ...]:
+        force = next(f for f in self.composer.forces if f.name == "n-body")
+        return force.plugin.body_list(self.case.central_body)
+
+    def _origin_shift(self, dyn, ys, k, t, p_old, d, work, inputs, old: str, new: str) -> np.ndarray:
+        """Translate the state from ``old``'s centre to ``new``'s at t (axes kept, costates
+        unchanged: the map has the identity as its Jacobian) and return the new parameter
+        vector. The sensitivity columns jump as at any state-dependent switch with a
+        time-dependent map y+ = y- - E(t) (E the new centre about the old):
+        S+ = S- + (f+ - f- - dh/dt) (grad g . S-) / g', g' = grad g . f- + dg/dt,
+        dh/dt = -(V_E, A_E) (the saltation matrix of a translation)."""
+        t_abs = inputs.get("epoch", 0.0) + t
+        E = self.body_state(new, old, t_abs)
+        dt = 10.0  # s: the centre's acceleration from its ephemeris velocity
+        A = (self.body_state(new, old, t_abs + dt)[3:] - self.body_state(new, old, t_abs - dt)[3:]) / (2 * dt)
+        m = dyn.module
+        y_minus = np.ascontiguousarray(ys[:NY]).copy()
+        p_new = dyn.pack(self._centred(inputs, new), y_minus)
+        p_new[dyn.structure.o_core] = p_old[dyn.structure.o_core]  # the stage's mass floor stays
+        ys[IR:IR + 3] -= E[:3]
+        ys[IV:IV + 3] -= E[3:]
+        if k:
+            rhs = m.compiled("rhs")
+            f_minus, f_plus = np.zeros(NY), np.zeros(NY)
+            rhs(t, y_minus, p_old, d, 0, f_minus, work)
+            rhs(t, np.ascontiguousarray(ys[:NY]), p_new, d, 0, f_plus, work)
+            j = int(self.records.counters[L.C_EVENT])
+            g_y, g_t = self._event_gradient(m, j, t, y_minus, p_old, d, work)
+            gdot = float(g_y @ f_minus) + g_t
+            h_t = np.zeros(NY)
+            h_t[IR:IR + 3], h_t[IV:IV + 3] = -E[3:], -A
+            S = ys[NY:NY * (1 + k)].reshape(k, NY)
+            jump = f_plus - f_minus - h_t
+            for col in range(k):
+                S[col] += jump * (float(g_y @ S[col]) / gdot)
+        return p_new
+
+    @staticmethod
+    def _event_gradient(m, j, t, y, p, d, work):
+        """dg/dy and dg/dt of event j by central differences of the compiled event function."""
+        g_y = np.zeros(NY)
+        for s in range(NY):
+            h = 1e-7 * max(abs(y[s]), _group_norm(y, s), 1e-12)
+            yp, ym = y.copy(), y.copy()
+            yp[s] += h
+            ym[s] -= h
+            g_y[s] = (m.event(j, t, yp, p, d, work) - m.event(j, t, ym, p, d, work)) / (2 * h)
+        h = 1.0
+        g_t = (m.event(j, t + h, y, p, d, work) - m.event(j, t - h, y, p, d, work)) / (2 * h)
+        return g_y, g_t
 
     # -- sensitivities of the cheap maps (initial state, stage entry) ---------------------
     @staticmethod

@@ -99,6 +99,20 @@ class Level1Problem:
         self.observer = observer
         self.should_stop = should_stop or (lambda: False)
         self.base_inputs = model.seed_costates(dict(case.inputs), self.names)
+        # EPHEM arrival (l. 1503): targets from the ephemeris at epoch + flight time. They move
+        # with X (epoch, flight time): Y is reported to the solver as y - (Y-bar(X) - Y-bar_0),
+        # so that its error and partials are those of the moving targets against fixed ones
+        self.arrival = spec.arrival
+        self.moving = [i for i, n in enumerate(self.outputs) if spec.arrival and n in spec.arrival.quantities]
+        if self.moving:
+            bar = model.arrival_targets(self.base_inputs)
+            for i in self.moving:
+                self.targets[i] = bar[self.outputs[i]]
+            pos = math.sqrt(sum(bar.get(a, 0.0) ** 2 for a in ("x", "y", "z")))
+            vel = math.sqrt(sum(bar.get(a, 0.0) ** 2 for a in ("vx", "vy", "vz")))
+            for i in self.moving:  # eq. (94)'s spirit for vectors: the body's distance and speed
+                if spec.match[i].weight is None:
+                    self.weights[i] = vel if self.outputs[i].startswith("v") else pos
         self.trajectories = 0
         self.rhs_evaluations = 0
         self.steps = 0
@@ -158,6 +172,8 @@ class Level1Problem:
         # the capture's inputs act after the flight (eq. (62)), and the parameters of force
         # terms live in p, outside the sensitivity columns
         ok = ok and not any(n.startswith(("capture.", "forces.")) for n in self.names)
+        # the epoch enters the n-body force's data in p (the planets' times), not only the start
+        ok = ok and not ("epoch" in self.names and any(f.name == "n-body" for f in self.case.forces))
         if self.spec.partials == "integrated" and not ok:
             from ..errors import WorkbenchError
 
@@ -206,7 +222,37 @@ class Level1Problem:
                 y = np.array([flight.value(n) for n in self.outputs])
             except NUMERICAL_FAULTS as exc:  # an end value that cannot be formed: a failed flight
                 flight.ok, flight.message = False, f"numerical fault in the end values ({fault_text(exc)})"
+        flight.achieved = y
+        if self.moving and flight.ok:
+            bar = self._moving_targets(flight, self.inputs(x))
+            y = y.copy()
+            for i in self.moving:
+                y[i] += self.targets[i] - bar[self.outputs[i]]
         return flight, y
+
+    def _moving_targets(self, flight, inputs, epoch_shift=0.0, time_shift=0.0) -> dict:
+        """The EPHEM targets of a flight (about its final centre, at its final time)."""
+        shifted = dict(inputs)
+        shifted["epoch"] = inputs["epoch"] + epoch_shift
+        return self.model.arrival_targets(shifted, flight.final_center or None, flight.final_t + time_shift)
+
+    def _moving_partials(self, flight) -> np.ndarray:
+        """dY-bar/dX of the moving targets: through the epoch and the flight time only."""
+        D = np.zeros((len(self.outputs), len(self.names)))
+        inputs = flight.inputs
+        for j, name in enumerate(self.names):
+            if name == "epoch":
+                shift = ("epoch_shift",)
+            elif name.endswith(".duration"):
+                shift = ("time_shift",)
+            else:
+                continue
+            h = 60.0  # s
+            plus = self._moving_targets(flight, inputs, **{shift[0]: h})
+            minus = self._moving_targets(flight, inputs, **{shift[0]: -h})
+            for i in self.moving:
+                D[i, j] = (plus[self.outputs[i]] - minus[self.outputs[i]]) / (2 * h)
+        return D
 
     def evaluate(self, x, partials: bool = False, flag: str = "", record: bool = True,
                  defer: bool = False) -> Evaluation:
@@ -237,10 +283,11 @@ class Level1Problem:
             G = self._finite_difference_G(x, y, tau)
         rec = None
         if record:
+            shown = getattr(flight, "achieved", y)  # the values reached (moving targets: not y - shift)
             rec = RunRecord(len(self.records) + 1, flag if partials or flag in ("E", "P") else "",
                             flight.switches, tau, flight.final_t,
-                            dict(zip(self.names, map(float, x))), dict(zip(self.outputs, map(float, y))),
-                            self.trajectories)
+                            dict(zip(self.names, map(float, x))), dict(zip(self.outputs, map(float, shown))),
+                            self.trajectories, tuple(flight.shifts))
             self.records.append(rec)
             if self.observer and not defer:
                 self.observer(rec)
@@ -262,7 +309,10 @@ class Level1Problem:
 
     def _integrated_G(self, flight: Flight) -> np.ndarray:
         S = flight.sens  # (NY, n): d y_final / d x_j
-        return np.array([flight.gradient(n) @ S for n in self.outputs])
+        G = np.array([flight.gradient(n) @ S for n in self.outputs])
+        if self.moving:
+            G -= self._moving_partials(flight)
+        return G
 
     def _finite_difference_G(self, x, y, tau) -> np.ndarray:
         """Eq. (80) with perturbations that adapt to the response (l. 706-708).
@@ -367,7 +417,10 @@ def result_of(problem: Level1Problem, case: Case, mode: str, status: str, messag
                     if problem.names else {})
     if best is not None:
         result.solution = dict(zip(problem.names, map(float, best.x)))
-        result.achieved = dict(zip(problem.outputs, map(float, best.y)))
+        result.achieved = dict(zip(problem.outputs, map(float, getattr(best.flight, "achieved", best.y))))
+        if problem.moving:  # the EPHEM targets of the solution (they move with the epoch and flight time)
+            bar = problem._moving_targets(best.flight, best.flight.inputs) if best.flight.ok else {}
+            result.targets = {**result.targets, **bar}
         if not message:
             result.message = f"tau = {best.tau:.3g}"
     return result

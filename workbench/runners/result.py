@@ -59,10 +59,12 @@ class RunRecord:
     x: dict[str, float]
     y: dict[str, float]
     trajectories: int = 0  # trajectories flown so far in this run, perturbations included
+    shifts: tuple = ()  # sphere-of-influence origin shifts of the trajectory: (t, from, to)
 
     def to_json(self) -> dict:
         return {"run": self.run, "flag": self.flag, "switches": self.switches, "error": _num(self.error),
                 "time": self.time, "trajectories": self.trajectories,
+                "origin_shifts": [{"time": t, "from": a, "to": b} for t, a, b in self.shifts],
                 "x": {k: _disp(k, v) for k, v in self.x.items()},
                 "y": {k: _disp(k, v) for k, v in self.y.items()}}
 
@@ -196,6 +198,15 @@ class Result:
                               "t_start": s.t_start, "t_end": s.t_end} for s in f.stages]
             out["switches"] = f.switches
             out["events"] = [{"time": t, "quantity": q} for t, q in f.events]
+            out["origin_shifts"] = [{"time": t, "from": a, "to": b} for t, a, b in f.shifts]
+            if f.epoch is not None:  # calendar epochs next to flight times
+                from .. import epochs
+
+                out["epochs"] = {k: {"tdb_seconds_past_j2000": f.epoch + t, "tdb": epochs.iso(f.epoch + t, "TDB"),
+                                     "utc": epochs.iso(f.epoch + t, "UTC"), "flight_time": t}
+                                 for k, t in (("departure", 0.0), ("arrival", f.final_t))}
+                for item in out["origin_shifts"]:
+                    item["tdb"] = epochs.iso(f.epoch + item["time"], "TDB")
         if self.criterion:
             name = self.criterion["name"]
             out["criterion"] = dict(_valunit(name, self.criterion["value"]), name=name)

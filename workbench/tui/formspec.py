@@ -118,7 +118,7 @@ class _Builder:
             return  # the validation line says which names are installed
         for opt in getattr(cls, "options", ()):
             p = path + (opt.name,)
-            kind_ = "bool" if opt.type is bool else "choice" if opt.choices else "text"
+            kind_ = "bool" if opt.type is bool else "choice" if opt.choices and opt.type is not list else "text"
             section.fields.append(Field(
                 p, opt.name, opt.unit, opt.describe(), kind_, tuple(map(str, opt.choices)),
                 "" if opt.default is None else str(opt.default).lower() if opt.type is bool

@@ -12,6 +12,7 @@ obliquity of J2000 (84381.448 arcsec), in the ecliptic of J2000.
 
 from __future__ import annotations
 
+import atexit
 import math
 from functools import lru_cache
 from pathlib import Path
@@ -42,7 +43,9 @@ def _open(path: str):
     from jplephem.spk import SPK
 
     try:
-        return SPK.open(path)
+        spk = SPK.open(path)
+        atexit.register(spk.close)  # the kernel stays mapped for the process's flights
+        return spk
     except FileNotFoundError:
         raise EphemerisError(f"jpl-de: no kernel file {path}") from None
     except (OSError, ValueError) as exc:

@@ -88,8 +88,21 @@ class PointMass(ForceTerm):
     def __init__(self, body: str = "sun", mu: float | None = None):
         super().__init__(body=body, mu=mu if mu is not None else mu_of(body))
 
+    def option_values(self, inputs, label):
+        """After a sphere-of-influence origin shift (the flight sets the input ``origin.body``)
+        the central body is the new origin, with its Table I mass."""
+        values = super().option_values(inputs, label)
+        center = inputs.get("origin.body")
+        if center is not None:
+            from .nbody import _name_of
+
+            body = _name_of(center)
+            if body != self.body:
+                values["mu"], values["body"] = mu_of(body), body
+        return values
+
     def parameters(self, values):
         return (values["mu"],)
 
     def header(self, values):
-        return {"mu": values["mu"], "radius": BODIES[self.body][2]}
+        return {"mu": values["mu"], "radius": BODIES[values["body"]][2]}
