@@ -369,6 +369,9 @@ def _print_result(args, case, result) -> None:
     if h:
         out.print(f"payload ratio: {h['payload_ratio']:.7f}  delta-v: {h['delta_v']:.3f} m/s  "
                   f"final mass: {h['final_mass']:.5f} kg")
+    note = report.homotopy_note(result)
+    if note:
+        out.print(note)
 
 
 def cmd_tui(args) -> int:

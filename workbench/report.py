@@ -176,6 +176,23 @@ def full_output(flight, steps: int = 0, body: str = "SUN") -> list[str]:
     return out
 
 
+def homotopy_note(result) -> str:
+    """The effect of the n-body perturbations on the final mass, for a sweep of XMASS from 0
+    to 1 (the manual's homotopy, Table III COMMON 1063): two-body against full solution."""
+    sweep = getattr(result, "sweep", None) or {}
+    quantities = sweep.get("quantities") or []
+    if len(quantities) != 1 or not quantities[0].endswith(".xmass"):
+        return ""
+    done = [p for p in result.points if p.converged]
+    two = next((p for p in done if p.parameters.get(quantities[0]) == 0.0), None)
+    full = next((p for p in reversed(done) if p.parameters.get(quantities[0]) == 1.0), None)
+    if two is None or full is None:
+        return ""
+    dm = full.final_mass - two.final_mass
+    return (f"n-body perturbations (XMASS 0 -> 1): final mass {two.final_mass:.4f} kg -> {full.final_mass:.4f} kg "
+            f"({dm:+.4f} kg, {dm / two.final_mass * 100:+.3f} %)")
+
+
 def epoch_lines(flight) -> list[str]:
     """Departure and arrival as calendar dates next to the flight time, and the origin shifts."""
     if flight is None or getattr(flight, "epoch", None) is None or not flight.params:

@@ -7,10 +7,11 @@ description: >
   (direct and indirect terms) from DE421 about the Earth; at 9.25e8 m, the Earth's
   sphere-of-influence radius of Table I, the origin shifts to the Sun (the Earth becomes a
   perturbing body), which the full output and the one-line summary print. Level 1 finds
-  the geocentric departure velocity that puts the probe 5e10 m behind Jupiter (outside its
-  4.81e10 m sphere of influence) after 800 days, with integrated partials carried through
-  the shift. The first guess is the two-body Lambert arc of the same transfer (V-infinity
-  9.70 km/s) started on its asymptote.
+  the geocentric departure velocity that puts the probe 5e10 m behind Jupiter after 800
+  days, with integrated partials carried through the shifts: on the way the probe passes
+  through Jupiter's 4.81e10 m sphere (two more shifts, Sun -> Jupiter -> Sun). The first
+  guess is the two-body Lambert arc of the same transfer (V-infinity 9.70 km/s) started on
+  its asymptote; level 1 converges in 6 runs.
 
 epoch: 2032-04-15T00:00:00 TDB
 

@@ -211,6 +211,7 @@ def _case(data, marks, file, registry) -> Case:
                          default={"use": "dp87"})
     formulation = ctx.use(model, "formulation", "model.formulation", "formulations", registry,
                           default={"use": "cowell"})
+    _force_inputs(forces, registry, inputs)
     ephemeris, epoch = _solar_system(ctx, data, model, forces, registry, inputs)
     adjoints = model.get("adjoints", "full")
     if adjoints not in ("full", "nbody"):
@@ -411,6 +412,23 @@ def _case(data, marks, file, registry) -> Case:
                 reference=str(data.get("reference", "")), raw=MappingProxyType(data),
                 initial_form=initial_form, mach_tables=mach_tables, electric=electric,
                 ephemeris=ephemeris, departure_body=departure_body)
+
+
+def _force_inputs(forces, registry, inputs) -> None:
+    """The float options of the force plugins as inputs ``forces.<name>.<option>``
+    (``forces.<name>[k].<option>`` for the k-th of several): what sweeps, level 1 and level 2
+    set (the n-body force's XMASS homotopy, a J2 dispersion)."""
+    counts: dict[str, int] = {}
+    for use in forces:
+        counts[use.name] = counts.get(use.name, 0) + 1
+    seen: dict[str, int] = {}
+    for use in forces:
+        seen[use.name] = seen.get(use.name, 0) + 1
+        label = f"forces.{use.name}" if counts[use.name] == 1 else f"forces.{use.name}[{seen[use.name]}]"
+        for opt in getattr(registry.get("forces", use.name), "options", ()):
+            value = use.options.get(opt.name)
+            if opt.type is float and isinstance(value, (int, float)) and not isinstance(value, bool):
+                inputs[f"{label}.{opt.name}"] = float(value)
 
 
 def _solar_system(ctx, data, model, forces, registry, inputs):

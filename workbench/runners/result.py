@@ -212,6 +212,11 @@ class Result:
             out["criterion"] = dict(_valunit(name, self.criterion["value"]), name=name)
         if self.sweep:
             out["sweep"] = dict(self.sweep)
+            from ..report import homotopy_note
+
+            note = homotopy_note(self)
+            if note:
+                out["notes"] = [note]
         if self.points or self.mode in ("sweep", "level2"):
             out["points"] = [p.to_json() for p in self.points]
         out["timing"] = {"wall_s": self.wall_s, "trajectories": self.trajectories,
