@@ -609,11 +609,10 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None, solar=(None,
                  f"{len(matches)} targets ({', '.join(m.quantity for m in matches)}): they must be equal")
     if len(vary) > 10:
         ctx.fail(l1, "vary", "level1.vary", f"at most 10 variables (NBODY l. 649), got {len(vary)}")
+    # NBODY had integrated partials for NOPT 1-5 only (l. 710); here the transversality
+    # conditions of level1.optimize get them too (through the vehicle model's end values)
     partials = ctx.choice(l1, "partials", "level1.partials", ("auto", "integrated", "finite-difference"),
-                          "finite-difference" if forced_fd or optimize else "auto")
-    if optimize and partials == "integrated":
-        ctx.fail(l1, "partials", "level1.partials", "the transversality conditions of level1.optimize need "
-                 "finite-difference partials (l. 710): give auto or finite-difference, got 'integrated'")
+                          "finite-difference" if forced_fd else "auto")
     solver = ctx.use(l1, "solver", "level1.solver", "solvers", registry, default={"use": "nbody-hybrid"})
     maxnum = l1.get("maxnum", 500)
     if isinstance(maxnum, bool) or not isinstance(maxnum, int) or maxnum < 1:

@@ -90,6 +90,8 @@ class Flight:
     centers: list[str] = field(default_factory=list)  # the central body of each segment
     shifts: list[tuple[float, str, str]] = field(default_factory=list)  # (t, from, to)
     epoch: float | None = None  # departure epoch, TDB s past J2000 (None: no calendar)
+    bvp_record: int = 0  # the record where the boundary-value problem (the costates) starts
+    sens_start: np.ndarray | None = None  # (NY, k) d y / d x there
 
     def params_at(self, i: int) -> np.ndarray:
         """The parameter vector record i was integrated with."""
@@ -539,6 +541,7 @@ class FlightModel:
         param_starts: list[int] = []
         shifts: list[tuple[float, str, str]] = []
         center = case.central_body
+        bvp_record, sens_start = 0, None
         ok, message = True, "ok"
         for i, st in enumerate(case.stages, start=1):
             dyn = self.dynamics[i - 1]
@@ -557,6 +560,9 @@ class FlightModel:
             d = dyn.discrete(d_prev)
             dyn.module.initialize(t, y, p, d)
             stage_starts.append(rec.n)
+            if i == self.costate_stage:  # where the boundary-value problem starts (NBVP)
+                bvp_record = rec.n
+                sens_start = y[NY:].reshape(k, NY).T.copy() if k else None
             # all-zero sensitivity columns stay zero (S' = A S, and every jump is linear in S)
             ks = k if (k and np.any(y[NY:])) else 0
             ys = y if ks == k else np.ascontiguousarray(y[:NY])
@@ -628,7 +634,8 @@ class FlightModel:
                         tankage_factor=inputs.get("vehicle.tankage_factor", 0.0), structure_factor=k_s,
                         launch=launch, inputs=dict(inputs),
                         liftoff_pressure=self.pressure(0.0) if launch is not None else 0.0,
-                        param_of=param_of, centers=centers, shifts=shifts, epoch=inputs.get("epoch"))
+                        param_of=param_of, centers=centers, shifts=shifts, epoch=inputs.get("epoch"),
+                        bvp_record=bvp_record, sens_start=sens_start)
         if rec.counters[L.C_OVERFLOW]:
             # the integrator stops recording when the buffer is full: the last record is not the end
             flight.ok, flight.message = False, (f"more than {rec.t.shape[0]} recorded points: the end of the "
@@ -641,6 +648,63 @@ class FlightModel:
             except ValueError as exc:  # e.g. a retro speed below the sphere-of-influence escape
                 flight.ok, flight.message = False, f"arrival: {exc}"
         return flight
+
+    # -- end values as functions of the inputs and the two ends of the trajectory ----------------
+    def end_values(self, flight: Flight, names: Sequence[str], inputs: Mapping[str, float],
+                   y_start: np.ndarray, y_final: np.ndarray) -> np.ndarray:
+        """The output quantities ``names`` of ``flight`` with its state at the start of the
+        boundary-value problem, its final state and the inputs replaced: what the vehicle
+        model (the mass budget, the transversality conditions (70a)-(70d), the capture's
+        modified arrival velocity of eq. (62)) makes of a trajectory's two ends. Integrated
+        partials chain these cheap maps with the sensitivity columns (a single-stage flight:
+        the stage masses are the two ends')."""
+        from copy import copy
+        from dataclasses import replace
+
+        g = copy(flight)
+        g.y = flight.y.copy()
+        g.y[flight.bvp_record] = y_start
+        g.y[-1] = y_final
+        g.inputs = dict(inputs)
+        stages = list(flight.stages)
+        stages[0] = replace(stages[0], m_start=float(y_start[IM]), c=float(y_start[IC]))
+        stages[-1] = replace(stages[-1], m_end=float(y_final[IM]))
+        g.stages = stages
+        if self.electric is not None:
+            g.arrival_speed = self.electric.arrival_speed(inputs)
+            g.electric = self.electric.summary(inputs, g)
+        return np.array([g.value(n) for n in names])
+
+    def chain_partials(self, flight: Flight, names: Sequence[str]) -> np.ndarray:
+        """d(names)/d(x) of a flight with sensitivity columns: the end values' derivatives
+        over the final state, the start state and the inputs (central differences of
+        :meth:`end_values`, no integration) times the integrated columns."""
+        xs = flight.sens_names
+        inputs = flight.inputs
+        ys, yf = flight.y[flight.bvp_record].copy(), flight.y[-1].copy()
+        G = np.zeros((len(names), len(xs)))
+        for y, S, which in ((yf, flight.sens, "final"), (ys, flight.sens_start, "start")):
+            if S is None:
+                continue
+            for s in range(NY):
+                if not np.any(S[s]):
+                    continue
+                h = 1e-7 * max(abs(y[s]), _group_norm(y, s), 1e-300)
+                yp, ym = y.copy(), y.copy()
+                yp[s] += h
+                ym[s] -= h
+                if which == "final":
+                    d = (self.end_values(flight, names, inputs, ys, yp) - self.end_values(flight, names, inputs, ys, ym))
+                else:
+                    d = (self.end_values(flight, names, inputs, yp, yf) - self.end_values(flight, names, inputs, ym, yf))
+                G += np.outer(d / (2 * h), S[s])
+        for j, x in enumerate(xs):  # what the inputs do after the flight (v_r, v_l in eqs. (62), (70))
+            h = self._step(x, inputs[x])
+            up, dn = dict(inputs), dict(inputs)
+            up[x] += h
+            dn[x] -= h
+            G[:, j] += (self.end_values(flight, names, up, ys, yf) - self.end_values(flight, names, dn, ys, yf)) / (2 * h)
+        return G
 
     # -- sphere-of-influence origin shifts (l. 981, fig. 1(b)) --------------------------------
     def _centred(self, inputs: Mapping[str, float], center: str) -> Mapping[str, float]:

@@ -166,12 +166,17 @@ class Level1Problem:
         differences of its acceleration otherwise)."""
         if self.spec.partials == "finite-difference":
             return False
-        ok = all(Q.get(n).kind == "state" and not Q.get(n).time_like for n in self.outputs)
+        single = len(self.case.stages) == 1
+        # end values: state quantities of the final state, and (single-stage flights) the
+        # vehicle quantities of the two ends (mass budget, transversality conditions (70))
+        ok = all((Q.get(n).kind == "state" and not Q.get(n).time_like) or (Q.get(n).kind == "vehicle" and single)
+                 for n in self.outputs)
         last = f"stage[{len(self.case.stages)}].duration"
         ok = ok and all(not n.endswith(".duration") or n == last for n in self.names)
-        # the capture's inputs act after the flight (eq. (62)), and the parameters of force
-        # terms live in p, outside the sensitivity columns
-        ok = ok and not any(n.startswith(("capture.", "forces.")) for n in self.names)
+        # the parameters of force terms live in p, outside the sensitivity columns; the
+        # capture's inputs act after the flight (eq. (62)) and enter through the end values
+        ok = ok and not any(n.startswith("forces.") for n in self.names)
+        ok = ok and (single or not any(n.startswith("capture.") for n in self.names))
         # the epoch enters the n-body force's data in p (the planets' times), not only the start
         ok = ok and not ("epoch" in self.names and any(f.name == "n-body" for f in self.case.forces))
         if self.spec.partials == "integrated" and not ok:
@@ -308,8 +313,15 @@ class Level1Problem:
             self.best = ev
 
     def _integrated_G(self, flight: Flight) -> np.ndarray:
+        """G from the sensitivity columns: the gradients of the end conditions on the final
+        state, and for the vehicle quantities (eqs. (70a)-(70d)) and the capture's modified
+        arrival velocity (eq. (62), the jump of eq. (86)) the chain through both ends of the
+        trajectory and the inputs (:meth:`FlightModel.chain_partials`)."""
         S = flight.sens  # (NY, n): d y_final / d x_j
-        G = np.array([flight.gradient(n) @ S for n in self.outputs])
+        capture_x = any(n.startswith("capture.") for n in self.names)
+        chained = [n for n in self.outputs if Q.get(n).kind == "vehicle" or (capture_x and flight.arrival_speed)]
+        C = dict(zip(chained, self.model.chain_partials(flight, chained))) if chained else {}
+        G = np.array([C[n] if n in C else flight.gradient(n) @ S for n in self.outputs])
         if self.moving:
             G -= self._moving_partials(flight)
         return G
