@@ -172,6 +172,16 @@ for i, ax in enumerate("xyz"):
 for i, ax in enumerate("xyz"):
     _inp(f"initial.v{ax}", "m/s", "m/s", f"initial velocity, {ax} component", f"V, {2161 + 2 * i}", 1e4)
 
+# --- inputs: the initial state as orbit elements (MODEI = -1, 1; l. 1375-1383, sketch (g)) ---
+for _key, _si, _unit, _text, _nbody, _scale in (
+        ("eccentricity", "1", "1", "eccentricity e", "E", 0.1),
+        ("argument_of_pericenter", "rad", "deg", "argument of pericenter omega", "OMEGA", 1.0),
+        ("node", "rad", "deg", "longitude of the ascending node Omega", "NODE", 1.0),
+        ("inclination", "rad", "deg", "inclination i to the reference plane", "INCL", 1.0),
+        ("mean_anomaly", "rad", "deg", "mean anomaly M", "MA", 1.0),
+        ("semilatus_rectum", "m", "m", "semilatus rectum p", "RECTUM", 1e10)):
+    _inp(f"elements.{_key}", _si, _unit, f"initial orbit element: {_text}", _nbody, _scale)
+
 # --- inputs: the solar system (epochs as TDB seconds past J2000, workbench.epochs) -------
 _inp("epoch", "s", "d", "departure epoch, TDB past J2000 (the case's epoch: an ISO date or DTOFFJ + TOFFT)",
      "DTOFFJ, 11", 1e8, ("departure_epoch",))

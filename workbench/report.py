@@ -70,7 +70,8 @@ def block(flight, i: int, body: str = "SUN") -> list[str]:
     lines = [
         f"STEP= {int(flight.step[i])}. + {int(flight.cuts[i])}.  ECCENTRICITY= {g(el['e'])}  "
         f"OMEGA= {g(el['omega'])}  V= {g(v)}  R= {g(r)}  REFER={body[:4].upper()}  "
-        f"RECT {2 if abs(R[2]) + abs(V[2]) == 0 else 3}",
+        + ("ELEM 1" if flight.d.shape[1] > L.D_MODE and flight.d[i, L.D_MODE] == 1
+           else f"RECT {2 if abs(R[2]) + abs(V[2]) == 0 else 3}"),
         f"TIME= {g(t)}  SEMILATUS R.= {g(el['p'])}  TRU A= {g(el['nu'])}  VX= {g(V[0])}  X= {g(R[0])}  "
         f"RMASS= {g(q['mass'])}",
         f"DAYS= {t / 86400.0:.4f}  MEAN ANOMALY= {g(el['M'])}  NODE= {g(el['node'])}  VY= {g(V[1])}  "
@@ -133,7 +134,7 @@ def stage_header(flight, k: int, i: int) -> str:
 
 _INTERRUPT = {"engine-switch": "engine switch, kappa = 0 (C(LOOKX(5)) = 0)",
               "fixed-angle": "fixed thrust angle switch, eq. (50) (C(LOOKX(3)))"}
-_SHOWN_EVENTS = ("engine-switch", "fixed-angle", "user", "origin-shift")
+_SHOWN_EVENTS = ("engine-switch", "fixed-angle", "user", "origin-shift", "mode-switch")
 
 
 def full_output(flight, steps: int = 0, body: str = "SUN") -> list[str]:
@@ -166,6 +167,10 @@ def full_output(flight, steps: int = 0, body: str = "SUN") -> list[str]:
                        else "TRAJECTORY INTERRUPT -- " + _event_text(flight, i, slot))
         if slot is not None and slot.tag == "origin-shift":
             out.append(origin_shift_line(flight, i))
+        if slot is not None and slot.tag == "mode-switch":  # l. 1024: "a printout message is issued"
+            to = "RECTANGULAR COORDINATES" if flight.d[i, L.D_MODE] == 1 else "ORBIT ELEMENTS"
+            e = elements(np.array(flight.y[i, :3]), np.array(flight.y[i, 3:6]), flight.params_at(i)[P_MU])['e']
+            out.append(f"INTEGRATION SHIFTED TO {to} AT TIME= {g(float(flight.t[i]))}  (ECCENTRICITY= {g(e)})")
         out.append("")
         s = stage_end.get(round(float(flight.t[i]), 6))
         if s is not None and (kind == L.REC_END or (slot is not None and slot.tag == "user")):

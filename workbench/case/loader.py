@@ -290,10 +290,24 @@ def _case(data, marks, file, registry) -> Case:
 
     # --- initial state ---------------------------------------------------------------
     init = ctx.mapping(data, "initial_state", "initial_state", required=True)
-    ctx.known(init, ("position", "velocity", "earth_fixed", "ephemeris"), "initial_state")
-    initial_form = "earth-fixed" if "earth_fixed" in init else "ephemeris" if "ephemeris" in init else "cartesian"
+    ctx.known(init, ("position", "velocity", "earth_fixed", "ephemeris", "elements"), "initial_state")
+    forms = [k for k in ("earth_fixed", "ephemeris", "elements") if k in init]
+    if len(forms) > 1 or (forms and ("position" in init or "velocity" in init)):
+        ctx.fail(init, forms[-1], f"initial_state.{forms[-1]}", "give one form of the initial state: position and "
+                 "velocity, elements, earth_fixed or ephemeris")
+    initial_form = {"earth_fixed": "earth-fixed", "ephemeris": "ephemeris", "elements": "elements"}.get(
+        forms[0] if forms else "", "cartesian")
     departure_body = ""
-    if initial_form == "ephemeris":
+    if initial_form == "elements":  # MODEI = -1 or 1 (l. 1375-1383, sketch (g))
+        el = ctx.mapping(init, "elements", "initial_state.elements")
+        ctx.known(el, tuple(k for k, _, _ in ELEMENT_KEYS), "initial_state.elements")
+        for key, unit, low in ELEMENT_KEYS:
+            inputs[f"elements.{key}"] = ctx.number(el, key, f"initial_state.elements.{key}", unit, low=low,
+                                                   strict_low=key == "semilatus_rectum", required=True)
+        if dims == 2 and inputs["elements.inclination"] != 0.0:
+            ctx.fail(el, "inclination", "initial_state.elements.inclination",
+                     "a 2-dimensional case keeps i = 0 (model.dimensions: 2)")
+    elif initial_form == "ephemeris":
         if "position" in init or "velocity" in init or "earth_fixed" in init:
             ctx.fail(init, "ephemeris", "initial_state.ephemeris",
                      "give ephemeris (EPHEM = T) or position and velocity or earth_fixed, not two of them")
@@ -489,6 +503,10 @@ def _state_quantity(ctx, mapping, key, path):
         ctx.fail(mapping, key, path, f"unknown trajectory quantity {name!r} (valid: {Q.suggest('state')})")
     return q.name
 
+
+# initial_state.elements (NBODY's E, OMEGA, NODE, INCL, MA, RECTUM): key, unit, lower bound
+ELEMENT_KEYS = (("eccentricity", "1", 0.0), ("argument_of_pericenter", "deg", None), ("node", "deg", None),
+                ("inclination", "deg", 0.0), ("mean_anomaly", "deg", None), ("semilatus_rectum", "m", 0.0))
 
 # the flyby condition (Lambda/lambda_m)_a = 0 of eq. (69) is the default target (l. 667)
 PRESET_DEFAULT_TARGETS = {"primer_over_lambda_m.x": 0.0, "primer_over_lambda_m.y": 0.0}

@@ -60,7 +60,8 @@ W_J, W_JA, W_HA, W_U, W_G, W_HT = 0, 30, 60, 160, 187, 205
 W_YP, W_YP2, W_YP3, W_YPE = 286, 303, 320, 337
 W_JT, W_JP, W_JM, W_GT, W_GP, W_GM, W_UP = 354, 384, 414, 444, 462, 480, 498
 W_C = 525  # the summary c handed to quantity kernels in event functions
-WORK = 536
+W_YC = 536  # the Cartesian copy of a non-Cartesian formulation's state (orbit elements)
+WORK = 553
 
 
 def cache_dir() -> Path:
@@ -300,8 +301,11 @@ class _Writer:
         s = self.s
         ctl, prop = s.control, s.propulsion
         thrusting = s.thrusting
-        self.emit(f"def {name}(t, y, p, d, k, dy, w):")
+        cart = getattr(s.formulation, "cartesian", True)
+        self.emit(f"def {name}(t, {'y' if cart else 'ye'}, p, d, k, dy, w):")
         I = 1  # noqa: E741
+        if not cart:  # the force, control and propulsion kernels see the Cartesian state
+            self.emit(f"y = w[{W_YC}:{W_YC + NY}]\n{self.ref(s.formulation.kernels.to_cartesian)}(t, ye, y, p, d)", I)
         # services once per evaluation
         svc_var = {}
         for pl in s.services:
@@ -327,7 +331,10 @@ class _Writer:
             self.emit("ax += a[0]\nay += a[1]\naz += a[2]", I)
         if thrusting:
             self.emit("ax += f * u[0]\nay += f * u[1]\naz += f * u[2]", I)
-        s.formulation.emit_rates(self.emit, I)
+        if cart:
+            s.formulation.emit_rates(self.emit, I)
+        else:
+            s.formulation.emit_rates(self.emit, I, self.ref)
         if s.costates:
             self.emit(f"L = (y[{ILV}], y[{ILV + 1}], y[{ILV + 2}])\nlm = y[{ILM}]", I)
             self.emit("h0 = 0.0\nh1 = 0.0\nh2 = 0.0\nh3 = 0.0\nh4 = 0.0\nh5 = 0.0\nh6 = 0.0\nhc = 0.0", I)
@@ -348,7 +355,8 @@ class _Writer:
             self.emit(f"for i in range({ILV}, {ILM + 1}):\n    dy[i] = 0.0\ndy[{ILC}] = 0.0", I)
         if variational:
             self.emit("if k == 0:\n    return", I)
-            self.variational(svc_var)
+            if cart:  # a non-Cartesian formulation carries no sensitivity columns
+                self.variational(svc_var)
         self.emit()
         self.emit()
 
@@ -498,12 +506,18 @@ class _Writer:
             return [f"return {y}[{IR + 1}]"]
         if slot.core == "mass-floor":
             return [f"return {y}[{IM}] - p[{s.o_core}]"]
+        if slot.core == "formulation":  # the formulation's switch of integration mode
+            return [f"return {self.ref(s.formulation.kernels.mode_event)}(t, {y}, p, {s.o_form}, d)"]
         raise AssertionError(slot)
 
     def events(self):
         s = self.s
+        cart = getattr(s.formulation, "cartesian", True)
+        to_cart = None if cart else self.ref(s.formulation.kernels.to_cartesian)
         self.emit("@njit(EVENT, cache=True, error_model='numpy')")
-        self.emit("def event(j, t, y, p, d, w):")
+        self.emit(f"def event(j, t, {'y' if cart else 'ye'}, p, d, w):")
+        if not cart:
+            self.emit(f"y = w[{W_YC}:{W_YC + NY}]\n{to_cart}(t, ye, y, p, d)", 1)
         for j, slot in enumerate(s.events):
             self.emit(f"if j == {j}:  # {slot.name}", 1)
             for line in self.event_value(slot):
@@ -511,7 +525,9 @@ class _Writer:
         self.emit("return 0.0", 1)
         self.emit()
         self.emit("@njit(APPLY, cache=True, error_model='numpy')")
-        self.emit("def apply(j, t, y, p, d):")
+        self.emit(f"def apply(j, t, {'y' if cart else 'ye'}, p, d):")
+        if not cart:
+            self.emit(f"y = np.empty({NY})\n{to_cart}(t, ye, y, p, d)", 1)
         for j, slot in enumerate(s.events):
             body = []
             if slot.decl is not None:
@@ -526,7 +542,7 @@ class _Writer:
                 body.append(f"d[{target.enable}] = 1\nd[{slot.enable}] = 0")
             elif slot.core == "theta":
                 body.append(f"if y[{IR}] < 0.0:\n    d[{D_REVS}] += 1 if y[{IR + 1}] < 0.0 else -1")
-            elif slot.core == "mass-floor":
+            elif slot.core in ("mass-floor", "formulation"):
                 body.append("return 1")
             if body:
                 self.emit(f"if j == {j}:", 1)

@@ -73,6 +73,7 @@ class Structure:
     events: list[EventSlot] = field(default_factory=list)
     o_user: int = 0  # user event block: target, arming threshold per event
     o_core: int = 0  # core block: [mass floor]
+    o_form: int = 0  # the formulation's block (its thresholds), if it has one
     n_p: int = 0
     n_d: int = 0
 
@@ -127,6 +128,8 @@ def place(formulation, adjoints: str, services, forces, propulsion, control,
     o += 2 * len(user_events_spec)
     s.o_core = o
     o += 1
+    s.o_form = o
+    o += len(getattr(formulation, "parameters", lambda: ())())
     s.n_p = o
     for q, owner, stop, once, armed, armed_owner, name in user_events_spec:
         s.user_events.append(UserEvent(q, by_contribution.get(id(owner)) if owner is not None else None,
@@ -148,6 +151,8 @@ def place(formulation, adjoints: str, services, forces, propulsion, control,
             slots.append(EventSlot(None, ue.armed_owner, -1, EV_COUNTER, 1, f"arming of {ue.name}",
                                    "arming", arming=j))
     slots.append(EventSlot(None, None, -1, EV_COUNTER, 0, "theta revolution", "theta", core="theta"))
+    for name in getattr(formulation, "event_names", ()):  # e.g. the orbit elements' mode switch
+        slots.append(EventSlot(None, None, -1, EV_RECORD, -1, name, "mode-switch", core="formulation"))
     if s.thrusting:
         slots.append(EventSlot(None, None, -1, EV_STOP, -1, "mass floor", "mass-floor",
                                "the vehicle mass reached zero (thrust too long or too strong)",

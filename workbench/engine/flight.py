@@ -90,6 +90,7 @@ class Flight:
     centers: list[str] = field(default_factory=list)  # the central body of each segment
     shifts: list[tuple[float, str, str]] = field(default_factory=list)  # (t, from, to)
     epoch: float | None = None  # departure epoch, TDB s past J2000 (None: no calendar)
+    mode_switches: list[tuple[float, str]] = field(default_factory=list)  # orbit elements: (t, new mode)
     bvp_record: int = 0  # the record where the boundary-value problem (the costates) starts
     sens_start: np.ndarray | None = None  # (NY, k) d y / d x there
 
@@ -365,7 +366,14 @@ class FlightModel:
             d = self.departure(inputs, y[IC], y[IMD])
             y[IR:IR + 3], y[IV:IV + 3], y[IM] = d.R, d.V, d.mass
         else:
-            if self.case.initial_form == "ephemeris":  # EPHEM = T: the departure body's state (l. 1402)
+            if self.case.initial_form == "elements":  # MODEI = -1, 1: eqs. (113)-(118)
+                from ..kernels.elements import to_cartesian
+
+                mu = self.environment(inputs).mu
+                y[IR:IV + 3] = to_cartesian(*(inputs[f"elements.{k}"] for k in (
+                    "eccentricity", "argument_of_pericenter", "node", "inclination", "mean_anomaly",
+                    "semilatus_rectum")), mu)
+            elif self.case.initial_form == "ephemeris":  # EPHEM = T: the departure body's state (l. 1402)
                 y[IR:IV + 3] = self.body_state(self.case.departure_body, self.case.central_body, inputs["epoch"],
                                                inputs.get("departure.distance", 0.0),
                                                inputs.get("departure.speed", 0.0))
@@ -542,6 +550,11 @@ class FlightModel:
         shifts: list[tuple[float, str, str]] = []
         center = case.central_body
         bvp_record, sens_start = 0, None
+        elemental = not getattr(self.composer.formulation, "cartesian", True)
+        mode_switches: list[tuple[float, str]] = []
+        if elemental and k:
+            raise WorkbenchError("model.formulation: orbit elements carry no sensitivity columns (NBODY: "
+                                 "non-variational problems only, l. 1019); level 1 uses finite differences")
         ok, message = True, "ok"
         for i, st in enumerate(case.stages, start=1):
             dyn = self.dynamics[i - 1]
@@ -559,6 +572,8 @@ class FlightModel:
             t_end = t_start + duration
             d = dyn.discrete(d_prev)
             dyn.module.initialize(t, y, p, d)
+            if elemental:  # orbit elements where they are well defined (the state stays Cartesian before)
+                self._set_mode(y, p, d)
             stage_starts.append(rec.n)
             if i == self.costate_stage:  # where the boundary-value problem starts (NBVP)
                 bvp_record = rec.n
@@ -567,14 +582,23 @@ class FlightModel:
             ks = k if (k and np.any(y[NY:])) else 0
             ys = y if ks == k else np.ascontiguousarray(y[:NY])
             seg = Segment(dyn, ys, t, t_end, p, d, ks, rec, print_dt=case.output_interval,
-                          t_print=_next_print(t, case.output_interval))
+                          t_print=_next_print(t, case.output_interval), groups=self._groups(d))
             seg.h = (st.step or duration / 100.0) if getattr(self.integrator, "uses_stage_step", True) else 0.0
             m_start = inputs["stage[1].mass"] if i == 1 else y[IM]
             while True:
                 status = self.integrator.integrate(seg)
                 t = float(rec.floats[L.F_T])
-                if status != L.EVENT or dyn.structure.events[int(rec.counters[L.C_EVENT])].tag != "origin-shift":
+                tag = dyn.structure.events[int(rec.counters[L.C_EVENT])].tag if status == L.EVENT else ""
+                if tag == "mode-switch":  # orbit elements <-> rectangular (l. 1024), then on
+                    self._switch_mode(ys, p, d)
+                    mode_switches.append((t, "elements" if d[L.D_MODE] else "rectangular"))
+                    seg = Segment(dyn, ys, t, t_end, p, d, ks, rec, print_dt=case.output_interval,
+                                  t_print=_next_print(t, case.output_interval), groups=self._groups(d))
+                    continue
+                if tag != "origin-shift":
                     break
+                if elemental and d[L.D_MODE]:  # the shift works on R, V
+                    self._switch_mode(ys, p, d)
                 # a sphere-of-influence crossing (l. 981): move the origin, go on to the stage's end
                 slot = dyn.structure.events[int(rec.counters[L.C_EVENT])]
                 new = self._dominant(slot, center, inputs, t, ys[:NY])
@@ -584,8 +608,12 @@ class FlightModel:
                 params.append(p)
                 centers.append(center)
                 param_starts.append(rec.n)
+                if elemental:
+                    self._set_mode(ys, p, d)
                 seg = Segment(dyn, ys, t, t_end, p, d, ks, rec, print_dt=case.output_interval,
-                              t_print=_next_print(t, case.output_interval))
+                              t_print=_next_print(t, case.output_interval), groups=self._groups(d))
+            if elemental and d[L.D_MODE]:  # stages meet in rectangular coordinates
+                self._switch_mode(ys, p, d)
             if ys is not y:
                 y[:NY] = ys
             end_flight = False
@@ -614,6 +642,10 @@ class FlightModel:
         param_of = np.zeros(n, dtype=np.int64)
         for s_i, first in enumerate(param_starts):
             param_of[first:] = s_i
+        if elemental:  # records in element mode hold elements: the flight's records are Cartesian
+            form = self.composer.formulation
+            for r in np.flatnonzero(rec.d[:n, L.D_MODE] == 1):
+                form.from_elements(rec.y[r], params[int(param_of[r])][L.P_MU])
         kinds = rec.i[:n, L.RI_KIND].copy()
         evs = rec.i[:n, L.RI_EVENT].copy()
         events, switches = [], 0
@@ -635,7 +667,7 @@ class FlightModel:
                         launch=launch, inputs=dict(inputs),
                         liftoff_pressure=self.pressure(0.0) if launch is not None else 0.0,
                         param_of=param_of, centers=centers, shifts=shifts, epoch=inputs.get("epoch"),
-                        bvp_record=bvp_record, sens_start=sens_start)
+                        bvp_record=bvp_record, sens_start=sens_start, mode_switches=mode_switches)
         if rec.counters[L.C_OVERFLOW]:
             # the integrator stops recording when the buffer is full: the last record is not the end
             flight.ok, flight.message = False, (f"more than {rec.t.shape[0]} recorded points: the end of the "
@@ -648,6 +680,33 @@ class FlightModel:
             except ValueError as exc:  # e.g. a retro speed below the sphere-of-influence escape
                 flight.ok, flight.message = False, f"arrival: {exc}"
         return flight
+
+    # -- orbit-element integration (eqs. (109)-(125)) -------------------------------------------
+    def _set_mode(self, y: np.ndarray, p: np.ndarray, d: np.ndarray) -> None:
+        """At a segment start: integrate the elements where they are well defined (in place)."""
+        form = self.composer.formulation
+        d[L.D_MODE] = 0
+        if form.margin(y, p[L.P_MU]) > 0.0:
+            form.to_elements(y, p[L.P_MU])
+            d[L.D_MODE] = 1
+
+    def _switch_mode(self, y: np.ndarray, p: np.ndarray, d: np.ndarray) -> None:
+        """Elements <-> rectangular coordinates at the state y (in place), eqs. (115)-(125)."""
+        form = self.composer.formulation
+        if d[L.D_MODE]:
+            form.from_elements(y, p[L.P_MU])
+            d[L.D_MODE] = 0
+        else:
+            form.to_elements(y, p[L.P_MU])
+            d[L.D_MODE] = 1
+
+    def _groups(self, d: np.ndarray):
+        """The error test's groups in element mode (the formulation's), else the stage's."""
+        form = self.composer.formulation
+        if getattr(form, "cartesian", True) or not d[L.D_MODE]:
+            return None
+        g = form.element_error_groups
+        return np.array([a for a, _ in g], dtype=np.int64), np.array([b for _, b in g], dtype=np.int64)
 
     # -- end values as functions of the inputs and the two ends of the trajectory ----------------
     def end_values(self, flight: Flight, names: Sequence[str], inputs: Mapping[str, float],

@@ -54,6 +54,7 @@ class Segment:
     t_print: float = 0.0
     max_steps: int = 100000
     work: np.ndarray = field(default=None)
+    groups: tuple | None = None  # (grp_start, grp_len) of the error test, if not the dynamics' own
 
     def __post_init__(self):
         if self.work is None:
@@ -76,8 +77,9 @@ class Segment:
             rhs, grad = m.compiled("rhs_var"), m.compiled("event_gradient")
         else:
             rhs, grad = m.compiled("rhs"), no_event_gradient
+        gs, gl = self.groups if self.groups is not None else (dyn.grp_start, dyn.grp_len)
         return (rhs, m.event, m.apply, grad, dyn.ev_kind, dyn.ev_dir, dyn.ev_enable,
-                self.y, self.t, self.t_end, self.p, self.d, self.k, self.work, dyn.grp_start, dyn.grp_len)
+                self.y, self.t, self.t_end, self.p, self.d, self.k, self.work, gs, gl)
 
     def buffers(self):
         r = self.records

@@ -71,6 +71,7 @@ P_HEADER = 8  # the first plugin block starts here
 
 # --- the discrete header ------------------------------------------------------------
 D_REVS = 0  # completed revolutions of the travel angle theta about +z (see quantities)
+D_MODE = 1  # integration mode of a non-Cartesian formulation: 1 orbit elements, 0 rectangular
 D_HEADER = 2
 
 # --- records written by the integrators ----------------------------------------------

@@ -177,6 +177,8 @@ class Level1Problem:
         # capture's inputs act after the flight (eq. (62)) and enter through the end values
         ok = ok and not any(n.startswith("forces.") for n in self.names)
         ok = ok and (single or not any(n.startswith("capture.") for n in self.names))
+        # orbit elements integrate no variational equations (non-variational problems, l. 1019)
+        ok = ok and getattr(self.model.composer.formulation, "cartesian", True)
         # the epoch enters the n-body force's data in p (the planets' times), not only the start
         ok = ok and not ("epoch" in self.names and any(f.name == "n-body" for f in self.case.forces))
         if self.spec.partials == "integrated" and not ok:
