@@ -4,9 +4,10 @@ two-body solution.
 
 Prints, measured in this run (ratios against a reference in the same process):
 
-* per case (Examples 1-4, the Earth-Mars n-body rendezvous at XMASS = 1, the Earth-Jupiter
-  flight with its origin shifts): status, runs, trajectories and wall time of one level-1
-  solve with integrated partials and with finite differences, and their ratio;
+* per case (Examples 1-4, the Earth-Mars n-body rendezvous by its XMASS sweep from the
+  two-body solution, the Earth-Jupiter flight with its origin shifts): status, runs,
+  trajectories and wall time of one warm solve with integrated partials and with finite
+  differences, and their ratio;
 * the time per trajectory of the Earth-Mars rendezvous with the three perturbing planets
   from DE421 against the same flight at XMASS = 0 (the same compiled code; XMASS = 0 still
   evaluates the ephemeris) and against a two-body point-mass case, as ratios;
@@ -36,13 +37,22 @@ SOLVES = ["example1_jupiter_rendezvous_start.yaml", "example2_solar_probe.yaml",
 
 
 def level1(case, partials):
-    from workbench.runners.level1 import run_level1
-    from workbench.registry import default_registry
+    """One solve of the case's level 1 (its sweep, for the XMASS homotopy), warm."""
+    from types import MappingProxyType
 
-    case = replace(case, level1=replace(case.level1, partials=partials), sweep=None, level2=None)
-    run_level1(case, default_registry())  # warm: compile and caches
+    from workbench.case.model import PluginUse
+    from workbench.runners import run
+
+    case = replace(case, level1=replace(case.level1, partials=partials), level2=None)
+    if partials == "integrated" and case.integrator.options.get("error_test") == "all":
+        # NBODY's RK4 with the partials in its error test cannot start a column that is zero
+        # but for lambda_m (kappa0 of Example 3: dlambda_7/dkappa_0 = -1, eq. (78)); the
+        # columns stay out of the test (the workbench's default)
+        case = replace(case, integrator=PluginUse(case.integrator.name,
+                                                  MappingProxyType({**case.integrator.options, "error_test": "state"})))
+    run(case)  # warm: compile and caches
     t0 = time.perf_counter()
-    r = run_level1(case, default_registry())
+    r = run(case)
     return r, time.perf_counter() - t0
 
 
@@ -51,9 +61,7 @@ def solves() -> None:
 
     print(f"{'case':40s} {'partials':18s} {'status':14s} {'runs':>5s} {'traj':>5s} {'wall s':>8s}")
     for name in SOLVES:
-        case = load_case(CASES / name)
-        if name.startswith("earth_mars"):  # the full n-body problem from its two-body solution
-            case = case.with_inputs(**{"forces.n-body.xmass": 1.0})
+        case = load_case(CASES / name)  # Earth-Mars: the XMASS sweep from the two-body solution
         walls = {}
         for partials in ("integrated", "finite-difference"):
             try:
@@ -87,6 +95,7 @@ def per_trajectory(repeats: int = 20) -> None:
     zero, f0 = timed({**case.inputs, "forces.n-body.xmass": 0.0})
     text = (CASES / "earth_mars_nbody_rendezvous.yaml").read_text()
     text = re.sub(r"    - use: n-body\n(      .*\n)+", "", text)
+    text = text[:text.index("sweep:")] + text[text.index("output:"):]
     two_case = load_case_text(text)
     two_model = FlightModel(two_case)
     two_model.fly(dict(two_case.inputs))
