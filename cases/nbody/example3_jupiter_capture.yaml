@@ -71,7 +71,8 @@ level1:
     v: 13050 m/s
     gamma: 0 deg
   optimize: [flow_rate, isp, launch_speed, retro_speed]   # OPTA, OPTC, OPTVB1, OPTVB2
-  partials: finite-difference            # required by the transversality conditions (l. 710)
+  partials: finite-difference            # as NBODY, whose transversality conditions needed them (l. 710);
+                                         # auto integrates them: 4 runs, 4 trajectories
 
 output:
   interval: 400 d            # DELMAX = 3.456e7 s

@@ -72,7 +72,8 @@ def test_optimize_appends_pairs_in_nbody_order():
     assert [m.quantity for m in l1.match[2:]] == ["transversality.isp", "transversality.flow_rate",
                                                   "transversality.launch_speed", "transversality.retro_speed"]
     assert all(m.target == 0.0 and m.weight is None for m in l1.match[2:])
-    assert l1.partials == "finite-difference"
+    # integrated through the vehicle model's end values (NBODY differenced them, l. 710)
+    assert l1.partials == "auto"
     assert l1.optimize == ("isp", "flow_rate", "launch_speed", "retro_speed")
 
 
@@ -114,10 +115,6 @@ OPT = "  optimize: [isp]\n"
     ("  match: {r: 1.5e10 m, primer_over_lambda_m.x: 0}\n",
      "  match: {r: 1.5e10 m, primer_over_lambda_m.x: 0}\n  optimize: [isp, speed]\n",
      "cases/e.yaml:23: level1.optimize[2]: expected one of flow_rate, isp, launch_speed, retro_speed, got 'speed'"),
-    ("  match: {r: 1.5e10 m, primer_over_lambda_m.x: 0}\n",
-     "  match: {r: 1.5e10 m, primer_over_lambda_m.x: 0}\n  optimize: [isp]\n  partials: integrated\n",
-     "cases/e.yaml:24: level1.partials: the transversality conditions of level1.optimize need "
-     "finite-difference partials (l. 710): give auto or finite-difference, got 'integrated'"),
 ])
 def test_bad_electric_input_messages(old, new, message):
     assert old in BASE

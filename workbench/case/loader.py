@@ -13,7 +13,7 @@ from types import MappingProxyType
 
 from .. import quantities as Q
 from ..errors import MAX_INPUT_BYTES, CaseError, PluginError, WorkbenchError, read_text
-from ..options import validate as validate_options
+from ..options import INT_LIMIT, validate as validate_options
 from ..registry import Registry, default_registry, singular
 from ..units import UnitError, parse_value
 from ..yamlio import load as load_yaml
@@ -413,8 +413,8 @@ def _case(data, marks, file, registry) -> Case:
     if "steps" in out and "interval" in out:
         ctx.fail(out, "interval", "output.interval", "enter only one of steps, interval (NBODY l. 1465)")
     steps = out.get("steps", 0)
-    if isinstance(steps, bool) or not isinstance(steps, int) or steps < 0:
-        ctx.fail(out, "steps", "output.steps", f"expected a whole number >= 0, got {steps!r}")
+    if isinstance(steps, bool) or not isinstance(steps, int) or not 0 <= steps <= INT_LIMIT:
+        ctx.fail(out, "steps", "output.steps", f"expected a whole number >= 0{_at_most(steps)}, got {steps!r}")
     interval = ctx.number(out, "interval", "output.interval", "s", low=0.0, default=0.0)
 
     return Case(name=name, description=str(data.get("description", "")).strip(), file=file,
@@ -633,8 +633,8 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None, solar=(None,
                           "finite-difference" if forced_fd else "auto")
     solver = ctx.use(l1, "solver", "level1.solver", "solvers", registry, default={"use": "nbody-hybrid"})
     maxnum = l1.get("maxnum", 500)
-    if isinstance(maxnum, bool) or not isinstance(maxnum, int) or maxnum < 1:
-        ctx.fail(l1, "maxnum", "level1.maxnum", f"expected a whole number >= 1, got {maxnum!r}")
+    if isinstance(maxnum, bool) or not isinstance(maxnum, int) or not 1 <= maxnum <= INT_LIMIT:
+        ctx.fail(l1, "maxnum", "level1.maxnum", f"expected a whole number >= 1{_at_most(maxnum)}, got {maxnum!r}")
     return Level1Spec(
         preset=nopt, vary=tuple(vary), match=tuple(matches),
         tolerance=ctx.number(l1, "tolerance", "level1.tolerance", "1", low=0.0, strict_low=True, default=1e-4),
@@ -705,12 +705,17 @@ def _optimize(ctx, l1, stages, electric, vary, matches) -> tuple[str, ...]:
 
 
 # --- level 2 and sweeps: quantities they set, criteria, counts ----------------------------
+def _at_most(value) -> str:
+    """The upper bound, said only to a whole number past it (a compiled int64 holds it)."""
+    return f" and <= {INT_LIMIT}" if isinstance(value, int) and not isinstance(value, bool) and value > INT_LIMIT else ""
+
+
 def _whole(ctx, mapping, key, path, default, low=1):
     value = mapping.get(key, default)
     if value is None:
         return None
-    if isinstance(value, bool) or not isinstance(value, int) or value < low:
-        ctx.fail(mapping, key, path, f"expected a whole number >= {low}, got {value!r}")
+    if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= INT_LIMIT:
+        ctx.fail(mapping, key, path, f"expected a whole number >= {low}{_at_most(value)}, got {value!r}")
     return value
 
 

@@ -80,10 +80,14 @@ def _error(y0, y1, f0, f1, f2, h0, h1, simpson, n, grp_start, grp_len):
             s0 = base + grp_start[g]
             m = grp_len[g]
             s = 0.0
+            start = 0.0
             for i in range(s0, s0 + m):
                 s += y1[i] * y1[i]
+                start += y0[i] * y0[i]
             s = math.sqrt(s)
-            if not s > 0.0:
+            # a group that starts the step at zero (a sensitivity column born at this step,
+            # d lambda_m / d kappa_0 alone of eq. (78)) has no scale for a relative error yet
+            if not (s > 0.0 and start > 0.0):
                 continue
             for i in range(s0, s0 + m):
                 if simpson:

@@ -751,6 +751,9 @@ class _Converter:
                      ", ".join(var for var, _ in optimize))
             for j, (var, _) in enumerate(optimize):
                 self.origin[l1 + ("optimize", j)] = self.where(var)
+            # NBODY differenced the partials whenever a transversality condition was asked for
+            self.put(l1 + ("partials",), "finite-difference", optimize[0][0], self.line(optimize[0][0]),
+                     "OPTA, OPTC, OPTVB1, OPTVB2: NBODY's finite differences (l. 710)")
 
     # -- level 2 and sweeps --
     def level2_and_sweep(self):

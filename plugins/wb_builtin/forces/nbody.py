@@ -32,6 +32,7 @@ import math
 from workbench.constants import BODIES, mu_of
 from workbench.ephemerides import NBODY_INDEX
 from workbench.kernels.ephemeris import relative_state
+from workbench.kernels.gravity import add_gradient, add_hessian, gradient_times
 from workbench.plugin import EV_RECORD, EventDecl, ForceKernels, ForceTerm, Option, kernel
 
 HEAD = 8
@@ -67,20 +68,14 @@ def acceleration(t, y, u, p, o, d, od):
 
 @kernel
 def vjp(t, y, u, L, p, o, d, od):
-    """(da/dR)^T Lambda: sum of mu_k/d^3 (3 (Lambda.D) D/d^2 - Lambda)."""
+    """(da/dR)^T Lambda, summed over the bodies."""
     xm, nb, kc = p[o + 2], int(p[o + 3]), int(p[o + 4])
     h0 = h1 = h2 = 0.0
     for k in range(nb):
-        if k == kc:
-            continue
-        b = _body(t, p, o, k)
-        dx, dy, dz = y[0] - b[0], y[1] - b[1], y[2] - b[2]
-        d2 = dx * dx + dy * dy + dz * dz
-        c = xm * p[o + HEAD + 3 * k] / (d2 * math.sqrt(d2))
-        ldr = 3.0 * (L[0] * dx + L[1] * dy + L[2] * dz) / d2
-        h0 += c * (ldr * dx - L[0])
-        h1 += c * (ldr * dy - L[1])
-        h2 += c * (ldr * dz - L[2])
+        if k != kc:
+            b = _body(t, p, o, k)
+            v = gradient_times(xm * p[o + HEAD + 3 * k], y[0] - b[0], y[1] - b[1], y[2] - b[2], L)
+            h0, h1, h2 = h0 + v[0], h1 + v[1], h2 + v[2]
     return h0, h1, h2, 0.0, 0.0, 0.0, 0.0
 
 
@@ -88,40 +83,18 @@ def vjp(t, y, u, L, p, o, d, od):
 def jacobian(t, y, u, p, o, d, od, J):
     xm, nb, kc = p[o + 2], int(p[o + 3]), int(p[o + 4])
     for k in range(nb):
-        if k == kc:
-            continue
-        mu = xm * p[o + HEAD + 3 * k]
-        b = _body(t, p, o, k)
-        D = (y[0] - b[0], y[1] - b[1], y[2] - b[2])
-        d2 = D[0] * D[0] + D[1] * D[1] + D[2] * D[2]
-        d3 = d2 * math.sqrt(d2)
-        for i in range(3):
-            for j in range(3):
-                g = 3.0 * mu * D[i] * D[j] / (d3 * d2)
-                if i == j:
-                    g -= mu / d3
-                J[i, j] += g
+        if k != kc:
+            b = _body(t, p, o, k)
+            add_gradient(xm * p[o + HEAD + 3 * k], y[0] - b[0], y[1] - b[1], y[2] - b[2], J)
 
 
 @kernel
 def hessian(t, y, u, L, p, o, d, od, H):
     xm, nb, kc = p[o + 2], int(p[o + 3]), int(p[o + 4])
     for k in range(nb):
-        if k == kc:
-            continue
-        mu = xm * p[o + HEAD + 3 * k]
-        b = _body(t, p, o, k)
-        D = (y[0] - b[0], y[1] - b[1], y[2] - b[2])
-        d2 = D[0] * D[0] + D[1] * D[1] + D[2] * D[2]
-        d5 = d2 * d2 * math.sqrt(d2)
-        d7 = d5 * d2
-        ldr = L[0] * D[0] + L[1] * D[1] + L[2] * D[2]
-        for i in range(3):
-            for j in range(3):
-                v = 3.0 * mu * (L[j] * D[i] + L[i] * D[j]) / d5 - 15.0 * mu * ldr * D[i] * D[j] / d7
-                if i == j:
-                    v += 3.0 * mu * ldr / d5
-                H[i, j] += v
+        if k != kc:
+            b = _body(t, p, o, k)
+            add_hessian(xm * p[o + HEAD + 3 * k], y[0] - b[0], y[1] - b[1], y[2] - b[2], L, H)
 
 
 @kernel

@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 
 from workbench.constants import BODIES, mu_of
+from workbench.kernels.gravity import add_gradient, add_hessian, gradient_times
 from workbench.plugin import ForceKernels, ForceTerm, Option, kernel
 
 
@@ -27,44 +28,18 @@ def acceleration(t, y, u, p, o, d, od):
 
 @kernel
 def vjp(t, y, u, L, p, o, d, od):
-    mu = p[o]
-    x, yy, z = y[0], y[1], y[2]
-    r2 = x * x + yy * yy + z * z
-    r3 = r2 * math.sqrt(r2)
-    ldr = 3.0 * (L[0] * x + L[1] * yy + L[2] * z) / r2
-    k = mu / r3
-    return k * (ldr * x - L[0]), k * (ldr * yy - L[1]), k * (ldr * z - L[2]), 0.0, 0.0, 0.0, 0.0
+    v = gradient_times(p[o], y[0], y[1], y[2], L)
+    return v[0], v[1], v[2], 0.0, 0.0, 0.0, 0.0
 
 
 @kernel
 def jacobian(t, y, u, p, o, d, od, J):
-    mu = p[o]
-    r2 = y[0] * y[0] + y[1] * y[1] + y[2] * y[2]
-    r = math.sqrt(r2)
-    r3 = r2 * r
-    r5 = r3 * r2
-    for i in range(3):
-        for j in range(3):
-            g = 3.0 * mu * y[i] * y[j] / r5
-            if i == j:
-                g -= mu / r3
-            J[i, j] += g
+    add_gradient(p[o], y[0], y[1], y[2], J)
 
 
 @kernel
 def hessian(t, y, u, L, p, o, d, od, H):
-    mu = p[o]
-    r2 = y[0] * y[0] + y[1] * y[1] + y[2] * y[2]
-    r = math.sqrt(r2)
-    r5 = r2 * r2 * r
-    r7 = r5 * r2
-    ldr = L[0] * y[0] + L[1] * y[1] + L[2] * y[2]
-    for i in range(3):
-        for k in range(3):
-            v = 3.0 * mu * (L[k] * y[i] + L[i] * y[k]) / r5 - 15.0 * mu * ldr * y[i] * y[k] / r7
-            if i == k:
-                v += 3.0 * mu * ldr / r5
-            H[i, k] += v
+    add_hessian(p[o], y[0], y[1], y[2], L, H)
 
 
 class PointMass(ForceTerm):

@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 
 from workbench.constants import BODIES, mu_of
+from workbench.kernels.gravity import add_gradient, add_hessian, gradient_times
 from workbench.plugin import ForceKernels, ForceTerm, Option, kernel
 
 
@@ -41,45 +42,21 @@ def acceleration(t, y, u, p, o, d, od):
 
 @kernel
 def vjp(t, y, u, L, p, o, d, od):
-    mu = p[o]
-    bx, by, bz = body_position(t, p, o)
-    dx, dy, dz = y[0] - bx, y[1] - by, y[2] - bz
-    d2 = dx * dx + dy * dy + dz * dz
-    k = mu / (d2 * math.sqrt(d2))
-    ldr = 3.0 * (L[0] * dx + L[1] * dy + L[2] * dz) / d2
-    return k * (ldr * dx - L[0]), k * (ldr * dy - L[1]), k * (ldr * dz - L[2]), 0.0, 0.0, 0.0, 0.0
+    b = body_position(t, p, o)
+    v = gradient_times(p[o], y[0] - b[0], y[1] - b[1], y[2] - b[2], L)
+    return v[0], v[1], v[2], 0.0, 0.0, 0.0, 0.0
 
 
 @kernel
 def jacobian(t, y, u, p, o, d, od, J):
-    mu = p[o]
     b = body_position(t, p, o)
-    D = (y[0] - b[0], y[1] - b[1], y[2] - b[2])
-    d2 = D[0] * D[0] + D[1] * D[1] + D[2] * D[2]
-    d3 = d2 * math.sqrt(d2)
-    for i in range(3):
-        for j in range(3):
-            g = 3.0 * mu * D[i] * D[j] / (d3 * d2)
-            if i == j:
-                g -= mu / d3
-            J[i, j] += g
+    add_gradient(p[o], y[0] - b[0], y[1] - b[1], y[2] - b[2], J)
 
 
 @kernel
 def hessian(t, y, u, L, p, o, d, od, H):
-    mu = p[o]
     b = body_position(t, p, o)
-    D = (y[0] - b[0], y[1] - b[1], y[2] - b[2])
-    d2 = D[0] * D[0] + D[1] * D[1] + D[2] * D[2]
-    d5 = d2 * d2 * math.sqrt(d2)
-    d7 = d5 * d2
-    ldr = L[0] * D[0] + L[1] * D[1] + L[2] * D[2]
-    for i in range(3):
-        for k in range(3):
-            v = 3.0 * mu * (L[k] * D[i] + L[i] * D[k]) / d5 - 15.0 * mu * ldr * D[i] * D[k] / d7
-            if i == k:
-                v += 3.0 * mu * ldr / d5
-            H[i, k] += v
+    add_hessian(p[o], y[0] - b[0], y[1] - b[1], y[2] - b[2], L, H)
 
 
 class ThirdBody(ForceTerm):
