@@ -509,7 +509,8 @@ ELEMENT_KEYS = (("eccentricity", "1", 0.0), ("argument_of_pericenter", "deg", No
                 ("inclination", "deg", 0.0), ("mean_anomaly", "deg", None), ("semilatus_rectum", "m", 0.0))
 
 # the flyby condition (Lambda/lambda_m)_a = 0 of eq. (69) is the default target (l. 667)
-PRESET_DEFAULT_TARGETS = {"primer_over_lambda_m.x": 0.0, "primer_over_lambda_m.y": 0.0}
+PRESET_DEFAULT_TARGETS = {"primer_over_lambda_m.x": 0.0, "primer_over_lambda_m.y": 0.0,
+                          "primer_over_lambda_m.z": 0.0}
 
 
 def preset_fill(nopt: int, dims: int) -> tuple[list[str], list[str]]:
@@ -525,6 +526,14 @@ def preset_fill(nopt: int, dims: int) -> tuple[list[str], list[str]]:
         4: (lam, ["r", "primer_over_lambda_m.x", "primer_over_lambda_m.y", "theta"]),  # flyby, (64), (67), (69)
         5: (lam[:3], ["r", "primer_over_lambda_m.x", "primer_over_lambda_m.y"]),  # optimum-angle flyby
     }
+    if dims == 3:  # beyond Table IV (2-D only): the same end conditions with the plane's (89), (90) in 3-D
+        six = fill[1][0]
+        fill.update({
+            2: (six, ["r", "v", "gamma", "theta", "z", "vz"]),  # polar rendezvous, out of plane z, vz
+            3: (lam[:3], ["r", "v", "gamma"]),  # eq. (68b) fixes lambda_3, lambda_5, lambda_6
+            4: (six, ["r", "primer_over_lambda_m.x", "primer_over_lambda_m.y", "primer_over_lambda_m.z", "theta",
+                      "z"]),  # flyby: (Lambda/lambda_m)_a = 0 in 3-D, eq. (90)
+        })
     vary, match = fill.get(abs(nopt), ([], []))
     return list(vary), list(match)
 
@@ -549,8 +558,9 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None, solar=(None,
     if nopt not in SUPPORTED_PRESETS:
         ctx.fail(l1, "nopt" if "nopt" in l1 else "preset", "level1.nopt",
                  f"NOPT {nopt} is not available yet (available: {', '.join(map(str, SUPPORTED_PRESETS))})")
-    if nopt in (2, 3, 4, 5) and dims != 2:
-        ctx.fail(l1, "preset", "level1.preset", f"NOPT {nopt} is for 2-dimensional cases (Table IV)")
+    if nopt == 5 and dims != 2:  # (68b) fixes three costates: three unknowns for the four flyby conditions
+        ctx.fail(l1, "preset", "level1.preset", "NOPT 5 is for 2-dimensional cases (Table IV); in 3-D use NOPT 4, "
+                 "or NOPT 7 with your own end conditions")
     first = next((s for s in stages if s.steering == "optimal"), stages[0])  # NBVP (l. 1500)
     nbvp = None
     if "nbvp" in l1:

@@ -385,8 +385,18 @@ class FlightModel:
             y[IC], y[IMD] = self._thrust(1, inputs, m0, y)
         if self.electric is not None and self.electric.spec.launch:
             primer = self._primer0(inputs) if self.costate_stage == 1 else None
-            y[IV:IV + 3] = electric_vehicle.launch_increment(y[IV:IV + 3], primer,
-                                                             self.electric.departure_speed(inputs))
+            v0 = y[IV:IV + 3].copy()
+            y[IV:IV + 3] = electric_vehicle.launch_increment(v0, primer, self.electric.departure_speed(inputs))
+            if self.costate_stage == 1 and self.optimum_angle and self.case.dimensions == 3:
+                # eq. (68b) fixes lambda_3 with the launched velocity, and eq. (58) launches along
+                # the primer that includes it: their common fixed point (a contraction: v_s,d << v)
+                for _ in range(50):
+                    self._set_costates(y, inputs)
+                    before = y[IV:IV + 3].copy()
+                    y[IV:IV + 3] = electric_vehicle.launch_increment(v0, y[ILV:ILV + 3].copy(),
+                                                                     self.electric.departure_speed(inputs))
+                    if np.max(np.abs(y[IV:IV + 3] - before)) <= 1e-13 * np.linalg.norm(before):
+                        break
         if self.costate_stage == 1:
             self._set_costates(y, inputs)
         return y
