@@ -19,8 +19,11 @@ force term (:class:`ForceKernels`)
     for z = (R, V, m, u); ``hessian(t, y, u, lam, p, o, d, od, *services, H)`` adding
     d2(lam . a)/dz2 to ``H[0:10, 0:10]`` (the second-derivative terms the variational
     equations of the adjoints need); ``vjp(t, y, u, lam, p, o, d, od, *services)`` ->
-    the 7-tuple d(lam . a)/d(R, V, m), a fast path for the adjoint equations. A missing
-    Jacobian or Hessian is replaced by compiled central differences (with a notice).
+    the 7-tuple d(lam . a)/d(R, V, m), a fast path for the adjoint equations;
+    ``time_partial(t, y, u, lam, p, o, d, od)`` -> the 6-tuple d a/d epoch and
+    d[(da/dR)^T lam]/d epoch of a term that reads an ephemeris at epoch + t (without it the
+    epoch is not an integrated unknown). A missing Jacobian or Hessian is replaced by
+    compiled central differences (with a notice).
 control law (:class:`ControlKernels`)
     ``direction(t, y, p, o, d, od) -> (ux, uy, uz)`` and optionally
     ``direction_jacobian(t, y, p, o, d, od, U)`` adding du/d(R, V, Lambda) to ``U[0:3, 0:9]``.
@@ -85,6 +88,9 @@ class ForceKernels:
     vjp: Callable | None = None
     depends: tuple[str, ...] = ("r",)
     services: tuple[str, ...] = ()
+    # (t, y, u, lam, p, o, d, od) -> 6-tuple: d a/d epoch and d[(da/dR)^T lam]/d epoch, for a
+    # term that reads the planets at epoch + t (the epoch's sensitivity column)
+    time_partial: Callable | None = None
 
 
 @dataclass(frozen=True)

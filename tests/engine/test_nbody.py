@@ -168,3 +168,18 @@ initial_state:
     kernel.close()
     # the perturbation is 4e-5 of the Sun's pull it is separated from: 1e-9 relative is the round-off
     assert np.allclose(got, want, rtol=1e-9, atol=0)
+
+
+def test_the_epoch_column_through_the_perturbations_and_the_shift(geo):
+    """d y_f / d epoch integrated (the n-body terms' explicit epoch derivatives in the
+    variational equations, the planets under the sphere-of-influence event and the shift's
+    map) against central differences of whole flights over 10 s of epoch: 1e-6 of the column."""
+    case, model = geo
+    inputs = dict(case.inputs)
+    f = model.fly(inputs, ["epoch"])
+    h = 10.0
+    up, dn = dict(inputs), dict(inputs)
+    up["epoch"] += h
+    dn["epoch"] -= h
+    fd = (model.fly(up).final_y - model.fly(dn).final_y)[:14] / (2 * h)
+    assert np.abs(f.sens[:14, 0] - fd).max() <= 1e-6 * np.abs(fd).max()

@@ -35,13 +35,17 @@ CHECKS = [
     ("example4_nuclear_shuttle.yaml", 1e-6),  # 3.7e-9; launch vehicle, atmosphere, stage-2 costate start
     ("earth_mars_nbody_rendezvous.yaml", 1e-4),  # 8.9e-8; EPHEM, n-body at XMASS = 1, moving targets
     ("earth_jupiter_soi_shift.yaml", 1e-6),  # 1.7e-7; EPHEM target, three origin shifts
+    ("earth_mars_nbody_rendezvous.yaml+epoch", 1e-4),  # 1.7e-7; the epoch an unknown (step 600 s)
 ]
 
 
-@pytest.mark.parametrize("name,rel", CHECKS, ids=[c[0].split(".")[0] for c in CHECKS])
+@pytest.mark.parametrize("name,rel", CHECKS, ids=[c[0].replace(".yaml", "") for c in CHECKS])
 def test_integrated_partials_match_finite_differences(name, rel):
+    epoch = name.endswith("+epoch")  # the departure epoch instead of lambda_6: it moves the
+    name = name.split("+")[0]  # start, the planets of the perturbations and the targets
     case = load_case(CASES / name)
-    case = replace(case, integrator=TIGHT, level1=replace(case.level1, partials="auto"))
+    vary = tuple(n if n != "costate.lambda_r.z" or not epoch else "epoch" for n in case.level1.vary)
+    case = replace(case, integrator=TIGHT, level1=replace(case.level1, partials="auto", vary=vary))
     if name.startswith("earth_mars"):  # with the perturbations in (XMASS = 1)
         case = case.with_inputs(**{"forces.n-body.xmass": 1.0})
     model, problem, _ = build(case, default_registry())
@@ -50,7 +54,7 @@ def test_integrated_partials_match_finite_differences(name, rel):
     G = problem.evaluate(x, partials=True).G
     fd = np.zeros_like(G)
     for j in range(len(x)):
-        h = rel * abs(x[j]) if x[j] else rel
+        h = 600.0 if problem.names[j] == "epoch" else rel * abs(x[j]) if x[j] else rel  # s
         up, dn = x.copy(), x.copy()
         up[j] += h
         dn[j] -= h

@@ -371,6 +371,20 @@ class _Writer:
         for pl in s.forces:
             args = "".join(f", {svc_var[id(pl.c.services[n])]}" for n in pl.c.kernels.services)
             self.emit(self.jac_call(pl, "J", sv=args), I)
+        # the column of the departure epoch (p[o_core + 1], -1 without): the terms that read the
+        # planets at epoch + t force it with their explicit epoch derivatives
+        timed = [pl for pl in s.forces if getattr(pl.c.kernels, "time_partial", None) is not None]
+        if timed:
+            self.emit(f"je = int(p[{s.o_core + 1}])\nta0 = 0.0\nta1 = 0.0\nta2 = 0.0\ntl0 = 0.0\ntl1 = 0.0\n"
+                      "tl2 = 0.0", I)
+            self.emit("if je >= 0:", I)
+            lam = "L" if s.costates else "(0.0, 0.0, 0.0)"
+            adj_ids = {id(x) for x in adj}
+            for pl in timed:
+                self.emit(f"tp = {self.ref(pl.c.kernels.time_partial)}(t, y, u, {lam}, {self.ctx(pl)})", I + 1)
+                self.emit("ta0 += tp[0]\nta1 += tp[1]\nta2 += tp[2]", I + 1)
+                if s.costates and id(pl) in adj_ids:
+                    self.emit("tl0 += tp[3]\ntl1 += tp[4]\ntl2 += tp[5]", I + 1)
         JA = "J"
         zs_adj = sorted({z for pl in adj for z in _z(pl.c.kernels.depends)})
         if s.costates:
@@ -418,6 +432,8 @@ class _Writer:
                 terms.append(f"u[{r}] * df + f * du{r}")
             self.emit(f"dy[b + {IV + r}] = " + (" + ".join(terms) if terms else "0.0"), I)
         self.emit(f"dy[b + {IR}] = s{IV}\ndy[b + {IR + 1}] = s{IV + 1}\ndy[b + {IR + 2}] = s{IV + 2}", I)
+        if timed:
+            self.emit(f"if j == je:\n    dy[b + {IV}] += ta0\n    dy[b + {IV + 1}] += ta1\n    dy[b + {IV + 2}] += ta2", I)
         self.emit(f"dy[b + {IM}] = eps * dmd\ndy[b + {IC}] = 0.0\ndy[b + {IMD}] = 0.0", I)
         if s.costates:
             zax = [z for z in zs_adj if z < 7]
@@ -439,6 +455,9 @@ class _Writer:
                       f"dy[b + {ILV + 2}] = -s{ILR + 2} - dh5", I)
             self.emit(f"dy[b + {ILR}] = -dh0\ndy[b + {ILR + 1}] = -dh1\ndy[b + {ILR + 2}] = -dh2\n"
                       f"dy[b + {ILM}] = -dh6", I)
+            if timed:
+                self.emit(f"if j == je:\n    dy[b + {ILR}] -= tl0\n    dy[b + {ILR + 1}] -= tl1\n"
+                          f"    dy[b + {ILR + 2}] -= tl2", I)
             if thrusting:
                 terms = ["dlu * G[0, 7]", f"eps * s{ILM} * G[1, 7]"]
                 if 7 in qs:

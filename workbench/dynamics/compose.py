@@ -170,6 +170,7 @@ class StageDynamics:
             p[s.o_user + 2 * j] = target
             p[s.o_user + 2 * j + 1] = armed
         p[s.o_core] = 1e-4 * y0[IM]  # the mass floor: all but 1e-4 of the stage's mass burnt
+        p[s.o_core + 1] = -1.0  # no sensitivity column of the epoch (the flight sets it)
         form = tuple(getattr(s.formulation, "parameters", lambda: ())())
         p[s.o_form:s.o_form + len(form)] = form
         tails = [(pl, np.asarray(pl.c.tail(inputs, y0), dtype=float)) for pl in s.placed() if pl.c.tail is not None]

@@ -72,7 +72,7 @@ class Structure:
     user_events: list[UserEvent] = field(default_factory=list)
     events: list[EventSlot] = field(default_factory=list)
     o_user: int = 0  # user event block: target, arming threshold per event
-    o_core: int = 0  # core block: [mass floor]
+    o_core: int = 0  # core block: [mass floor, sensitivity column of the epoch (-1: none)]
     o_form: int = 0  # the formulation's block (its thresholds), if it has one
     n_p: int = 0
     n_d: int = 0
@@ -127,7 +127,7 @@ def place(formulation, adjoints: str, services, forces, propulsion, control,
     s.o_user = o
     o += 2 * len(user_events_spec)
     s.o_core = o
-    o += 1
+    o += 2
     s.o_form = o
     o += len(getattr(formulation, "parameters", lambda: ())())
     s.n_p = o

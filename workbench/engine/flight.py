@@ -561,6 +561,7 @@ class FlightModel:
         center = case.central_body
         bvp_record, sens_start = 0, None
         elemental = not getattr(self.composer.formulation, "cartesian", True)
+        epoch_column = float(sens.index("epoch")) if "epoch" in sens else -1.0
         mode_switches: list[tuple[float, str]] = []
         if elemental and k:
             raise WorkbenchError("model.formulation: orbit elements carry no sensitivity columns (NBODY: "
@@ -574,6 +575,7 @@ class FlightModel:
                 if k:
                     self._map_stage_entry(i, y, y_prev, inputs, sens)
             p = dyn.pack(self._centred(inputs, center), y[:NY])
+            p[dyn.structure.o_core + 1] = epoch_column
             params.append(p)
             centers.append(center)
             param_starts.append(rec.n)
@@ -588,8 +590,9 @@ class FlightModel:
             if i == self.costate_stage:  # where the boundary-value problem starts (NBVP)
                 bvp_record = rec.n
                 sens_start = y[NY:].reshape(k, NY).T.copy() if k else None
-            # all-zero sensitivity columns stay zero (S' = A S, and every jump is linear in S)
-            ks = k if (k and np.any(y[NY:])) else 0
+            # all-zero sensitivity columns stay zero (S' = A S, and every jump is linear in S),
+            # but for the epoch's, which the planets force
+            ks = k if (k and (np.any(y[NY:]) or epoch_column >= 0)) else 0
             ys = y if ks == k else np.ascontiguousarray(y[:NY])
             seg = Segment(dyn, ys, t, t_end, p, d, ks, rec, print_dt=case.output_interval,
                           t_print=_next_print(t, case.output_interval), groups=self._groups(d))
@@ -807,8 +810,9 @@ class FlightModel:
         unchanged: the map has the identity as its Jacobian) and return the new parameter
         vector. The sensitivity columns jump as at any state-dependent switch with a
         time-dependent map y+ = y- - E(t) (E the new centre about the old):
-        S+ = S- + (f+ - f- - dh/dt) (grad g . S-) / g', g' = grad g . f- + dg/dt,
-        dh/dt = -(V_E, A_E) (the saltation matrix of a translation)."""
+        S+ = S- + (f+ - f- - dh/dt) (grad g . S- + dg/dx) / g' + dh/dx,
+        g' = grad g . f- + dg/dt, dh/dt = -(V_E, A_E) (the saltation matrix of a translation);
+        dg/dx = dg/dt and dh/dx = dh/dt for the epoch's column, zero for the others."""
         t_abs = inputs.get("epoch", 0.0) + t
         E = self.body_state(new, old, t_abs)
         dt = 10.0  # s: the centre's acceleration from its ephemeris velocity
@@ -816,7 +820,8 @@ class FlightModel:
         m = dyn.module
         y_minus = np.ascontiguousarray(ys[:NY]).copy()
         p_new = dyn.pack(self._centred(inputs, new), y_minus)
-        p_new[dyn.structure.o_core] = p_old[dyn.structure.o_core]  # the stage's mass floor stays
+        core = dyn.structure.o_core
+        p_new[core:core + 2] = p_old[core:core + 2]  # the stage's mass floor, the epoch's column
         ys[IR:IR + 3] -= E[:3]
         ys[IV:IV + 3] -= E[3:]
         if k:
@@ -831,8 +836,14 @@ class FlightModel:
             h_t[IR:IR + 3], h_t[IV:IV + 3] = -E[3:], -A
             S = ys[NY:NY * (1 + k)].reshape(k, NY)
             jump = f_plus - f_minus - h_t
+            je = int(p_old[core + 1])
             for col in range(k):
-                S[col] += jump * (float(g_y @ S[col]) / gdot)
+                # the epoch moves the planets under the event and the map: g and h depend on
+                # epoch + t, so d/d epoch adds g_t to the crossing and h_t to the state
+                direct = g_t if col == je else 0.0
+                S[col] += jump * ((float(g_y @ S[col]) + direct) / gdot)
+                if col == je:
+                    S[col] += h_t
         return p_new
 
     @staticmethod

@@ -48,3 +48,18 @@ def add_hessian(mu, dx, dy, dz, L, H):
             if i == k:
                 v += 3.0 * mu * ldr / d5
             H[i, k] += v
+
+
+@njit(cache=True, error_model="numpy")
+def hessian_times(mu, dx, dy, dz, L, v):
+    """sum_k d[(da/dR)^T L]_i / dR_k v_k (the Hessian of L . a applied to v), a 3-tuple."""
+    d2 = dx * dx + dy * dy + dz * dz
+    d5 = d2 * d2 * math.sqrt(d2)
+    d7 = d5 * d2
+    ld = L[0] * dx + L[1] * dy + L[2] * dz
+    dv = dx * v[0] + dy * v[1] + dz * v[2]
+    lv = L[0] * v[0] + L[1] * v[1] + L[2] * v[2]
+    c = 3.0 * mu / d5
+    q = 15.0 * mu * ld * dv / d7
+    return (c * (lv * dx + L[0] * dv + ld * v[0]) - q * dx, c * (lv * dy + L[1] * dv + ld * v[1]) - q * dy,
+            c * (lv * dz + L[2] * dv + ld * v[2]) - q * dz)

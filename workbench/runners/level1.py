@@ -179,8 +179,10 @@ class Level1Problem:
         ok = ok and (single or not any(n.startswith("capture.") for n in self.names))
         # orbit elements integrate no variational equations (non-variational problems, l. 1019)
         ok = ok and getattr(self.model.composer.formulation, "cartesian", True)
-        # the epoch enters the n-body force's data in p (the planets' times), not only the start
-        ok = ok and not ("epoch" in self.names and any(f.name == "n-body" for f in self.case.forces))
+        # the epoch also moves the planets of the force terms: each must give its epoch derivative
+        ok = ok and ("epoch" not in self.names or all(
+            getattr(c.kernels, "time_partial", None) is not None or "t" not in c.kernels.depends
+            for sd in self.model.dynamics for c in (pl.c for pl in sd.structure.forces)))
         if self.spec.partials == "integrated" and not ok:
             from ..errors import WorkbenchError
 

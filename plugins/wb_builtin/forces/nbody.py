@@ -32,7 +32,7 @@ import math
 from workbench.constants import BODIES, mu_of
 from workbench.ephemerides import NBODY_INDEX
 from workbench.kernels.ephemeris import relative_state
-from workbench.kernels.gravity import add_gradient, add_hessian, gradient_times
+from workbench.kernels.gravity import add_gradient, add_hessian, gradient_times, hessian_times
 from workbench.plugin import EV_RECORD, EventDecl, ForceKernels, ForceTerm, Option, kernel
 
 HEAD = 8
@@ -98,6 +98,26 @@ def hessian(t, y, u, L, p, o, d, od, H):
 
 
 @kernel
+def time_partial(t, y, u, L, p, o, d, od):
+    """The explicit epoch derivatives: with D = R - R_k and the bodies moving at V_k,
+    da/d epoch = sum [G(R_k) - G(D)] V_k (G the point-mass gravity gradient) and
+    d[(da/dR)^T L]/d epoch = -sum H_D(L) V_k (the Hessian of L . a_direct)."""
+    xm, nb, kc = p[o + 2], int(p[o + 3]), int(p[o + 4])
+    a0 = a1 = a2 = l0 = l1 = l2 = 0.0
+    for k in range(nb):
+        if k != kc:
+            mu = xm * p[o + HEAD + 3 * k]
+            b = _body(t, p, o, k)
+            v = (b[3], b[4], b[5])
+            gi = gradient_times(mu, b[0], b[1], b[2], v)
+            gd = gradient_times(mu, y[0] - b[0], y[1] - b[1], y[2] - b[2], v)
+            h = hessian_times(mu, y[0] - b[0], y[1] - b[1], y[2] - b[2], L, v)
+            a0, a1, a2 = a0 + gi[0] - gd[0], a1 + gi[1] - gd[1], a2 + gi[2] - gd[2]
+            l0, l1, l2 = l0 - h[0], l1 - h[1], l2 - h[2]
+    return a0, a1, a2, l0, l1, l2
+
+
+@kernel
 def soi_event(t, y, p, o, d, od, i):
     """> 0 while the origin is right for body i; falls through 0 where it must shift:
     entering body i's sphere of influence, or leaving the central body's."""
@@ -135,7 +155,7 @@ class NBody(ForceTerm):
         Option("origin_shifts", bool, False, description="shift the origin to the dominant body at every "
                "sphere-of-influence crossing (Table I radii; l. 981, fig. 1(b))"),
     )
-    kernels = ForceKernels(acceleration, jacobian, hessian, vjp, depends=("r", "t"))
+    kernels = ForceKernels(acceleration, jacobian, hessian, vjp, depends=("r", "t"), time_partial=time_partial)
     nbody_adjoint = True
 
     def __init__(self, bodies=(), xmass=1.0, origin_shifts=False):
