@@ -342,7 +342,8 @@ class _Converter:
         for i in s.indices("NUMBOD"):
             if i > 1 and s.get("NUMBOD", i) != 0:
                 self.fail(self.line("NUMBOD", i), f"NUMBOD({i})", "not converted: n-body perturbations "
-                          "(perturbing bodies after the origin body) are not available yet")
+                          "(perturbing bodies after the origin body) are not converted from decks yet: write the "
+                          "n-body force in the case")
         forces = [{"use": "point-mass", "body": self.body}]
         origin = [self.where("NUMBOD", 1) if s.given("NUMBOD", 1) else None]
         for var, plugin in (("OBLATE", "oblate-earth"), ("ROTATE", "earth-rotation")):
@@ -559,7 +560,8 @@ class _Converter:
         if mode not in (2, 4):
             self.fail(self.line("MODEI"), "MODEI", f"expected 2 (rectangular input) or 4 (Earth-fixed input), both "
                       f"integrated in rectangular coordinates (l. 1447-1452); orbit-element input or integration "
-                      f"is not available yet, got {mode}")
+                      f"is not converted from decks yet (initial_state.elements, model.formulation: orbit-elements), "
+                      f"got {mode}")
             mode = 4 if any(s.given(v) for v in ef_vars) else 2
         self.earth_fixed = mode == 4
         if mode == 4:
