@@ -139,3 +139,17 @@ def test_what_nbody_cannot_say_is_listed():
     exported = export_case(loads_case(text, "x.yaml"))
     assert exported.notes == [("model.integrator", "NBODY integrates with its RK4 only, not 'dop853'"),
                               ("level1.solver", "NBODY's level 1 is its hybrid search, not 'scipy-root'")]
+
+
+def test_solar_system_cases_export_their_epoch_ephemeris_and_bodies():
+    """The solar-system keys as NBODY's: DTOFFJ + TOFFT, EPHEM = T with NUMBOD = 1, departure,
+    arrival (l. 1402-1408), and the perturbing bodies after the origin with XMASS."""
+    from workbench.case import load_case
+    from workbench.nbody_deck import export_case
+
+    mars = export_case(load_case(CASES / "earth_mars_nbody_rendezvous.yaml"))
+    assert " DTOFFJ=2.463688E6," in mars.text and " TOFFT=0.5," in mars.text  # 2033-04-01T00 TDB = JD 2463688.5
+    assert " EPHEM=T," in mars.text and " NUMBOD=1, 11, 5," in mars.text
+    assert any(k == "model.forces.n-body" for k, _ in mars.notes)  # EPHEM is two-body in NBODY
+    jupiter = export_case(load_case(CASES / "earth_jupiter_soi_shift.yaml"))
+    assert " NUMBOD=11, 1, 6," in jupiter.text and " XMASS=1," in jupiter.text and " KBODYS=3," in jupiter.text

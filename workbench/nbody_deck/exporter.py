@@ -126,8 +126,26 @@ def _model(d, registry):
     if c.dimensions != 2:
         d.put("NDEM", c.dimensions, comment="model.dimensions")
     body = c.central_body
+    perturbers: list[str] = []
     for f in c.forces:
-        if f.name == "point-mass":
+        if f.name == "n-body":  # NUMBOD(2..7), XMASS (COMMON 1063), every body in the adjoints (KBODYS)
+            listed = [b for b in f.options["bodies"] if b in BODIES and b != body]
+            perturbers = listed[:6]
+            if len(listed) > 6 or len(listed) < len(f.options["bodies"]):
+                d.note("model.forces.n-body.bodies", "NBODY takes up to six perturbing bodies of its list "
+                       f"(1-11): {', '.join(perturbers)} written")
+            if c.initial_form == "ephemeris":
+                d.note("model.forces.n-body", "NBODY's EPHEM start is a two-body problem (l. 1406): the "
+                       "perturbations are not expressed")
+                perturbers = []
+                continue
+            if f.options.get("xmass", 1.0) != 0.0:
+                d.put("XMASS", f.options.get("xmass", 1.0), comment="model.forces.n-body.xmass")
+            d.put("KBODYS", 1 + len(perturbers), comment="every body in the adjoint equations")
+            if not f.options.get("origin_shifts"):
+                d.note("model.forces.n-body.origin_shifts", "NBODY shifts the origin at every sphere of influence "
+                       "of its n-body runs (l. 981); the case keeps its origin")
+        elif f.name == "point-mass":
             if f.options.get("mu") is not None:
                 d.note("model.forces.point-mass.mu", "NBODY takes mu from Table I")
         elif f.name in ("oblate-earth", "earth-rotation"):
@@ -143,7 +161,9 @@ def _model(d, registry):
                        "AEXIT and the Mach tables, which this case leaves out")
         else:
             d.note(f"model.forces.{f.name}", "no NBODY input for this force model")
-    if body != "sun":
+    if perturbers:
+        d.put("NUMBOD", [BODIES.index(b) + 1 for b in [body] + perturbers], comment="origin and perturbing bodies")
+    elif body != "sun" and c.initial_form != "ephemeris":
         d.put("NUMBOD", BODIES.index(body) + 1, comment=f"origin body: {body}")
     it = c.integrator
     if it.name != "nbody-rk4":
@@ -298,6 +318,31 @@ def _initial_state(d):
                 if value or var.name in ("LAT", "LONG", "ELEV", "AZI"):
                     d.put(var.name, value, comment=var.quantity)
         return
+    elements = getattr(c.formulation, "name", "cowell") == "orbit-elements"
+    if "epoch" in c.inputs:  # DTOFFJ + TOFFT (l. 1359-1364): the Julian date, here of TDB
+        from ..epochs import julian_date
+
+        jd = julian_date(c.inputs["epoch"])
+        d.put("DTOFFJ", float(int(jd)), comment="epoch (TDB)")
+        d.put("TOFFT", jd - int(jd), comment="epoch, fraction of the day")
+    if c.initial_form == "ephemeris":  # EPHEM = T, NUMBOD = 1, departure, arrival (l. 1402-1408)
+        from ..ephemerides import NBODY_INDEX
+
+        arrival = c.level1.arrival if c.level1 is not None else None
+        d.put("EPHEM", True, comment="initial_state.ephemeris")
+        d.put("NUMBOD", [1, NBODY_INDEX[c.departure_body]] + ([NBODY_INDEX[arrival.body]] if arrival else []),
+              comment="origin, departure and arrival bodies")
+        d.note("initial_state.ephemeris", "NBODY's EPHEM takes its own mean elements of date and the bodies' "
+               "centres (no distance or speed offset, no model.ephemeris)")
+        return
+    if c.initial_form == "elements":  # MODEI = -1 (1 with element integration), rad and m
+        d.put("MODEI", 1 if elements else -1, comment="initial_state.elements")
+        for var, key in (("E", "eccentricity"), ("OMEGA", "argument_of_pericenter"), ("NODE", "node"),
+                         ("INCL", "inclination"), ("MA", "mean_anomaly"), ("RECTUM", "semilatus_rectum")):
+            d.put(var, c.inputs[f"elements.{key}"], comment=f"initial_state.elements.{key}")
+        return
+    if elements:
+        d.put("MODEI", -2, comment="model.formulation: orbit-elements (rectangular input)")
     d.put("R", [d.q(f"initial.{a}") for a in "xyz"], comment="initial_state.position")
     d.put("V", [d.q(f"initial.v{a}") for a in "xyz"], comment="initial_state.velocity")
 
