@@ -36,8 +36,8 @@ def test_the_good_deck_has_no_problems():
     ("TBX=3", "TBX: unknown variable (not an input of TN D-7543, l. 1265-1544); did you mean TB?"),
     ("ALTO=10", "ALTO: unknown variable; ALT0 is meant (the manual's OCR prints ALTO, inventory sec. 0)"),
     ("FOO=1", "FOO: unknown variable (not an input of TN D-7543, l. 1265-1544)"),
-    ("EPHEM=T", "EPHEM: not converted: the ephemeris start is not converted from decks yet: write epoch, "
-                "initial_state.ephemeris and level1.arrival in the case, or enter R, V and DESIRE"),
+    ("EPHEM=T", "EPHEM: EPHEM = T needs NUMBOD = 1, departure planet, arrival planet (a Sun-centred two-body "
+                "problem, l. 1406-1407)"),
     ("TSKIP=1.E6, 2.E6", "TSKIP: not converted: ignoring engine switches in a time interval is not available yet"),
     ("COAST=5", "COAST: expected T or F, got 5"),
     ("NOPT=2.5", "NOPT(1): expected an integer, got 2.5"),
@@ -46,9 +46,11 @@ def test_the_good_deck_has_no_problems():
     ("DELMAX=100", "DELMAX: enter only one of STEPS, DELMAX (l. 1465)"),
     ("PFLOW=4.E-5", "PFLOW(1): enter only one of PFLOW, TW, POWER (l. 1304-1307); TW(1) is given"),
     ("IA=347, 348", "IA: NOPT 2 fills IA itself (Table IV, l. 653-669); IA is for NOPT 0, 6 and 7"),
-    ("MODEI=1", "MODEI: expected 2 (rectangular input) or 4 (Earth-fixed input), both integrated in rectangular "
-                "coordinates (l. 1447-1452); orbit-element input or integration is not converted from decks yet "
-                "(initial_state.elements, model.formulation: orbit-elements), got 1"),
+    ("MODEI=1", "MODEI: MODEI = 1 takes the orbit elements E, OMEGA, NODE, INCL, MA, RECTUM (l. 1375-1383): "
+                "RECTUM is missing"),
+    ("MODEI=3", "MODEI: expected 2 (rectangular input), -1 (orbit elements), 4 (Earth-fixed), integrated in "
+                "rectangular coordinates, or 1 (orbit elements) or -2 (rectangular input) integrated as orbit "
+                "elements (l. 1447-1452), got 3"),
     ("LOOKX(5)=479", "LOOKX(5): LOOKX(5) is taken by the engine on/off search of coasting optimal stages (l. 1476); "
                      "use LOOKX(1) or LOOKX(2)"),
     ("LOOKX=1062", "LOOKX(1): location 1062 (KBODYS, number of bodies included in the variational equations; "
@@ -65,8 +67,8 @@ def test_the_good_deck_has_no_problems():
     ("TB(3)=5", "TB(3): the stages are the non-zero TB from TB(1) on (l. 1317); TB(2) = 0 ends them"),
     ("NUMBOD=12", "NUMBOD(1): expected a body index (1 sun, 2 mercury, 3 venus, 4 earth-moon, 5 mars, 6 jupiter, "
                   "7 saturn, 8 uranus, 9 neptune, 10 pluto, 11 earth), got 12"),
-    ("NUMBOD=1, 6", "NUMBOD(2): not converted: n-body perturbations (perturbing bodies after the origin body) are "
-                    "not converted from decks yet: write the n-body force in the case"),
+    ("XMASS=0.5", "XMASS: used only with perturbing bodies after the origin in NUMBOD (n-body problems, "
+                  "l. 1272-1281)"),
     ("OBLATE=T", "OBLATE: OBLATE = T is for the Earth: needs NUMBOD(1) = 11 (the origin body is sun)"),
     ("SPIR=T, VB1=11540, RRAT1=150, VC1=7795, VJET1=4001, K1=0.369",
      "SPIR: give the escape spiral (SPIR) or the high-thrust launch (VB1), not both (l. 1331-1345)"),

@@ -153,3 +153,31 @@ def test_solar_system_cases_export_their_epoch_ephemeris_and_bodies():
     assert any(k == "model.forces.n-body" for k, _ in mars.notes)  # EPHEM is two-body in NBODY
     jupiter = export_case(load_case(CASES / "earth_jupiter_soi_shift.yaml"))
     assert " NUMBOD=11, 1, 6," in jupiter.text and " XMASS=1," in jupiter.text and " KBODYS=3," in jupiter.text
+
+
+def test_solar_system_decks_import_as_cases():
+    """NBODY's EPHEM = T deck (NUMBOD = 1, departure, arrival; DTOFFJ + TOFFT) imports as an
+    ephemeris start with the arrival targets on NBODY's own analytic ephemeris, and its
+    perturbing bodies as the n-body force with NBODY's origin shifts; orbit elements (MODEI)
+    as initial_state.elements and the orbit-element formulation."""
+    from workbench import epochs
+
+    mars = import_text(export_case(load_case(CASES / "earth_mars_nbody_rendezvous.yaml")).text, "m.nml")
+    assert not mars.problems
+    case = mars.cases[0].case
+    assert case.initial_form == "ephemeris" and case.departure_body == "earth"
+    assert case.level1.arrival.body == "mars" and case.level1.arrival.quantities == ("vx", "vy", "vz", "x", "y", "z")
+    assert case.ephemeris.name == "nbody-table1"
+    assert case.inputs["epoch"] == pytest.approx(epochs.parse("2033-04-01T00:00:00 TDB"), abs=1e-3)
+    jupiter = import_text(export_case(load_case(CASES / "earth_jupiter_soi_shift.yaml")).text, "j.nml")
+    assert not jupiter.problems
+    force = next(f for f in jupiter.cases[0].case.forces if f.name == "n-body")
+    assert force.options["bodies"] == ("sun", "jupiter") and force.options["origin_shifts"] is True
+    deck = ("&INPUT NDEM=3, TB=1.E6, VMASS=1000., MODEI=1, E=0.2, OMEGA=0.3, NODE=0.4, INCL=0.5, MA=0.6, RECTUM=1.2E11,"
+            " ETOL=0.02 /\n")
+    el = import_text(deck, "e.nml")
+    assert not el.problems
+    c = el.cases[0].case
+    assert c.initial_form == "elements" and c.formulation.name == "orbit-elements"
+    assert c.formulation.options["e_tol"] == 0.02
+    assert c.inputs["elements.node"] == pytest.approx(0.4, abs=1e-15)  # rad, as NBODY's NODE

@@ -249,6 +249,7 @@ class _Converter:
         self.sections: dict = {}  # vehicle sections of the electric model -> present
         self.line0 = 1
         self.targets: tuple[str, ...] = ()
+        self.ephem: tuple | None = None  # EPHEM = T: (departure, arrival) planets
 
     # -- helpers --
     def put(self, path, value, variable="", line=None, comment=None):
@@ -311,6 +312,11 @@ class _Converter:
     def order(self):
         """The keys in the order of the hand-written cases (the loader's own lists)."""
         self.doc = _ordered(self.doc, TOP_KEYS)
+        if "model" in self.doc:
+            self.doc["model"] = _ordered(self.doc["model"], ("dimensions", "ephemeris", "forces", "formulation"))
+        l1 = self.doc.get("level1")
+        if isinstance(l1, dict) and "arrival" in l1 and not l1.get("match"):
+            l1.pop("match", None)  # every target from the ephemeris
         vehicle = self.doc.get("vehicle")
         if vehicle:
             self.doc["vehicle"] = vehicle = _ordered(vehicle, VEHICLE_KEYS)
@@ -339,13 +345,9 @@ class _Converter:
             self.fail(self.line("NUMBOD", 1), "NUMBOD(1)", f"expected a body index ({choices}), got {body}")
             body = 1
         self.body = variables.BODIES[body - 1]
-        for i in s.indices("NUMBOD"):
-            if i > 1 and s.get("NUMBOD", i) != 0:
-                self.fail(self.line("NUMBOD", i), f"NUMBOD({i})", "not converted: n-body perturbations "
-                          "(perturbing bodies after the origin body) are not converted from decks yet: write the "
-                          "n-body force in the case")
         forces = [{"use": "point-mass", "body": self.body}]
         origin = [self.where("NUMBOD", 1) if s.given("NUMBOD", 1) else None]
+        self.solar_system(forces, origin)
         for var, plugin in (("OBLATE", "oblate-earth"), ("ROTATE", "earth-rotation")):
             if s.get(var):
                 if self.body != "earth":
@@ -373,6 +375,58 @@ class _Converter:
             for j, o in enumerate(origin):
                 if o:
                     self.origin[("model", "forces", j)] = o
+
+    def solar_system(self, forces, origin):
+        """NUMBOD(2..7), EPHEM, DTOFFJ + TOFFT, XMASS, KBODYS (l. 1272-1281, 1359-1364, 1402-1408):
+        perturbing bodies become the n-body force (with NBODY's origin shifts), EPHEM's
+        departure and arrival planets the ephemeris start and targets, on NBODY's analytic
+        ephemeris (nbody-table1, mean ecliptic and equinox of date)."""
+        s = self.s
+        listed = []
+        for i in s.indices("NUMBOD"):
+            b = s.get("NUMBOD", i)
+            if i > 1 and b != 0:
+                if not 1 <= b <= len(variables.BODIES):
+                    self.fail(self.line("NUMBOD", i), f"NUMBOD({i})", f"expected a body index 1-{len(variables.BODIES)}"
+                              f", got {b}")
+                else:
+                    listed.append((variables.BODIES[b - 1], i))
+        self.ephem = None
+        if s.get("EPHEM"):
+            if self.body != "sun" or not 1 <= len(listed) <= 2:
+                self.fail(self.line("EPHEM"), "EPHEM", "EPHEM = T needs NUMBOD = 1, departure planet, arrival planet "
+                          "(a Sun-centred two-body problem, l. 1406-1407)")
+            else:
+                self.ephem = (listed[0][0], listed[1][0] if len(listed) > 1 else None)
+        elif listed:
+            names = [b for b, _ in listed]
+            if self.body in names:
+                self.fail(self.line("NUMBOD"), "NUMBOD", f"the origin body {self.body} is also a perturbing body")
+                names = [b for b in names if b != self.body]
+            force = {"use": "n-body", "bodies": names, "xmass": float(s.get("XMASS")), "origin_shifts": True}
+            forces.append(force)
+            origin.append(self.where("NUMBOD", listed[0][1]))
+            kb = s.get("KBODYS")
+            note = "NUMBOD(2..7), XMASS; NBODY shifts the origin at the spheres of influence (l. 981)"
+            if s.given("KBODYS") and kb < 1 + len(names):
+                note += f"; KBODYS = {kb}: NBODY's adjoints kept {kb} bodies, here every body is in them"
+            self.comments[("model", "forces", len(forces) - 1)] = note
+        for var in ("XMASS", "KBODYS"):
+            if s.given(var) and (self.ephem or not listed):
+                self.fail(self.line(var), var, "used only with perturbing bodies after the origin in NUMBOD "
+                          "(n-body problems, l. 1272-1281)")
+        if self.ephem or (listed and not s.get("EPHEM")):
+            jd, frac = s.get("DTOFFJ"), s.get("TOFFT")
+            line = self.line("DTOFFJ") or self.line("TOFFT") or self.line("NUMBOD")
+            self.put(("epoch",), {"julian_day": float(jd), "fraction": float(frac)}, "DTOFFJ", line,
+                     "DTOFFJ + TOFFT (Greenwich time, l. 1361, read as TDB)")
+            self.put(("model", "ephemeris"), {"use": "nbody-table1", "frame": "of-date"},
+                     "EPHEM" if self.ephem else "NUMBOD", line, "NBODY's analytic ephemeris (l. 160-185)")
+        else:
+            for var in ("DTOFFJ", "TOFFT"):
+                if s.given(var) and s.get(var) != BY_NAME[var].default:
+                    self.fail(self.line(var), var, "used only with the ephemeris: EPHEM = T or perturbing bodies in "
+                              "NUMBOD (l. 1359-1361)")
 
     # -- vehicle --
     def vehicle(self):
@@ -557,12 +611,42 @@ class _Converter:
         s = self.s
         mode = s.get("MODEI")
         ef_vars = [v.name for v in VARIABLES if v.key[:2] == ("initial_state", "earth_fixed")]
-        if mode not in (2, 4):
-            self.fail(self.line("MODEI"), "MODEI", f"expected 2 (rectangular input) or 4 (Earth-fixed input), both "
-                      f"integrated in rectangular coordinates (l. 1447-1452); orbit-element input or integration "
-                      f"is not converted from decks yet (initial_state.elements, model.formulation: orbit-elements), "
-                      f"got {mode}")
+        el_vars = ("E", "OMEGA", "NODE", "INCL", "MA", "RECTUM")
+        if mode not in (2, 4, -1, 1, -2):
+            self.fail(self.line("MODEI"), "MODEI", f"expected 2 (rectangular input), -1 (orbit elements), 4 "
+                      f"(Earth-fixed), integrated in rectangular coordinates, or 1 (orbit elements) or -2 "
+                      f"(rectangular input) integrated as orbit elements (l. 1447-1452), got {mode}")
             mode = 4 if any(s.given(v) for v in ef_vars) else 2
+        if mode in (-1, 1) and not s.given("RECTUM"):
+            self.fail(self.line("MODEI"), "MODEI", f"MODEI = {mode} takes the orbit elements E, OMEGA, NODE, INCL, "
+                      "MA, RECTUM (l. 1375-1383): RECTUM is missing")
+            mode = 2 if mode == -1 else -2
+        if mode in (1, -2):  # orbit-element integration (eqs. (109)-(114))
+            form = {"use": "orbit-elements"}
+            if s.given("ETOL"):
+                form["e_tol"] = float(s.get("ETOL"))
+            self.put(("model", "formulation"), form, "MODEI", self.line("MODEI"), f"MODEI = {mode}")
+        elif s.given("ETOL"):
+            self.fail(self.line("ETOL"), "ETOL", "used only with orbit-element integration (MODEI = 1, -2)")
+        if self.ephem:
+            for v in ("R", "V") + el_vars:
+                if s.given(v):
+                    self.fail(self.line(v), v, "not used with EPHEM = T (the departure planet's state, l. 1402)")
+            self.put(("initial_state", "ephemeris"), self.ephem[0], "EPHEM", self.line("EPHEM"),
+                     "EPHEM = T: the departure planet NUMBOD(2)")
+            return
+        if mode in (-1, 1):  # orbit-element input, rad and m (l. 1375-1383)
+            keys = ("eccentricity", "argument_of_pericenter", "node", "inclination", "mean_anomaly", "semilatus_rectum")
+            el = {}
+            for var, key in zip(el_vars, keys):
+                v = float(s.get(var))
+                el[key] = v if key == "eccentricity" else quantity(v, "m") if key == "semilatus_rectum" \
+                    else f"{v!r} rad"
+            self.put(("initial_state", "elements"), el, "MODEI", self.line("MODEI"), "E, OMEGA, NODE, INCL, MA, RECTUM")
+            return
+        for v in el_vars:
+            if s.given(v):
+                self.fail(self.line(v), v, "used only with orbit-element input (MODEI = -1 or 1, l. 1375-1383)")
         self.earth_fixed = mode == 4
         if mode == 4:
             self.doc.setdefault("initial_state", {}).setdefault("earth_fixed", {})
@@ -718,6 +802,15 @@ class _Converter:
                     self.fail(self.line("IB", i), f"IB({i})", str(exc))
                     targets.append(None)  # keep DESIRE(i) with IB(i)
         self.targets = tuple(t for t in targets if t)
+        arrival = set()
+        if getattr(self, "ephem", None):  # EPHEM = T: DESIRE is the arrival planet's V and R (l. 1503)
+            if abs(nopt) == 1 and self.ephem[1]:
+                arrival = set(auto)
+                self.put(l1 + ("arrival",), {"body": self.ephem[1], "targets": "both"}, "EPHEM", self.line("EPHEM"),
+                         "EPHEM = T: DESIRE from the arrival planet NUMBOD(3) (l. 1503)")
+            else:
+                self.fail(self.line("EPHEM"), "EPHEM", "EPHEM = T: the arrival planet's DESIRE is converted for NOPT 1 "
+                          "(Cartesian rendezvous) with NUMBOD = 1, departure, arrival")
         match = {}
         self.put(l1 + ("match",), match)
         n_opt = len(optimize)
@@ -737,6 +830,11 @@ class _Converter:
                 continue
             q = targets[i - 1]
             if q is None:
+                continue
+            if q in arrival:
+                if s.given("DESIRE", i):
+                    self.fail(self.line("DESIRE", i), f"DESIRE({i})", "EPHEM = T fills it from the arrival planet "
+                              "(l. 1503)")
                 continue
             unit = Q.get(q).unit
             if auto and not s.given("DESIRE", i) and q in PRESET_DEFAULT_TARGETS and not s.given("WEIGHT", i):
@@ -968,7 +1066,7 @@ class _Converter:
             del self.origin[p]
 
 
-TOP_KEYS = ("schema", "name", "reference", "description", "model", "vehicle", "initial_state", "costates",
+TOP_KEYS = ("schema", "name", "reference", "description", "epoch", "model", "vehicle", "initial_state", "costates",
             "events", "level1", "level2", "sweep", "output")
 VEHICLE_KEYS = ("electric", "launch", "spiral", "capture", "tankage_factor", "structure_factor", "aerodynamics",
                 "stages")

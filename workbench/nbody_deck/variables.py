@@ -54,11 +54,6 @@ _L = ("vehicle", "launch")
 _C = ("vehicle", "capture")
 _EF = ("initial_state", "earth_fixed")
 _I = ("model", "integrator")
-_NO_ELEMENTS = ("orbit-element input (MODEI = -1, 1) is not converted from decks yet: write "
-                "initial_state.elements in the case, or enter R and V (MODEI = 2)")
-_NO_EPHEM = ("the ephemeris start is not converted from decks yet: write epoch, initial_state.ephemeris and "
-             "level1.arrival in the case, or enter R, V and DESIRE")
-_NO_NBODY = "n-body perturbations are not converted from decks yet: write the n-body force in the case"
 
 VARIABLES: tuple[Var, ...] = (
     # --- 1.1 solar system and physical model (l. 1265-1290, 1402-1408) ---
@@ -66,7 +61,7 @@ VARIABLES: tuple[Var, ...] = (
     Var("NUMBOD", "int", 7, (1, 0, 0, 0, 0, 0, 0), "1272-1281"),
     Var("OBLATE", "logical", default=False, lines="1285-1286"),
     Var("ROTATE", "logical", default=False, lines="1287-1288"),
-    Var("EPHEM", "logical", default=False, lines="1402-1408", unsupported=_NO_EPHEM),
+    Var("EPHEM", "logical", default=False, lines="1402-1408"),
     # --- 1.2 vehicle (l. 1294-1329) ---
     Var("VMASS", "real", 10, (1,) + (0,) * 9, "1296-1299", unit="kg"),
     Var("ISP", "real", 10, lines="1300", unit="s"),
@@ -103,19 +98,17 @@ VARIABLES: tuple[Var, ...] = (
     Var("K2", "real", lines="1356", key=_C + ("tankage_factor",), quantity="capture.tankage_factor"),
     Var("ECC2", "real", lines="1357", key=_C + ("eccentricity",), quantity="capture.eccentricity"),
     # --- 1.6 departure time (l. 1359-1364): only the ephemeris uses it ---
-    Var("DTOFFJ", "real", default=2440000.0, lines="1363", unsupported="the departure date is not converted "
-        "from decks yet: write epoch: {julian_day: DTOFFJ, fraction: TOFFT} in the case"),
-    Var("TOFFT", "real", lines="1364", unsupported="the departure date is not converted from decks yet: write "
-        "epoch: {julian_day: DTOFFJ, fraction: TOFFT} in the case"),
+    Var("DTOFFJ", "real", default=2440000.0, lines="1363"),
+    Var("TOFFT", "real", lines="1364"),
     # --- 1.7 initial state (l. 1366-1408) ---
     Var("R", "real", 3, lines="1372", unit="m"),
     Var("V", "real", 3, lines="1373", unit="m/s"),
-    Var("E", "real", lines="1377", unsupported=_NO_ELEMENTS),
-    Var("OMEGA", "real", lines="1378", unsupported=_NO_ELEMENTS),
-    Var("NODE", "real", lines="1379", unsupported=_NO_ELEMENTS),
-    Var("INCL", "real", lines="1380", unsupported=_NO_ELEMENTS),
-    Var("MA", "real", lines="1381", unsupported=_NO_ELEMENTS),
-    Var("RECTUM", "real", lines="1383", unsupported=_NO_ELEMENTS),
+    Var("E", "real", lines="1377"),
+    Var("OMEGA", "real", lines="1378"),
+    Var("NODE", "real", lines="1379"),
+    Var("INCL", "real", lines="1380"),
+    Var("MA", "real", lines="1381"),
+    Var("RECTUM", "real", lines="1383"),
     Var("LAT", "real", lines="1387", key=_EF + ("latitude",), quantity="earth_fixed.latitude"),
     Var("LONG", "real", lines="1389", key=_EF + ("longitude",), quantity="earth_fixed.longitude"),
     Var("ALT0", "real", lines="1391", key=_EF + ("altitude",), quantity="earth_fixed.altitude"),
@@ -128,8 +121,7 @@ VARIABLES: tuple[Var, ...] = (
     Var("ALPHAC", "logical", default=False, lines="1418-1419"),
     Var("BETA", "real", lines="1420", unit="deg"),
     Var("COAST", "logical", default=True, lines="1426-1427"),
-    Var("KBODYS", "int", default=1, lines="1428", unsupported=_NO_NBODY + " (it keeps every body in the "
-        "adjoint equations)"),
+    Var("KBODYS", "int", default=1, lines="1428"),
     Var("LAMDA", "real", 7, lines="1429"),
     Var("PS", "real", lines="1433", unit="deg"),
     Var("DPS", "real", lines="1434", unit="deg/s"),
@@ -183,9 +175,8 @@ VARIABLES: tuple[Var, ...] = (
     Var("STPMX", "int", default=100000, lines="3297", key=_I + ("max_steps",)),
     Var("RECALL", "logical", default=False, lines="3239", unsupported="recalling saved data for later cases "
         "is not available"),
-    Var("XMASS", "real", lines="3470", unsupported=_NO_NBODY + " (its option xmass)"),
-    Var("ETOL", "real", lines="3288", unsupported="orbit-element integration is not converted from decks yet: "
-        "write model.formulation: {use: orbit-elements, e_tol: ...} in the case"),
+    Var("XMASS", "real", default=1.0, lines="3470"),
+    Var("ETOL", "real", lines="3288"),
     Var("DEBUG", "logical", default=False, lines="3250", unsupported="NBODY's debug printout has no counterpart"),
     Var("NBUG", "int", 5, lines="3247", unsupported="NBODY's debug printout has no counterpart"),
     Var("STEP1", "int", lines="3248", unsupported="NBODY's debug printout has no counterpart"),
