@@ -75,7 +75,7 @@ def block(flight, i: int, body: str = "SUN") -> list[str]:
         f"TIME= {g(t)}  SEMILATUS R.= {g(el['p'])}  TRU A= {g(el['nu'])}  VX= {g(V[0])}  X= {g(R[0])}  "
         f"RMASS= {g(q['mass'])}",
         f"DAYS= {t / 86400.0:.4f}  MEAN ANOMALY= {g(el['M'])}  NODE= {g(el['node'])}  VY= {g(V[1])}  "
-        f"Y= {g(R[1])}  REVS.= {g(q['theta'] / (2 * math.pi))}",
+        f"Y= {g(R[1])}  REVS.= {g(q['theta'] / (2 * math.pi))}" + _date(flight, t),
         f"ALFA= {g(alfa)}  PATH ANGLE= {g(gamma * DEG)}  INCL= {g(el['incl'])}  VZ= {g(V[2])}  Z= {g(R[2])}  "
         f"DELT= {g(float(flight.h[i]))}",
     ]
@@ -87,6 +87,15 @@ def block(flight, i: int, body: str = "SUN") -> list[str]:
         lines.append("  ".join(f"L{j + 1}= {g(Lv[j])}" for j in range(3)) + "  " +
                      "  ".join(f"L{j + 4}= {g(q['lambda_r.' + ax])}" for j, ax in enumerate("xyz")))
     return lines
+
+
+def _date(flight, t: float) -> str:
+    """The calendar date of flight time t, for a flight with an epoch (``  DATE= ... TDB``)."""
+    if getattr(flight, "epoch", None) is None:
+        return ""
+    from . import epochs
+
+    return f"  DATE= {epochs.iso(flight.epoch + t, 'TDB', 0)}"
 
 
 def atmosphere_lines(flight, i) -> list[str]:
