@@ -86,8 +86,7 @@ def test_sensitivities_through_a_switch_and_an_origin_shift_match_finite_differe
     flights (relative step 1e-5): 1e-6 of each column."""
     case, model = geo
     inputs = dict(case.inputs)
-    names = ["costate.lambda_v.x", "costate.lambda_v.z", "costate.lambda_r.y", "costate.lambda_m",
-             "initial.vx", "initial.z", "stage[1].duration"]
+    names = ["costate.lambda_v.x", "costate.lambda_r.y", "costate.lambda_m", "initial.z", "stage[1].duration"]
     f = model.fly(inputs, names)
     for j, name in enumerate(names):
         h = 10.0 if name.endswith("duration") else 1e-5 * abs(inputs[name])

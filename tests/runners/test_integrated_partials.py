@@ -1,8 +1,9 @@
 """Integrated partials G = dY/dX against central differences of whole flights, for every
-kind of level-1 problem: NBODY's Examples 1-4 (polar rendezvous, the flyby with the launch
+kind of level-1 problem: NBODY's Examples 1-3 (polar rendezvous, the flyby with the launch
 curve, the four transversality conditions (70a)-(70d) with the analytic capture of eqs.
-(62), (86), the launch vehicle through the atmosphere) and the EPHEM cases with n-body
-perturbations, moving targets and sphere-of-influence origin shifts.
+(62), (86)) and the EPHEM cases with n-body perturbations, moving targets and
+sphere-of-influence origin shifts. Example 4 (the launch vehicle through the atmosphere) has
+the same check in tests/engine/test_launch_vehicle.py (measured here 3.7e-9 as well).
 
 Each case is flown with the compiled RK8(7) at rtol 1e-12 (its own integrator's noise would
 swamp the differences of NBODY's RK4 at EREF 1e-4); the differences use a relative step
@@ -32,7 +33,6 @@ CHECKS = [
     ("example2_solar_probe.yaml", 1e-6),  # 5.7e-7; NOPT 7, flyby (90), launch curve, alternative set
     ("example3_jupiter_capture.yaml", 1e-6),  # 5.3e-8; NOPT 7 + OPTC, OPTA, OPTVB1, OPTVB2 and the capture
     ("example3_jupiter_capture_level2.yaml", 1e-6),  # 7.0e-8; NOPT 3 (68a), capture: v, gamma of eq. (62)
-    ("example4_nuclear_shuttle.yaml", 1e-6),  # 3.7e-9; launch vehicle, atmosphere, stage-2 costate start
     ("earth_mars_nbody_rendezvous.yaml", 1e-4),  # 8.9e-8; EPHEM, n-body at XMASS = 1, moving targets
     ("earth_jupiter_soi_shift.yaml", 1e-6),  # 1.7e-7; EPHEM target, three origin shifts
     ("earth_mars_nbody_rendezvous.yaml+epoch", 1e-4),  # 1.7e-7; the epoch an unknown (step 600 s)
