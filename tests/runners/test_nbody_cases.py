@@ -71,3 +71,28 @@ def test_earth_jupiter_flight_prints_its_origin_shifts(tmp_path, capsys):
 
     _, problem, _ = build(load_case(CASES / "earth_jupiter_soi_shift.yaml"), default_registry())
     assert problem.integrated
+
+
+def test_a_sweep_over_the_departure_epoch_moves_the_targets():
+    """The epoch is an input like any other (days of TDB past J2000 in a case): a manual sweep
+    (its first point the case's own epoch) departs two days later, the level-1 targets (5e10 m behind Jupiter after 800 days) move
+    with it and each point converges."""
+    from workbench import epochs
+    from workbench.case import loads_case
+    from workbench.runners import run
+
+    text = (CASES / "earth_jupiter_soi_shift.yaml").read_text()
+    t0 = epochs.parse("2032-04-15T00:00:00 TDB") / 86400.0
+    text += f"\nsweep:\n  scheme: manual\n  quantity: epoch\n  values: [{t0 + 2.0} d]\n  criterion: final_mass\n"
+    r = run(loads_case(text, "sweep.yaml"))
+    assert r.status == "converged" and [p.status for p in r.points] == ["converged", "converged"]
+    first, second = (p.parameters["epoch"] for p in r.points)
+    assert second - first == pytest.approx(2 * 86400.0, abs=1e-6)
+    # each point reaches its own targets; the second's lie Jupiter's two days on (13 km/s)
+    f = r.final_flight
+    assert f.epoch == pytest.approx(second, abs=1e-6) and f.final_center == "sun"
+    for p in r.points:
+        gap = np.linalg.norm([p.achieved[a] - p.targets[a] for a in "xyz"])
+        assert gap < 1e-6 * 7.9e11 * 2  # tau < 1e-6 with the weight |R_Jupiter|, m
+    move = np.linalg.norm([r.points[1].targets[a] - r.points[0].targets[a] for a in "xyz"])
+    assert move == pytest.approx(2.0 * 86400.0 * 13.0e3, rel=0.2)

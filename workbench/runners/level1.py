@@ -245,6 +245,16 @@ class Level1Problem:
         shifted["epoch"] = inputs["epoch"] + epoch_shift
         return self.model.arrival_targets(shifted, flight.final_center or None, flight.final_t + time_shift)
 
+    def reported(self, ev: Evaluation) -> tuple[dict, dict]:
+        """(achieved, targets) of an evaluation as reports show them: the values reached and,
+        with EPHEM's moving targets, the targets of that flight (not the fixed ones the solver
+        is handed)."""
+        achieved = dict(zip(self.outputs, map(float, getattr(ev.flight, "achieved", ev.y))))
+        targets = dict(zip(self.outputs, map(float, self.targets)))
+        if self.moving and ev.flight.ok:
+            targets.update(self._moving_targets(ev.flight, ev.flight.inputs))
+        return achieved, targets
+
     def _moving_partials(self, flight) -> np.ndarray:
         """dY-bar/dX of the moving targets: through the epoch and the flight time only."""
         D = np.zeros((len(self.outputs), len(self.names)))
@@ -433,10 +443,9 @@ def result_of(problem: Level1Problem, case: Case, mode: str, status: str, messag
                     if problem.names else {})
     if best is not None:
         result.solution = dict(zip(problem.names, map(float, best.x)))
-        result.achieved = dict(zip(problem.outputs, map(float, getattr(best.flight, "achieved", best.y))))
-        if problem.moving:  # the EPHEM targets of the solution (they move with the epoch and flight time)
-            bar = problem._moving_targets(best.flight, best.flight.inputs) if best.flight.ok else {}
-            result.targets = {**result.targets, **bar}
+        result.achieved, result.targets = problem.reported(best)
+        if problem.moving and result.setup:  # DESIRE as the solution's flight has it (EPHEM, l. 1503)
+            result.setup["targets"] = [result.targets[n] for n in problem.outputs]
         if not message:
             result.message = f"tau = {best.tau:.3g}"
     return result

@@ -107,7 +107,7 @@ class PointRunner:
         if best is not None and status == "converged":
             f = best.flight
             pt.solution = dict(zip(p.names, map(float, best.x)))
-            pt.achieved = dict(zip(p.outputs, map(float, best.y)))
+            pt.achieved, pt.targets = p.reported(best)
             pt.value = f.value(self.criterion)
             pt.payload_ratio, pt.delta_v, pt.final_mass = f.payload_ratio, f.delta_v, f.final_mass
             pt.flight = f
