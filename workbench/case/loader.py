@@ -467,10 +467,18 @@ def _solar_system(ctx, data, model, forces, registry, inputs):
              or "arrival" in ctx.mapping(data, "level1", "level1"))
     ephemeris = ctx.use(model, "ephemeris", "model.ephemeris", "ephemerides", registry,
                         default={"use": "jpl-de"} if needs else None)
-    if any(f.name == "n-body" for f in forces) and epoch is None:
-        i = next(i for i, f in enumerate(forces) if f.name == "n-body")
-        ctx.fail(model["forces"], i, f"model.forces[{i + 1}]", "n-body perturbations need the departure epoch: "
-                 "add epoch: (an ISO date, or julian_day and fraction as NBODY's DTOFFJ, TOFFT)")
+    for i, f in enumerate(forces):
+        if f.name != "n-body":
+            continue
+        if epoch is None:
+            ctx.fail(model["forces"], i, f"model.forces[{i + 1}]", "n-body perturbations need the departure epoch: "
+                     "add epoch: (an ISO date, or julian_day and fraction as NBODY's DTOFFJ, TOFFT)")
+        known = registry.get("ephemerides", ephemeris.name).bodies
+        central = [g.options.get("body") for g in forces if g.name == "point-mass"]
+        missing = [b for b in tuple(f.options["bodies"]) + tuple(central) if b not in known]
+        if missing:
+            ctx.fail(model["forces"][i], "bodies", f"model.forces[{i + 1}].bodies", f"the {ephemeris.name} ephemeris "
+                     f"has no {', '.join(missing)} (its bodies: {', '.join(known)})")
     return ephemeris, epoch
 
 

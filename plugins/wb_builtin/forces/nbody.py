@@ -148,7 +148,7 @@ class NBody(ForceTerm):
     description = ("n-body perturbations (direct + indirect, eq. (27)) from the case's ephemeris, in the state and "
                    "adjoint equations; XMASS homotopy factor; sphere-of-influence origin shifts")
     options = (
-        Option("bodies", list, (), description="perturbing bodies (Table I names, and moon with jpl-de)",
+        Option("bodies", list, (), choices=NAMES, description="perturbing bodies (Table I names, and moon with jpl-de)",
                required=True),
         Option("xmass", float, 1.0, "1", low=0.0, description="mass scaling factor XMASS of every perturbation "
                "(0: two-body, 1: full; Table III, COMMON 1063)"),
