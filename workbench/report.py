@@ -49,7 +49,8 @@ def block(flight, i: int, body: str = "SUN") -> list[str]:
         return liftoff_block(flight, i)
     t = float(flight.t[i])
     q = flight.values_at(i, _BLOCK)
-    p = flight.params[min(int(flight.stage_of[i]), len(flight.params) - 1)]
+    p = flight.params_at(i)
+    body = flight.center_at(i) or body
     R = np.array([q["x"], q["y"], q["z"]])
     V = np.array([q["vx"], q["vy"], q["vz"]])
     el = elements(R, V, p[P_MU])
@@ -69,11 +70,12 @@ def block(flight, i: int, body: str = "SUN") -> list[str]:
     lines = [
         f"STEP= {int(flight.step[i])}. + {int(flight.cuts[i])}.  ECCENTRICITY= {g(el['e'])}  "
         f"OMEGA= {g(el['omega'])}  V= {g(v)}  R= {g(r)}  REFER={body[:4].upper()}  "
-        f"RECT {2 if abs(R[2]) + abs(V[2]) == 0 else 3}",
+        + ("ELEM 1" if flight.d.shape[1] > L.D_MODE and flight.d[i, L.D_MODE] == 1
+           else f"RECT {2 if abs(R[2]) + abs(V[2]) == 0 else 3}"),
         f"TIME= {g(t)}  SEMILATUS R.= {g(el['p'])}  TRU A= {g(el['nu'])}  VX= {g(V[0])}  X= {g(R[0])}  "
         f"RMASS= {g(q['mass'])}",
         f"DAYS= {t / 86400.0:.4f}  MEAN ANOMALY= {g(el['M'])}  NODE= {g(el['node'])}  VY= {g(V[1])}  "
-        f"Y= {g(R[1])}  REVS.= {g(q['theta'] / (2 * math.pi))}",
+        f"Y= {g(R[1])}  REVS.= {g(q['theta'] / (2 * math.pi))}" + _date(flight, t),
         f"ALFA= {g(alfa)}  PATH ANGLE= {g(gamma * DEG)}  INCL= {g(el['incl'])}  VZ= {g(V[2])}  Z= {g(R[2])}  "
         f"DELT= {g(float(flight.h[i]))}",
     ]
@@ -85,6 +87,15 @@ def block(flight, i: int, body: str = "SUN") -> list[str]:
         lines.append("  ".join(f"L{j + 1}= {g(Lv[j])}" for j in range(3)) + "  " +
                      "  ".join(f"L{j + 4}= {g(q['lambda_r.' + ax])}" for j, ax in enumerate("xyz")))
     return lines
+
+
+def _date(flight, t: float) -> str:
+    """The calendar date of flight time t, for a flight with an epoch (``  DATE= ... TDB``)."""
+    if getattr(flight, "epoch", None) is None:
+        return ""
+    from . import epochs
+
+    return f"  DATE= {epochs.iso(flight.epoch + t, 'TDB', 0)}"
 
 
 def atmosphere_lines(flight, i) -> list[str]:
@@ -132,7 +143,7 @@ def stage_header(flight, k: int, i: int) -> str:
 
 _INTERRUPT = {"engine-switch": "engine switch, kappa = 0 (C(LOOKX(5)) = 0)",
               "fixed-angle": "fixed thrust angle switch, eq. (50) (C(LOOKX(3)))"}
-_SHOWN_EVENTS = ("engine-switch", "fixed-angle", "user")
+_SHOWN_EVENTS = ("engine-switch", "fixed-angle", "user", "origin-shift", "mode-switch")
 
 
 def full_output(flight, steps: int = 0, body: str = "SUN") -> list[str]:
@@ -163,6 +174,12 @@ def full_output(flight, steps: int = 0, body: str = "SUN") -> list[str]:
         if interrupt:
             out.append("TRAJECTORY INTERRUPT -- " + _INTERRUPT.get(slot.tag) if slot.tag in _INTERRUPT
                        else "TRAJECTORY INTERRUPT -- " + _event_text(flight, i, slot))
+        if slot is not None and slot.tag == "origin-shift":
+            out.append(origin_shift_line(flight, i))
+        if slot is not None and slot.tag == "mode-switch":  # l. 1024: "a printout message is issued"
+            to = "RECTANGULAR COORDINATES" if flight.d[i, L.D_MODE] == 1 else "ORBIT ELEMENTS"
+            e = elements(np.array(flight.y[i, :3]), np.array(flight.y[i, 3:6]), flight.params_at(i)[P_MU])['e']
+            out.append(f"INTEGRATION SHIFTED TO {to} AT TIME= {g(float(flight.t[i]))}  (ECCENTRICITY= {g(e)})")
         out.append("")
         s = stage_end.get(round(float(flight.t[i]), 6))
         if s is not None and (kind == L.REC_END or (slot is not None and slot.tag == "user")):
@@ -171,6 +188,52 @@ def full_output(flight, steps: int = 0, body: str = "SUN") -> list[str]:
                 out.extend(electric_lines(flight))
             out.append("")
     return out
+
+
+def homotopy_note(result) -> str:
+    """The effect of the n-body perturbations on the final mass, for a sweep of XMASS from 0
+    to 1 (the manual's homotopy, Table III COMMON 1063): two-body against full solution."""
+    sweep = getattr(result, "sweep", None) or {}
+    quantities = sweep.get("quantities") or []
+    if len(quantities) != 1 or not quantities[0].endswith(".xmass"):
+        return ""
+    done = [p for p in result.points if p.converged]
+    two = next((p for p in done if p.parameters.get(quantities[0]) == 0.0), None)
+    full = next((p for p in reversed(done) if p.parameters.get(quantities[0]) == 1.0), None)
+    if two is None or full is None:
+        return ""
+    dm = full.final_mass - two.final_mass
+    return (f"n-body perturbations (XMASS 0 -> 1): final mass {two.final_mass:.4f} kg -> {full.final_mass:.4f} kg "
+            f"({dm:+.4f} kg, {dm / two.final_mass * 100:+.3f} %)")
+
+
+def epoch_lines(flight) -> list[str]:
+    """Departure and arrival as calendar dates next to the flight time, and the origin shifts."""
+    if flight is None or getattr(flight, "epoch", None) is None or not flight.params:
+        return []
+    from . import epochs
+
+    t = flight.final_t
+    out = [f"departure: {epochs.iso(flight.epoch, 'TDB')} ({epochs.iso(flight.epoch, 'UTC')})  "
+           f"arrival: {epochs.iso(flight.epoch + t, 'TDB')} after {t / 86400.0:.4f} d"]
+    for ts, a, b in flight.shifts:
+        out.append(f"origin shift: {a} -> {b} at {ts / 86400.0:.4f} d ({epochs.iso(flight.epoch + ts, 'TDB')})")
+    return out
+
+
+def origin_shift_line(flight, i) -> str:
+    """NBODY's message at a sphere-of-influence crossing (l. 981): the origin moves to the
+    dominant body and the integration restarts (the next block is in the new origin)."""
+    t = float(flight.t[i])
+    shift = next(((a, b) for ts, a, b in flight.shifts if abs(ts - t) <= 1e-9 * max(1.0, abs(t))), None)
+    if shift is None:
+        return "ORIGIN SHIFT"
+    line = f"ORIGIN SHIFTED FROM {shift[0].upper()} TO {shift[1].upper()} AT TIME= {g(t)}"
+    if flight.epoch is not None:
+        from . import epochs
+
+        line += f"  ({epochs.iso(flight.epoch + t, 'TDB')})"
+    return line + f"  REFERENCE BODY IS {shift[1][:4].upper()}"
 
 
 def _event_text(flight, i, slot) -> str:
@@ -249,8 +312,13 @@ def setup_lines(setup: dict) -> list[str]:
 
 
 def summary_row(rec) -> list[str]:
-    """Cells of one one-line-summary record in display units."""
-    return ([str(rec.run), rec.flag, str(rec.switches), f"{rec.error:.6f}", f"{rec.time:.4E}"]
+    """Cells of one one-line-summary record in display units; the N cell says how many
+    origin shifts the trajectory made besides its engine switches."""
+    n = str(rec.switches)
+    shifts = getattr(rec, "shifts", ())
+    if shifts:
+        n += " +" + ",".join(f"{b[:4].upper()}" for _, _, b in shifts)
+    return ([str(rec.run), rec.flag, n, f"{rec.error:.6f}", f"{rec.time:.4E}"]
             + [f"{shown(k, v):.6G}" for k, v in rec.x.items()]
             + [f"{shown(k, v):.6G}" for k, v in rec.y.items()])
 

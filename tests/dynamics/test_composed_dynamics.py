@@ -17,8 +17,8 @@ import numpy as np
 import pytest
 
 from differences import central_difference
-from dyn_helpers import (ADJOINT_PAIRS, GEO, HELIO, IC, ILC, ILM, ILV, IM, IR, IV, NY, Stage, adjoint_step,
-                         case_text, dH)
+from dyn_helpers import (ADJOINT_PAIRS, GEO, HELIO, HELIO_NBODY, IC, ILC, ILM, ILV, IM, IR, IV, NY, Stage,
+                         adjoint_step, case_text, dH)
 
 # H's derivatives are checked on the state slots; each with its adjoint slot and sign
 PAIRS = ADJOINT_PAIRS + [(IC, ILC)]  # and lambda_c = -dH/dc
@@ -30,6 +30,7 @@ STRUCTURES = [
     ("helio third body", HELIO, ("third-body",), ""),
     ("helio solar power", HELIO, (), SOLAR),
     ("helio solar, third body", HELIO, ("third-body",), SOLAR),
+    ("helio n-body (DE421)", HELIO_NBODY, ("n-body",), ""),
     ("geo oblate", GEO, ("oblate-earth",), ""),
     ("geo air", GEO, ("earth-rotation", "aerodynamics"), ""),
     ("geo moon", GEO, ("third-body-geo",), ""),

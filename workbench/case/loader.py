@@ -13,14 +13,15 @@ from types import MappingProxyType
 
 from .. import quantities as Q
 from ..errors import MAX_INPUT_BYTES, CaseError, PluginError, WorkbenchError, read_text
-from ..options import validate as validate_options
-from ..registry import Registry, default_registry
+from ..options import INT_LIMIT, validate as validate_options
+from ..registry import Registry, default_registry, singular
 from ..units import UnitError, parse_value
 from ..yamlio import load as load_yaml
 from . import electric as electric_sections
 from . import launch
 from . import thrust_program
-from .model import (Case, EventSpec, Level1Spec, Level2Spec, Level2Variable, MatchSpec, PluginUse, force_labels,
+from .model import (ArrivalSpec, Case, EventSpec, Level1Spec, Level2Spec, Level2Variable, MatchSpec, PluginUse,
+                    force_labels,
                     StageSpec, SweepSpec)
 
 SCHEMA = 1
@@ -37,7 +38,7 @@ PRESETS = {
 SUPPORTED_PRESETS = (0, 1, 2, 3, 4, 5, 6, 7)
 # level1.optimize (OPTC, OPTA, OPTVB1, OPTVB2, l. 1507-1512)
 OPTIMIZE_KEYS = ("flow_rate", "isp", "launch_speed", "retro_speed")
-TOP_KEYS = ("schema", "name", "description", "reference", "model", "vehicle", "initial_state",
+TOP_KEYS = ("schema", "name", "description", "reference", "epoch", "model", "vehicle", "initial_state",
             "costates", "events", "level1", "level2", "sweep", "output")
 # keys of the sweep section by scheme (besides the common ones)
 _SWEEP_STEP_KEYS = ("target_error", "max_error", "first_step", "max_growth", "max_cutbacks")
@@ -134,9 +135,9 @@ class _Ctx:
         if isinstance(block, str):
             block = {"use": block}
         if not isinstance(block, dict) or "use" not in block:
-            self.fail(mapping, key, path, f"expected a mapping with 'use: <{kind[:-1]} name>'")
+            self.fail(mapping, key, path, f"expected a mapping with 'use: <{singular(kind)} name>'")
         if not isinstance(block["use"], str):
-            self.fail(block, "use", f"{path}.use", f"expected a {kind[:-1]} plugin name (installed: "
+            self.fail(block, "use", f"{path}.use", f"expected a {singular(kind)} plugin name (installed: "
                       f"{', '.join(registry.names(kind)) or 'none'}), got {block['use']!r}")
         try:
             cls = registry.get(kind, block["use"])
@@ -191,7 +192,7 @@ def _case(data, marks, file, registry) -> Case:
 
     # --- model -------------------------------------------------------------------
     model = ctx.mapping(data, "model", "model")
-    ctx.known(model, ("dimensions", "forces", "integrator", "formulation", "adjoints"), "model")
+    ctx.known(model, ("dimensions", "forces", "integrator", "formulation", "adjoints", "ephemeris"), "model")
     dims = model.get("dimensions", 2)
     if dims not in (2, 3):
         ctx.fail(model, "dimensions", "model.dimensions", f"expected 2 or 3, got {dims!r}")
@@ -227,6 +228,7 @@ def _case(data, marks, file, registry) -> Case:
                          default={"use": "dp87"})
     formulation = ctx.use(model, "formulation", "model.formulation", "formulations", registry,
                           default={"use": "cowell"})
+    ephemeris, epoch = _solar_system(ctx, data, model, forces, registry, inputs)
     adjoints = model.get("adjoints", "full")
     if adjoints not in ("full", "nbody"):
         ctx.fail(model, "adjoints", "model.adjoints",
@@ -304,9 +306,34 @@ def _case(data, marks, file, registry) -> Case:
 
     # --- initial state ---------------------------------------------------------------
     init = ctx.mapping(data, "initial_state", "initial_state", required=True)
-    ctx.known(init, ("position", "velocity", "earth_fixed"), "initial_state")
-    initial_form = "earth-fixed" if "earth_fixed" in init else "cartesian"
-    if initial_form == "earth-fixed":
+    ctx.known(init, ("position", "velocity", "earth_fixed", "ephemeris", "elements"), "initial_state")
+    forms = [k for k in ("earth_fixed", "ephemeris", "elements") if k in init]
+    if len(forms) > 1 or (forms and ("position" in init or "velocity" in init)):
+        ctx.fail(init, forms[-1], f"initial_state.{forms[-1]}", "give one form of the initial state: position and "
+                 "velocity, elements, earth_fixed or ephemeris")
+    initial_form = {"earth_fixed": "earth-fixed", "ephemeris": "ephemeris", "elements": "elements"}.get(
+        forms[0] if forms else "", "cartesian")
+    departure_body = ""
+    if initial_form == "elements":  # MODEI = -1 or 1 (l. 1375-1383, sketch (g))
+        el = ctx.mapping(init, "elements", "initial_state.elements")
+        ctx.known(el, tuple(k for k, _, _ in ELEMENT_KEYS), "initial_state.elements")
+        for key, unit, low in ELEMENT_KEYS:
+            inputs[f"elements.{key}"] = ctx.number(el, key, f"initial_state.elements.{key}", unit, low=low,
+                                                   strict_low=key == "semilatus_rectum", required=True)
+        if dims == 2 and inputs["elements.inclination"] != 0.0:
+            ctx.fail(el, "inclination", "initial_state.elements.inclination",
+                     "a 2-dimensional case keeps i = 0 (model.dimensions: 2)")
+    elif initial_form == "ephemeris":
+        if "position" in init or "velocity" in init or "earth_fixed" in init:
+            ctx.fail(init, "ephemeris", "initial_state.ephemeris",
+                     "give ephemeris (EPHEM = T) or position and velocity or earth_fixed, not two of them")
+        departure_body = _ephemeris_body(ctx, init, "ephemeris", "initial_state.ephemeris", ephemeris,
+                                         central_body, registry, epoch)
+        raw = init["ephemeris"] if isinstance(init["ephemeris"], dict) else {}
+        inputs["departure.distance"] = ctx.number(raw, "distance", "initial_state.ephemeris.distance", "m",
+                                                  default=0.0)
+        inputs["departure.speed"] = ctx.number(raw, "speed", "initial_state.ephemeris.speed", "m/s", default=0.0)
+    elif initial_form == "earth-fixed":
         if "position" in init or "velocity" in init:
             ctx.fail(init, "earth_fixed", "initial_state.earth_fixed",
                      "give position and velocity or earth_fixed, not both")
@@ -389,7 +416,8 @@ def _case(data, marks, file, registry) -> Case:
     # --- level 1 --------------------------------------------------------------------
     level1 = None
     if "level1" in data:
-        level1 = _level1(ctx, data, dims, stages, form, registry, electric)
+        level1 = _level1(ctx, data, dims, stages, form, registry, electric,
+                         (ephemeris, central_body, epoch))
 
     # --- level 2 and sweeps -----------------------------------------------------------
     level2 = _level2(ctx, data, inputs, level1, registry) if "level2" in data else None
@@ -401,8 +429,8 @@ def _case(data, marks, file, registry) -> Case:
     if "steps" in out and "interval" in out:
         ctx.fail(out, "interval", "output.interval", "enter only one of steps, interval (NBODY l. 1465)")
     steps = out.get("steps", 0)
-    if isinstance(steps, bool) or not isinstance(steps, int) or steps < 0:
-        ctx.fail(out, "steps", "output.steps", f"expected a whole number >= 0, got {steps!r}")
+    if isinstance(steps, bool) or not isinstance(steps, int) or not 0 <= steps <= INT_LIMIT:
+        ctx.fail(out, "steps", "output.steps", f"expected a whole number >= 0{_at_most(steps)}, got {steps!r}")
     interval = ctx.number(out, "interval", "output.interval", "s", low=0.0, default=0.0)
 
     return Case(name=name, description=str(data.get("description", "")).strip(), file=file,
@@ -412,7 +440,64 @@ def _case(data, marks, file, registry) -> Case:
                 events=tuple(events), level1=level1, level2=level2, sweep=sweep,
                 output_steps=steps, output_interval=interval,
                 reference=str(data.get("reference", "")), raw=MappingProxyType(data),
-                initial_form=initial_form, mach_tables=mach_tables, electric=electric)
+                initial_form=initial_form, mach_tables=mach_tables, electric=electric,
+                ephemeris=ephemeris, departure_body=departure_body)
+
+
+def _solar_system(ctx, data, model, forces, registry, inputs):
+    """``epoch`` (the input ``epoch``, TDB s past J2000) and ``model.ephemeris`` (jpl-de in the
+    ecliptic of J2000 by default wherever a case has an epoch, an n-body force or an EPHEM
+    start or arrival)."""
+    from .. import epochs
+
+    epoch = None
+    if "epoch" in data:
+        raw = data["epoch"]
+
+        def where(key, message):
+            container = raw if isinstance(raw, dict) and key is not None else data
+            ctx.fail(container, key if key is not None and isinstance(raw, dict) else "epoch",
+                     f"epoch.{key}" if key is not None and isinstance(raw, dict) else "epoch", message)
+
+        epoch = epochs.from_case(raw, where)
+        inputs["epoch"] = epoch
+    needs = (epoch is not None or any(f.name == "n-body" for f in forces)
+             or "ephemeris" in ctx.mapping(data, "initial_state", "initial_state")
+             or "arrival" in ctx.mapping(data, "level1", "level1"))
+    ephemeris = ctx.use(model, "ephemeris", "model.ephemeris", "ephemerides", registry,
+                        default={"use": "jpl-de"} if needs else None)
+    for i, f in enumerate(forces):
+        if f.name != "n-body":
+            continue
+        if epoch is None:
+            ctx.fail(model["forces"], i, f"model.forces[{i + 1}]", "n-body perturbations need the departure epoch: "
+                     "add epoch: (an ISO date, or julian_day and fraction as NBODY's DTOFFJ, TOFFT)")
+        known = registry.get("ephemerides", ephemeris.name).bodies
+        central = [g.options.get("body") for g in forces if g.name == "point-mass"]
+        missing = [b for b in tuple(f.options["bodies"]) + tuple(central) if b not in known]
+        if missing:
+            ctx.fail(model["forces"][i], "bodies", f"model.forces[{i + 1}].bodies", f"the {ephemeris.name} ephemeris "
+                     f"has no {', '.join(missing)} (its bodies: {', '.join(known)})")
+    return ephemeris, epoch
+
+
+def _ephemeris_body(ctx, mapping, key, path, ephemeris, central, registry, epoch):
+    """A body of the case's ephemeris (EPHEM's departure or arrival planet), not the centre."""
+    name = mapping.get(key)
+    if isinstance(name, dict):
+        ctx.known(name, ("body", "distance", "speed"), path)
+        mapping, key, path, name = name, "body", f"{path}.body", name.get("body")
+    cls = registry.get("ephemerides", ephemeris.name)
+    if not isinstance(name, str) or name not in cls.bodies:
+        ctx.fail(mapping, key, path, f"expected a body of the {ephemeris.name} ephemeris "
+                 f"({', '.join(cls.bodies)}), got {name!r}")
+    if name == central:
+        ctx.fail(mapping, key, path, f"{name} is the central body (model.forces point-mass): "
+                 "the state about itself is zero")
+    if epoch is None:
+        ctx.fail(mapping, key, path, "an ephemeris state needs the departure epoch: add epoch: (an ISO date, "
+                 "or julian_day and fraction as NBODY's DTOFFJ, TOFFT)")
+    return name
 
 
 def _state_quantity(ctx, mapping, key, path):
@@ -426,8 +511,13 @@ def _state_quantity(ctx, mapping, key, path):
     return q.name
 
 
+# initial_state.elements (NBODY's E, OMEGA, NODE, INCL, MA, RECTUM): key, unit, lower bound
+ELEMENT_KEYS = (("eccentricity", "1", 0.0), ("argument_of_pericenter", "deg", None), ("node", "deg", None),
+                ("inclination", "deg", 0.0), ("mean_anomaly", "deg", None), ("semilatus_rectum", "m", 0.0))
+
 # the flyby condition (Lambda/lambda_m)_a = 0 of eq. (69) is the default target (l. 667)
-PRESET_DEFAULT_TARGETS = {"primer_over_lambda_m.x": 0.0, "primer_over_lambda_m.y": 0.0}
+PRESET_DEFAULT_TARGETS = {"primer_over_lambda_m.x": 0.0, "primer_over_lambda_m.y": 0.0,
+                          "primer_over_lambda_m.z": 0.0}
 
 
 def preset_fill(nopt: int, dims: int) -> tuple[list[str], list[str]]:
@@ -443,14 +533,22 @@ def preset_fill(nopt: int, dims: int) -> tuple[list[str], list[str]]:
         4: (lam, ["r", "primer_over_lambda_m.x", "primer_over_lambda_m.y", "theta"]),  # flyby, (64), (67), (69)
         5: (lam[:3], ["r", "primer_over_lambda_m.x", "primer_over_lambda_m.y"]),  # optimum-angle flyby
     }
+    if dims == 3:  # beyond Table IV (2-D only): the same end conditions with the plane's (89), (90) in 3-D
+        six = fill[1][0]
+        fill.update({
+            2: (six, ["r", "v", "gamma", "theta", "z", "vz"]),  # polar rendezvous, out of plane z, vz
+            3: (lam[:3], ["r", "v", "gamma"]),  # eq. (68b) fixes lambda_3, lambda_5, lambda_6
+            4: (six, ["r", "primer_over_lambda_m.x", "primer_over_lambda_m.y", "primer_over_lambda_m.z", "theta",
+                      "z"]),  # flyby: (Lambda/lambda_m)_a = 0 in 3-D, eq. (90)
+        })
     vary, match = fill.get(abs(nopt), ([], []))
     return list(vary), list(match)
 
 
-def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spec:
+def _level1(ctx, data, dims, stages, form, registry, electric=None, solar=(None, "sun", None)) -> Level1Spec:
     l1 = ctx.mapping(data, "level1", "level1")
     ctx.known(l1, ("preset", "nopt", "vary", "match", "tolerance", "erstar", "maxnum", "partials",
-                   "perturbation", "search_step", "solver", "nbvp", "optimize"), "level1")
+                   "perturbation", "search_step", "solver", "nbvp", "optimize", "arrival"), "level1")
     if "preset" in l1 and "nopt" in l1:
         ctx.fail(l1, "nopt", "level1.nopt", "give preset or nopt, not both")
     if "nopt" in l1:
@@ -467,8 +565,9 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spe
     if nopt not in SUPPORTED_PRESETS:
         ctx.fail(l1, "nopt" if "nopt" in l1 else "preset", "level1.nopt",
                  f"NOPT {nopt} is not available yet (available: {', '.join(map(str, SUPPORTED_PRESETS))})")
-    if nopt in (2, 3, 4, 5) and dims != 2:
-        ctx.fail(l1, "preset", "level1.preset", f"NOPT {nopt} is for 2-dimensional cases (Table IV)")
+    if nopt == 5 and dims != 2:  # (68b) fixes three costates: three unknowns for the four flyby conditions
+        ctx.fail(l1, "preset", "level1.preset", "NOPT 5 is for 2-dimensional cases (Table IV); in 3-D use NOPT 4, "
+                 "or NOPT 7 with your own end conditions")
     first = next((s for s in stages if s.steering == "optimal"), stages[0])  # NBVP (l. 1500)
     nbvp = None
     if "nbvp" in l1:
@@ -485,6 +584,9 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spe
     if not isinstance(match_raw, dict):
         ctx.fail(l1, "match", "level1.match", "expected a mapping quantity: target")
     vary_auto, match_auto = preset_fill(nopt, dims)
+    arrival = _arrival(ctx, l1, dims, match_raw, *solar, registry) if "arrival" in l1 else None
+    if arrival is not None:  # EPHEM: the targets come from the ephemeris (l. 1503)
+        match_auto = match_auto + [q for q in arrival.quantities if q not in match_auto]
     if vary_auto and not first.coast:
         # all-propulsion (COAST=F): the initial flow rate or T/W replaces lambda_1 (Table IV note b)
         vary_auto[0] = f"stage[{first.index}].{first.thrust_input}"
@@ -504,12 +606,17 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spe
             ctx.fail(extra, i, f"level1.vary[{i + 1}]", f"{q.name!r} is varied twice")
         vary.append(q.name)
     for name in match_auto:
+        if arrival is not None and name in arrival.quantities:
+            continue
         if name not in match_raw and name not in PRESET_DEFAULT_TARGETS:
             ctx.fail(l1, "match", "level1.match",
                      f"preset NOPT {nopt} needs a target for {name!r} (targets: {', '.join(match_auto)})")
     matches = []
     order = match_auto + [k for k in match_raw if Q.canonical(str(k)) not in match_auto]
     for key in order:
+        if arrival is not None and key in arrival.quantities:  # filled from the ephemeris per flight
+            matches.append(MatchSpec(key, 0.0, None, arrival.line))
+            continue
         if key not in match_raw:  # a preset's default target
             matches.append(MatchSpec(key, PRESET_DEFAULT_TARGETS[key], None, ctx.marks.line(l1, "match")))
             continue
@@ -537,15 +644,14 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spe
                  f"{len(matches)} targets ({', '.join(m.quantity for m in matches)}): they must be equal")
     if len(vary) > 10:
         ctx.fail(l1, "vary", "level1.vary", f"at most 10 variables (NBODY l. 649), got {len(vary)}")
+    # NBODY had integrated partials for NOPT 1-5 only (l. 710); here the transversality
+    # conditions of level1.optimize get them too (through the vehicle model's end values)
     partials = ctx.choice(l1, "partials", "level1.partials", ("auto", "integrated", "finite-difference"),
-                          "finite-difference" if forced_fd or optimize else "auto")
-    if optimize and partials == "integrated":
-        ctx.fail(l1, "partials", "level1.partials", "the transversality conditions of level1.optimize need "
-                 "finite-difference partials (l. 710): give auto or finite-difference, got 'integrated'")
+                          "finite-difference" if forced_fd else "auto")
     solver = ctx.use(l1, "solver", "level1.solver", "solvers", registry, default={"use": "nbody-hybrid"})
     maxnum = l1.get("maxnum", 500)
-    if isinstance(maxnum, bool) or not isinstance(maxnum, int) or maxnum < 1:
-        ctx.fail(l1, "maxnum", "level1.maxnum", f"expected a whole number >= 1, got {maxnum!r}")
+    if isinstance(maxnum, bool) or not isinstance(maxnum, int) or not 1 <= maxnum <= INT_LIMIT:
+        ctx.fail(l1, "maxnum", "level1.maxnum", f"expected a whole number >= 1{_at_most(maxnum)}, got {maxnum!r}")
     return Level1Spec(
         preset=nopt, vary=tuple(vary), match=tuple(matches),
         tolerance=ctx.number(l1, "tolerance", "level1.tolerance", "1", low=0.0, strict_low=True, default=1e-4),
@@ -553,7 +659,29 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spe
         maxnum=maxnum, partials=partials,
         perturbation=ctx.number(l1, "perturbation", "level1.perturbation", "1", default=-1e-4),
         search_step=ctx.number(l1, "search_step", "level1.search_step", "1", default=-1e-2),
-        solver=solver, nbvp=nbvp, optimize=optimize)
+        solver=solver, nbvp=nbvp, optimize=optimize, arrival=arrival)
+
+
+ARRIVAL_TARGETS = ("position", "velocity", "both")
+
+
+def _arrival(ctx, l1, dims, match_raw, ephemeris, central, epoch, registry) -> ArrivalSpec:
+    """``level1.arrival: {body, targets}`` (EPHEM = T, l. 1402-1408, 1503): the arrival body's
+    position (x, y, z), velocity (vx, vy, vz) or both as the level-1 targets."""
+    a = ctx.mapping(l1, "arrival", "level1.arrival")
+    ctx.known(a, ("body", "targets", "distance", "speed"), "level1.arrival")
+    body = _ephemeris_body(ctx, a, "body", "level1.arrival.body", ephemeris, central, registry, epoch)
+    which = ctx.choice(a, "targets", "level1.arrival.targets", ARRIVAL_TARGETS, "both")
+    axes = "xy" if dims == 2 else "xyz"
+    names = ([f"v{x}" for x in axes] if which in ("velocity", "both") else []) + \
+        (list(axes) if which in ("position", "both") else [])
+    for n in names:
+        if n in match_raw:
+            ctx.fail(match_raw, n, f"level1.match.{n}", f"the target of {n} comes from the ephemeris "
+                     f"(level1.arrival: {body}); remove it here")
+    return ArrivalSpec(body, tuple(names), ctx.marks.line(l1, "arrival"),
+                       ctx.number(a, "distance", "level1.arrival.distance", "m", default=0.0),
+                       ctx.number(a, "speed", "level1.arrival.speed", "m/s", default=0.0))
 
 
 def _optimize(ctx, l1, stages, electric, vary, matches) -> tuple[str, ...]:
@@ -594,12 +722,17 @@ def _optimize(ctx, l1, stages, electric, vary, matches) -> tuple[str, ...]:
 
 
 # --- level 2 and sweeps: quantities they set, criteria, counts ----------------------------
+def _at_most(value) -> str:
+    """The upper bound, said only to a whole number past it (a compiled int64 holds it)."""
+    return f" and <= {INT_LIMIT}" if isinstance(value, int) and not isinstance(value, bool) and value > INT_LIMIT else ""
+
+
 def _whole(ctx, mapping, key, path, default, low=1):
     value = mapping.get(key, default)
     if value is None:
         return None
-    if isinstance(value, bool) or not isinstance(value, int) or value < low:
-        ctx.fail(mapping, key, path, f"expected a whole number >= {low}, got {value!r}")
+    if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= INT_LIMIT:
+        ctx.fail(mapping, key, path, f"expected a whole number >= {low}{_at_most(value)}, got {value!r}")
     return value
 
 

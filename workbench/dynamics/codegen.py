@@ -60,7 +60,8 @@ W_J, W_JA, W_HA, W_U, W_G, W_HT = 0, 30, 60, 160, 187, 205
 W_YP, W_YP2, W_YP3, W_YPE = 286, 303, 320, 337
 W_JT, W_JP, W_JM, W_GT, W_GP, W_GM, W_UP = 354, 384, 414, 444, 462, 480, 498
 W_C = 525  # the summary c handed to quantity kernels in event functions
-WORK = 536
+W_YC = 536  # the Cartesian copy of a non-Cartesian formulation's state (orbit elements)
+WORK = 553
 
 
 def cache_dir() -> Path:
@@ -300,8 +301,11 @@ class _Writer:
         s = self.s
         ctl, prop = s.control, s.propulsion
         thrusting = s.thrusting
-        self.emit(f"def {name}(t, y, p, d, k, dy, w):")
+        cart = getattr(s.formulation, "cartesian", True)
+        self.emit(f"def {name}(t, {'y' if cart else 'ye'}, p, d, k, dy, w):")
         I = 1  # noqa: E741
+        if not cart:  # the force, control and propulsion kernels see the Cartesian state
+            self.emit(f"y = w[{W_YC}:{W_YC + NY}]\n{self.ref(s.formulation.kernels.to_cartesian)}(t, ye, y, p, d)", I)
         # services once per evaluation
         svc_var = {}
         for pl in s.services:
@@ -327,7 +331,10 @@ class _Writer:
             self.emit("ax += a[0]\nay += a[1]\naz += a[2]", I)
         if thrusting:
             self.emit("ax += f * u[0]\nay += f * u[1]\naz += f * u[2]", I)
-        s.formulation.emit_rates(self.emit, I)
+        if cart:
+            s.formulation.emit_rates(self.emit, I)
+        else:
+            s.formulation.emit_rates(self.emit, I, self.ref)
         if s.costates:
             self.emit(f"L = (y[{ILV}], y[{ILV + 1}], y[{ILV + 2}])\nlm = y[{ILM}]", I)
             self.emit("h0 = 0.0\nh1 = 0.0\nh2 = 0.0\nh3 = 0.0\nh4 = 0.0\nh5 = 0.0\nh6 = 0.0\nhc = 0.0", I)
@@ -348,7 +355,8 @@ class _Writer:
             self.emit(f"for i in range({ILV}, {ILM + 1}):\n    dy[i] = 0.0\ndy[{ILC}] = 0.0", I)
         if variational:
             self.emit("if k == 0:\n    return", I)
-            self.variational(svc_var)
+            if cart:  # a non-Cartesian formulation carries no sensitivity columns
+                self.variational(svc_var)
         self.emit()
         self.emit()
 
@@ -363,6 +371,20 @@ class _Writer:
         for pl in s.forces:
             args = "".join(f", {svc_var[id(pl.c.services[n])]}" for n in pl.c.kernels.services)
             self.emit(self.jac_call(pl, "J", sv=args), I)
+        # the column of the departure epoch (p[o_core + 1], -1 without): the terms that read the
+        # planets at epoch + t force it with their explicit epoch derivatives
+        timed = [pl for pl in s.forces if getattr(pl.c.kernels, "time_partial", None) is not None]
+        if timed:
+            self.emit(f"je = int(p[{s.o_core + 1}])\nta0 = 0.0\nta1 = 0.0\nta2 = 0.0\ntl0 = 0.0\ntl1 = 0.0\n"
+                      "tl2 = 0.0", I)
+            self.emit("if je >= 0:", I)
+            lam = "L" if s.costates else "(0.0, 0.0, 0.0)"
+            adj_ids = {id(x) for x in adj}
+            for pl in timed:
+                self.emit(f"tp = {self.ref(pl.c.kernels.time_partial)}(t, y, u, {lam}, {self.ctx(pl)})", I + 1)
+                self.emit("ta0 += tp[0]\nta1 += tp[1]\nta2 += tp[2]", I + 1)
+                if s.costates and id(pl) in adj_ids:
+                    self.emit("tl0 += tp[3]\ntl1 += tp[4]\ntl2 += tp[5]", I + 1)
         JA = "J"
         zs_adj = sorted({z for pl in adj for z in _z(pl.c.kernels.depends)})
         if s.costates:
@@ -410,6 +432,8 @@ class _Writer:
                 terms.append(f"u[{r}] * df + f * du{r}")
             self.emit(f"dy[b + {IV + r}] = " + (" + ".join(terms) if terms else "0.0"), I)
         self.emit(f"dy[b + {IR}] = s{IV}\ndy[b + {IR + 1}] = s{IV + 1}\ndy[b + {IR + 2}] = s{IV + 2}", I)
+        if timed:
+            self.emit(f"if j == je:\n    dy[b + {IV}] += ta0\n    dy[b + {IV + 1}] += ta1\n    dy[b + {IV + 2}] += ta2", I)
         self.emit(f"dy[b + {IM}] = eps * dmd\ndy[b + {IC}] = 0.0\ndy[b + {IMD}] = 0.0", I)
         if s.costates:
             zax = [z for z in zs_adj if z < 7]
@@ -431,6 +455,9 @@ class _Writer:
                       f"dy[b + {ILV + 2}] = -s{ILR + 2} - dh5", I)
             self.emit(f"dy[b + {ILR}] = -dh0\ndy[b + {ILR + 1}] = -dh1\ndy[b + {ILR + 2}] = -dh2\n"
                       f"dy[b + {ILM}] = -dh6", I)
+            if timed:
+                self.emit(f"if j == je:\n    dy[b + {ILR}] -= tl0\n    dy[b + {ILR + 1}] -= tl1\n"
+                          f"    dy[b + {ILR + 2}] -= tl2", I)
             if thrusting:
                 terms = ["dlu * G[0, 7]", f"eps * s{ILM} * G[1, 7]"]
                 if 7 in qs:
@@ -498,12 +525,18 @@ class _Writer:
             return [f"return {y}[{IR + 1}]"]
         if slot.core == "mass-floor":
             return [f"return {y}[{IM}] - p[{s.o_core}]"]
+        if slot.core == "formulation":  # the formulation's switch of integration mode
+            return [f"return {self.ref(s.formulation.kernels.mode_event)}(t, {y}, p, {s.o_form}, d)"]
         raise AssertionError(slot)
 
     def events(self):
         s = self.s
+        cart = getattr(s.formulation, "cartesian", True)
+        to_cart = None if cart else self.ref(s.formulation.kernels.to_cartesian)
         self.emit("@njit(EVENT, cache=True, error_model='numpy')")
-        self.emit("def event(j, t, y, p, d, w):")
+        self.emit(f"def event(j, t, {'y' if cart else 'ye'}, p, d, w):")
+        if not cart:
+            self.emit(f"y = w[{W_YC}:{W_YC + NY}]\n{to_cart}(t, ye, y, p, d)", 1)
         for j, slot in enumerate(s.events):
             self.emit(f"if j == {j}:  # {slot.name}", 1)
             for line in self.event_value(slot):
@@ -511,7 +544,9 @@ class _Writer:
         self.emit("return 0.0", 1)
         self.emit()
         self.emit("@njit(APPLY, cache=True, error_model='numpy')")
-        self.emit("def apply(j, t, y, p, d):")
+        self.emit(f"def apply(j, t, {'y' if cart else 'ye'}, p, d):")
+        if not cart:
+            self.emit(f"y = np.empty({NY})\n{to_cart}(t, ye, y, p, d)", 1)
         for j, slot in enumerate(s.events):
             body = []
             if slot.decl is not None:
@@ -526,7 +561,7 @@ class _Writer:
                 body.append(f"d[{target.enable}] = 1\nd[{slot.enable}] = 0")
             elif slot.core == "theta":
                 body.append(f"if y[{IR}] < 0.0:\n    d[{D_REVS}] += 1 if y[{IR + 1}] < 0.0 else -1")
-            elif slot.core == "mass-floor":
+            elif slot.core in ("mass-floor", "formulation"):
                 body.append("return 1")
             if body:
                 self.emit(f"if j == {j}:", 1)

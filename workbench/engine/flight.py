@@ -84,6 +84,31 @@ class Flight:
     arrival_speed: float = 0.0  # v_s,a of an analytic capture (eq. (63)): V~ of eq. (62) at arrival
     inputs: dict = field(default_factory=dict)  # the inputs flown (SI, by quantity name)
     liftoff_pressure: float = 0.0  # sea-level pressure of an Earth-fixed start (T/W of eq. (22)), Pa
+    # sphere-of-influence origin shifts: the parameter vector of each segment (params[k] is
+    # segment k's; without shifts a segment is a stage), the segment of each record, its centre
+    param_of: np.ndarray | None = None
+    centers: list[str] = field(default_factory=list)  # the central body of each segment
+    shifts: list[tuple[float, str, str]] = field(default_factory=list)  # (t, from, to)
+    epoch: float | None = None  # departure epoch, TDB s past J2000 (None: no calendar)
+    mode_switches: list[tuple[float, str]] = field(default_factory=list)  # orbit elements: (t, new mode)
+    bvp_record: int = 0  # the record where the boundary-value problem (the costates) starts
+    sens_start: np.ndarray | None = None  # (NY, k) d y / d x there
+
+    def params_at(self, i: int) -> np.ndarray:
+        """The parameter vector record i was integrated with."""
+        if self.param_of is not None:
+            return self.params[int(self.param_of[i])]
+        return self.params[min(int(self.stage_of[i]), len(self.params) - 1)]
+
+    def center_at(self, i: int) -> str:
+        """The central body of record i (the case's, or the one an origin shift moved to)."""
+        if self.param_of is not None and self.centers:
+            return self.centers[int(self.param_of[i])]
+        return self.centers[0] if self.centers else ""
+
+    @property
+    def final_center(self) -> str:
+        return self.center_at(len(self.t) - 1)
 
     @property
     def final_t(self) -> float:
@@ -124,7 +149,7 @@ class Flight:
         """(t, y, p, d, dynamics) of record i in its stage's layout."""
         k = min(int(self.stage_of[i]), len(self.dynamics) - 1)
         dyn = self.dynamics[k]
-        return float(self.t[i]), np.ascontiguousarray(self.y[i]), self.params[k], \
+        return float(self.t[i]), np.ascontiguousarray(self.y[i]), self.params_at(i), \
             np.ascontiguousarray(self.d[i, :dyn.n_d]), dyn
 
     def value_at(self, i: int, name: str) -> float:
@@ -280,6 +305,7 @@ class FlightModel:
         # NBODY's electric spacecraft (power, launch, spiral, capture, mass budget)
         self.electric = electric_vehicle.ElectricVehicle(case) if case.electric is not None else None
         self._atmosphere = self.composer.atmosphere_plugin()
+        self.ephemeris = self.composer.ephemeris  # model.ephemeris (EPHEM starts, targets, n-body)
 
     # -- inputs -> compiled data ------------------------------------------------------
     def stage_params(self, i: int, inputs: Mapping[str, float] | None = None,
@@ -344,18 +370,69 @@ class FlightModel:
             d = self.departure(inputs, y[IC], y[IMD])
             y[IR:IR + 3], y[IV:IV + 3], y[IM] = d.R, d.V, d.mass
         else:
-            for k, ax in enumerate("xyz"):
-                y[IR + k] = inputs[f"initial.{ax}"]
-                y[IV + k] = inputs[f"initial.v{ax}"]
+            if self.case.initial_form == "elements":  # MODEI = -1, 1: eqs. (113)-(118)
+                from ..kernels.elements import to_cartesian
+
+                mu = self.environment(inputs).mu
+                y[IR:IV + 3] = to_cartesian(*(inputs[f"elements.{k}"] for k in (
+                    "eccentricity", "argument_of_pericenter", "node", "inclination", "mean_anomaly",
+                    "semilatus_rectum")), mu)
+            elif self.case.initial_form == "ephemeris":  # EPHEM = T: the departure body's state (l. 1402)
+                y[IR:IV + 3] = self.body_state(self.case.departure_body, self.case.central_body, inputs["epoch"],
+                                               inputs.get("departure.distance", 0.0),
+                                               inputs.get("departure.speed", 0.0))
+            else:
+                for k, ax in enumerate("xyz"):
+                    y[IR + k] = inputs[f"initial.{ax}"]
+                    y[IV + k] = inputs[f"initial.v{ax}"]
             y[IM] = m0
             y[IC], y[IMD] = self._thrust(1, inputs, m0, y)
         if self.electric is not None and self.electric.spec.launch:
             primer = self._primer0(inputs) if self.costate_stage == 1 else None
-            y[IV:IV + 3] = electric_vehicle.launch_increment(y[IV:IV + 3], primer,
-                                                             self.electric.departure_speed(inputs))
+            v0 = y[IV:IV + 3].copy()
+            y[IV:IV + 3] = electric_vehicle.launch_increment(v0, primer, self.electric.departure_speed(inputs))
+            if self.costate_stage == 1 and self.optimum_angle and self.case.dimensions == 3:
+                # eq. (68b) fixes lambda_3 with the launched velocity, and eq. (58) launches along
+                # the primer that includes it: their common fixed point (a contraction: v_s,d << v)
+                for _ in range(50):
+                    self._set_costates(y, inputs)
+                    before = y[IV:IV + 3].copy()
+                    y[IV:IV + 3] = electric_vehicle.launch_increment(v0, y[ILV:ILV + 3].copy(),
+                                                                     self.electric.departure_speed(inputs))
+                    if np.max(np.abs(y[IV:IV + 3] - before)) <= 1e-13 * np.linalg.norm(before):
+                        break
         if self.costate_stage == 1:
             self._set_costates(y, inputs)
         return y
+
+    def body_state(self, body: str, center: str, t_abs: float, distance: float = 0.0,
+                   speed: float = 0.0) -> np.ndarray:
+        """(R, V) of ``body`` about ``center`` at TDB seconds past J2000 from the case's ephemeris,
+        in the case's frame, moved ``distance`` and sped up by ``speed`` along the body's
+        velocity about the Sun; the case's dimensions (2: the x-y plane) are kept."""
+        s = np.array(self.ephemeris.state(body, center, t_abs), dtype=float)
+        if distance or speed:
+            helio = self.ephemeris.state(body, "sun" if body != "sun" else "earth", t_abs)
+            u = helio[3:] / np.linalg.norm(helio[3:])
+            s[:3] += distance * u
+            s[3:] += speed * u
+        if self.case.dimensions == 2:
+            s[2] = s[5] = 0.0
+        return s
+
+    def arrival_targets(self, inputs: Mapping[str, float], center: str | None = None,
+                        t_final: float | None = None) -> dict[str, float]:
+        """EPHEM's arrival targets (l. 1503): the arrival body's x, y, z, vx, vy, vz about
+        ``center`` (the case's central body by default) at epoch + the flight time."""
+        arr = self.case.level1.arrival if self.case.level1 is not None else None
+        if arr is None:
+            return {}
+        if t_final is None:
+            t_final = sum(inputs[f"stage[{s.index}].duration"] for s in self.case.stages)
+        s = self.body_state(arr.body, center or self.case.central_body, inputs["epoch"] + t_final,
+                            arr.distance, arr.speed)
+        values = dict(zip(("x", "y", "z", "vx", "vy", "vz"), map(float, s)))
+        return {q: values[q] for q in arr.quantities}
 
     def seed_costates(self, inputs: dict, vary: Sequence[str]) -> dict:
         """With the alternative set and a level 1 that iterates LAMDA itself (NOPT 1-5), the
@@ -482,6 +559,17 @@ class FlightModel:
             t, launch = dep.t0, dep.site
         stages: list[StageSummary] = []
         params: list[np.ndarray] = []
+        centers: list[str] = []
+        param_starts: list[int] = []
+        shifts: list[tuple[float, str, str]] = []
+        center = case.central_body
+        bvp_record, sens_start = 0, None
+        elemental = not getattr(self.composer.formulation, "cartesian", True)
+        epoch_column = float(sens.index("epoch")) if "epoch" in sens else -1.0
+        mode_switches: list[tuple[float, str]] = []
+        if elemental and k:
+            raise WorkbenchError("model.formulation: orbit elements carry no sensitivity columns (NBODY: "
+                                 "non-variational problems only, l. 1019); level 1 uses finite differences")
         ok, message = True, "ok"
         for i, st in enumerate(case.stages, start=1):
             dyn = self.dynamics[i - 1]
@@ -490,25 +578,61 @@ class FlightModel:
                 y[:NY] = self.stage_entry(i, y_prev, inputs)
                 if k:
                     self._map_stage_entry(i, y, y_prev, inputs, sens)
-            p = dyn.pack(inputs, y[:NY])
+            p = dyn.pack(self._centred(inputs, center), y[:NY])
+            p[dyn.structure.o_core + 1] = epoch_column
             params.append(p)
+            centers.append(center)
+            param_starts.append(rec.n)
             duration = inputs[f"stage[{i}].duration"]
             t_start = 0.0 if i == 1 else t  # stage 1 includes the vertical rise
             t_end = t_start + duration
             d = dyn.discrete(d_prev)
             dyn.module.initialize(t, y, p, d)
+            if elemental:  # orbit elements where they are well defined (the state stays Cartesian before)
+                self._set_mode(y, p, d)
             stage_starts.append(rec.n)
-            # all-zero sensitivity columns stay zero (S' = A S, and every jump is linear in S)
-            ks = k if (k and np.any(y[NY:])) else 0
+            if i == self.costate_stage:  # where the boundary-value problem starts (NBVP)
+                bvp_record = rec.n
+                sens_start = y[NY:].reshape(k, NY).T.copy() if k else None
+            # all-zero sensitivity columns stay zero (S' = A S, and every jump is linear in S),
+            # but for the epoch's, which the planets force
+            ks = k if (k and (np.any(y[NY:]) or epoch_column >= 0)) else 0
             ys = y if ks == k else np.ascontiguousarray(y[:NY])
             seg = Segment(dyn, ys, t, t_end, p, d, ks, rec, print_dt=case.output_interval,
-                          t_print=_next_print(t, case.output_interval))
+                          t_print=_next_print(t, case.output_interval), groups=self._groups(d))
             seg.h = (st.step or duration / 100.0) if getattr(self.integrator, "uses_stage_step", True) else 0.0
             m_start = inputs["stage[1].mass"] if i == 1 else y[IM]
-            status = self.integrator.integrate(seg)
+            while True:
+                status = self.integrator.integrate(seg)
+                t = float(rec.floats[L.F_T])
+                tag = dyn.structure.events[int(rec.counters[L.C_EVENT])].tag if status == L.EVENT else ""
+                if tag == "mode-switch":  # orbit elements <-> rectangular (l. 1024), then on
+                    self._switch_mode(ys, p, d)
+                    mode_switches.append((t, "elements" if d[L.D_MODE] else "rectangular"))
+                    seg = Segment(dyn, ys, t, t_end, p, d, ks, rec, print_dt=case.output_interval,
+                                  t_print=_next_print(t, case.output_interval), groups=self._groups(d))
+                    continue
+                if tag != "origin-shift":
+                    break
+                if elemental and d[L.D_MODE]:  # the shift works on R, V
+                    self._switch_mode(ys, p, d)
+                # a sphere-of-influence crossing (l. 981): move the origin, go on to the stage's end
+                slot = dyn.structure.events[int(rec.counters[L.C_EVENT])]
+                new = self._dominant(slot, center, inputs, t, ys[:NY])
+                p = self._origin_shift(dyn, ys, ks, t, p, d, seg.work, inputs, center, new)
+                shifts.append((t, center, new))
+                center = new
+                params.append(p)
+                centers.append(center)
+                param_starts.append(rec.n)
+                if elemental:
+                    self._set_mode(ys, p, d)
+                seg = Segment(dyn, ys, t, t_end, p, d, ks, rec, print_dt=case.output_interval,
+                              t_print=_next_print(t, case.output_interval), groups=self._groups(d))
+            if elemental and d[L.D_MODE]:  # stages meet in rectangular coordinates
+                self._switch_mode(ys, p, d)
             if ys is not y:
                 y[:NY] = ys
-            t = float(rec.floats[L.F_T])
             end_flight = False
             if status == L.EVENT:
                 slot = dyn.structure.events[int(rec.counters[L.C_EVENT])]
@@ -532,6 +656,13 @@ class FlightModel:
         stage_of = np.zeros(n, dtype=np.int64)
         for s_i, first in enumerate(stage_starts[1:]):
             stage_of[first:] = s_i
+        param_of = np.zeros(n, dtype=np.int64)
+        for s_i, first in enumerate(param_starts):
+            param_of[first:] = s_i
+        if elemental:  # records in element mode hold elements: the flight's records are Cartesian
+            form = self.composer.formulation
+            for r in np.flatnonzero(rec.d[:n, L.D_MODE] == 1):
+                form.from_elements(rec.y[r], params[int(param_of[r])][L.P_MU])
         ints = rec.i[:n].copy()
         kinds, evs = ints[:, L.RI_KIND], ints[:, L.RI_EVENT]
         events, switches = [], 0
@@ -550,7 +681,9 @@ class FlightModel:
                         rhs_evaluations=int(rec.counters[L.C_FEV]), events=events,
                         tankage_factor=inputs.get("vehicle.tankage_factor", 0.0), structure_factor=k_s,
                         launch=launch, inputs=dict(inputs),
-                        liftoff_pressure=self.pressure(0.0) if launch is not None else 0.0)
+                        liftoff_pressure=self.pressure(0.0) if launch is not None else 0.0,
+                        param_of=param_of, centers=centers, shifts=shifts, epoch=inputs.get("epoch"),
+                        bvp_record=bvp_record, sens_start=sens_start, mode_switches=mode_switches)
         if rec.counters[L.C_OVERFLOW]:
             # the integrator stops recording when the buffer is full: the last record is not the end
             flight.ok, flight.message = False, (f"more than {rec.t.shape[0]} recorded points: the end of the "
@@ -563,6 +696,172 @@ class FlightModel:
             except ValueError as exc:  # e.g. a retro speed below the sphere-of-influence escape
                 flight.ok, flight.message = False, f"arrival: {exc}"
         return flight
+
+    # -- orbit-element integration (eqs. (109)-(125)) -------------------------------------------
+    def _set_mode(self, y: np.ndarray, p: np.ndarray, d: np.ndarray) -> None:
+        """At a segment start: integrate the elements where they are well defined (in place)."""
+        form = self.composer.formulation
+        d[L.D_MODE] = 0
+        if form.margin(y, p[L.P_MU]) > 0.0:
+            form.to_elements(y, p[L.P_MU])
+            d[L.D_MODE] = 1
+
+    def _switch_mode(self, y: np.ndarray, p: np.ndarray, d: np.ndarray) -> None:
+        """Elements <-> rectangular coordinates at the state y (in place), eqs. (115)-(125)."""
+        form = self.composer.formulation
+        if d[L.D_MODE]:
+            form.from_elements(y, p[L.P_MU])
+            d[L.D_MODE] = 0
+        else:
+            form.to_elements(y, p[L.P_MU])
+            d[L.D_MODE] = 1
+
+    def _groups(self, d: np.ndarray):
+        """The error test's groups in element mode (the formulation's), else the stage's."""
+        form = self.composer.formulation
+        if getattr(form, "cartesian", True) or not d[L.D_MODE]:
+            return None
+        g = form.element_error_groups
+        return np.array([a for a, _ in g], dtype=np.int64), np.array([b for _, b in g], dtype=np.int64)
+
+    # -- end values as functions of the inputs and the two ends of the trajectory ----------------
+    def end_values(self, flight: Flight, names: Sequence[str], inputs: Mapping[str, float],
+                   y_start: np.ndarray, y_final: np.ndarray) -> np.ndarray:
+        """The output quantities ``names`` of ``flight`` with its state at the start of the
+        boundary-value problem, its final state and the inputs replaced: what the vehicle
+        model (the mass budget, the transversality conditions (70a)-(70d), the capture's
+        modified arrival velocity of eq. (62)) makes of a trajectory's two ends. Integrated
+        partials chain these cheap maps with the sensitivity columns (a single-stage flight:
+        the stage masses are the two ends')."""
+        from copy import copy
+        from dataclasses import replace
+
+        g = copy(flight)
+        g.y = flight.y.copy()
+        g.y[flight.bvp_record] = y_start
+        g.y[-1] = y_final
+        g.inputs = dict(inputs)
+        stages = list(flight.stages)
+        stages[0] = replace(stages[0], m_start=float(y_start[IM]), c=float(y_start[IC]))
+        stages[-1] = replace(stages[-1], m_end=float(y_final[IM]))
+        g.stages = stages
+        if self.electric is not None:
+            g.arrival_speed = self.electric.arrival_speed(inputs)
+            g.electric = self.electric.summary(inputs, g)
+        return np.array([g.value(n) for n in names])
+
+    def chain_partials(self, flight: Flight, names: Sequence[str]) -> np.ndarray:
+        """d(names)/d(x) of a flight with sensitivity columns: the end values' derivatives
+        over the final state, the start state and the inputs (central differences of
+        :meth:`end_values`, no integration) times the integrated columns."""
+        xs = flight.sens_names
+        inputs = flight.inputs
+        ys, yf = flight.y[flight.bvp_record].copy(), flight.y[-1].copy()
+        G = np.zeros((len(names), len(xs)))
+        for y, S, which in ((yf, flight.sens, "final"), (ys, flight.sens_start, "start")):
+            if S is None:
+                continue
+            for s in range(NY):
+                if not np.any(S[s]):
+                    continue
+                h = 1e-7 * max(abs(y[s]), _group_norm(y, s), 1e-300)
+                yp, ym = y.copy(), y.copy()
+                yp[s] += h
+                ym[s] -= h
+                if which == "final":
+                    d = (self.end_values(flight, names, inputs, ys, yp) - self.end_values(flight, names, inputs, ys, ym))
+                else:
+                    d = (self.end_values(flight, names, inputs, yp, yf) - self.end_values(flight, names, inputs, ym, yf))
+                G += np.outer(d / (2 * h), S[s])
+        for j, x in enumerate(xs):  # what the inputs do after the flight (v_r, v_l in eqs. (62), (70))
+            h = self._step(x, inputs[x])
+            up, dn = dict(inputs), dict(inputs)
+            up[x] += h
+            dn[x] -= h
+            G[:, j] += (self.end_values(flight, names, up, ys, yf) - self.end_values(flight, names, dn, ys, yf)) / (2 * h)
+        return G
+
+    # -- sphere-of-influence origin shifts (l. 981, fig. 1(b)) --------------------------------
+    def _centred(self, inputs: Mapping[str, float], center: str) -> Mapping[str, float]:
+        """The inputs a stage packs its parameters from, with the origin an origin shift moved to."""
+        from ..ephemerides import NBODY_INDEX
+
+        if center == self.case.central_body:
+            return inputs
+        return {**inputs, "origin.body": float(NBODY_INDEX[center])}
+
+    def _dominant(self, slot, center: str, inputs, t: float, y: np.ndarray) -> str:
+        """The new origin at a crossing: the body entered, or, leaving the central body's
+        sphere, the listed body with the smallest sphere of influence that holds the vehicle."""
+        from ..constants import BODIES
+
+        bodies = self._shift_bodies()
+        entered = bodies[slot.decl.index]
+        if entered != center:
+            return entered
+        t_abs = inputs.get("epoch", 0.0) + t
+        inside = [b for b in bodies if b != center and
+                  np.linalg.norm(y[IR:IR + 3] - self.body_state(b, center, t_abs)[:3]) < BODIES[b][1]]
+        return min(inside, key=lambda b: BODIES[b][1]) if inside else "sun"
+
+    def _shift_bodies(self) -> tuple[str, ...]:
+        force = next(f for f in self.composer.forces if f.name == "n-body")
+        return force.plugin.body_list(self.case.central_body)
+
+    def _origin_shift(self, dyn, ys, k, t, p_old, d, work, inputs, old: str, new: str) -> np.ndarray:
+        """Translate the state from ``old``'s centre to ``new``'s at t (axes kept, costates
+        unchanged: the map has the identity as its Jacobian) and return the new parameter
+        vector. The sensitivity columns jump as at any state-dependent switch with a
+        time-dependent map y+ = y- - E(t) (E the new centre about the old):
+        S+ = S- + (f+ - f- - dh/dt) (grad g . S- + dg/dx) / g' + dh/dx,
+        g' = grad g . f- + dg/dt, dh/dt = -(V_E, A_E) (the saltation matrix of a translation);
+        dg/dx = dg/dt and dh/dx = dh/dt for the epoch's column, zero for the others."""
+        t_abs = inputs.get("epoch", 0.0) + t
+        E = self.body_state(new, old, t_abs)
+        dt = 10.0  # s: the centre's acceleration from its ephemeris velocity
+        A = (self.body_state(new, old, t_abs + dt)[3:] - self.body_state(new, old, t_abs - dt)[3:]) / (2 * dt)
+        m = dyn.module
+        y_minus = np.ascontiguousarray(ys[:NY]).copy()
+        p_new = dyn.pack(self._centred(inputs, new), y_minus)
+        core = dyn.structure.o_core
+        p_new[core:core + 2] = p_old[core:core + 2]  # the stage's mass floor, the epoch's column
+        ys[IR:IR + 3] -= E[:3]
+        ys[IV:IV + 3] -= E[3:]
+        if k:
+            rhs = m.compiled("rhs")
+            f_minus, f_plus = np.zeros(NY), np.zeros(NY)
+            rhs(t, y_minus, p_old, d, 0, f_minus, work)
+            rhs(t, np.ascontiguousarray(ys[:NY]), p_new, d, 0, f_plus, work)
+            j = int(self.records.counters[L.C_EVENT])
+            g_y, g_t = self._event_gradient(m, j, t, y_minus, p_old, d, work)
+            gdot = float(g_y @ f_minus) + g_t
+            h_t = np.zeros(NY)
+            h_t[IR:IR + 3], h_t[IV:IV + 3] = -E[3:], -A
+            S = ys[NY:NY * (1 + k)].reshape(k, NY)
+            jump = f_plus - f_minus - h_t
+            je = int(p_old[core + 1])
+            for col in range(k):
+                # the epoch moves the planets under the event and the map: g and h depend on
+                # epoch + t, so d/d epoch adds g_t to the crossing and h_t to the state
+                direct = g_t if col == je else 0.0
+                S[col] += jump * ((float(g_y @ S[col]) + direct) / gdot)
+                if col == je:
+                    S[col] += h_t
+        return p_new
+
+    @staticmethod
+    def _event_gradient(m, j, t, y, p, d, work):
+        """dg/dy and dg/dt of event j by central differences of the compiled event function."""
+        g_y = np.zeros(NY)
+        for s in range(NY):
+            h = 1e-7 * max(abs(y[s]), _group_norm(y, s), 1e-12)
+            yp, ym = y.copy(), y.copy()
+            yp[s] += h
+            ym[s] -= h
+            g_y[s] = (m.event(j, t, yp, p, d, work) - m.event(j, t, ym, p, d, work)) / (2 * h)
+        h = 1.0
+        g_t = (m.event(j, t + h, y, p, d, work) - m.event(j, t - h, y, p, d, work)) / (2 * h)
+        return g_y, g_t
 
     # -- sensitivities of the cheap maps (initial state, stage entry) ---------------------
     @staticmethod

@@ -151,6 +151,10 @@ def scan(rhs, event, t, y, f0, h, t_new, y_new, p, d, w, nev, ev_kind, ev_dir, e
             tau = h
             if g0 < 0.0:
                 tau = locate(j, rhs, event, t, y, f0, h, g0, g1, p, d, w, A, c, b, K, ytmp, yt)
+            elif g0 == 0.0:
+                # the last step ended on the root itself (g exactly 0, not yet > 0): the
+                # change is due where this step starts, not a whole step later
+                tau = 0.0
         else:
             if not crossing(ev_dir[j], g0, g1):
                 continue

@@ -80,10 +80,14 @@ def _error(y0, y1, f0, f1, f2, h0, h1, simpson, n, grp_start, grp_len):
             s0 = base + grp_start[g]
             m = grp_len[g]
             s = 0.0
+            start = 0.0
             for i in range(s0, s0 + m):
                 s += y1[i] * y1[i]
+                start += y0[i] * y0[i]
             s = math.sqrt(s)
-            if not s > 0.0:
+            # a group that starts the step at zero (a sensitivity column born at this step,
+            # d lambda_m / d kappa_0 alone of eq. (78)) has no scale for a relative error yet
+            if not (s > 0.0 and start > 0.0):
                 continue
             for i in range(s0, s0 + m):
                 if simpson:
@@ -227,6 +231,13 @@ def _integrate(fp, ev_kind, ev_dir, ev_enable,
         t_new = t + hs
         hit, tau = E.scan(rhs, event, t, y, fcur, hs, t_new, ynew, p, d, w, nev, ev_kind, ev_dir,
                           ev_enable, g_prev, g_new, RK4_A, RK4_C, RK4_B, K, ytmp, yt)
+        if hit != E.NO_EVENT and phase == 0 and tau > 1e-6 * hs and 0.6 * tau > 1e-9 * max(abs(t), 1.0):
+            # an event inside the untested first step of a (re)start (at a stage start this
+            # is STEP, t_f/100 by default): its point would be as good as an untested step.
+            # Two equal steps past the event instead (0.6 of its time each: the root falls
+            # inside the second, not on its end), so that the pair's test passes on it.
+            h = 0.6 * tau
+            continue
         if hit != E.NO_EVENT and tau < hs * (1.0 - 1e-13):
             # advance the full vector (state and sensitivities) to the event
             _rk4(rhs, t, y, tau, p, d, k, w, n, ynew, fcur, k2, k3, k4, tmp)

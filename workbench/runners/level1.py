@@ -99,6 +99,20 @@ class Level1Problem:
         self.observer = observer
         self.should_stop = should_stop or (lambda: False)
         self.base_inputs = model.seed_costates(dict(case.inputs), self.names)
+        # EPHEM arrival (l. 1503): targets from the ephemeris at epoch + flight time. They move
+        # with X (epoch, flight time): Y is reported to the solver as y - (Y-bar(X) - Y-bar_0),
+        # so that its error and partials are those of the moving targets against fixed ones
+        self.arrival = spec.arrival
+        self.moving = [i for i, n in enumerate(self.outputs) if spec.arrival and n in spec.arrival.quantities]
+        if self.moving:
+            bar = model.arrival_targets(self.base_inputs)
+            for i in self.moving:
+                self.targets[i] = bar[self.outputs[i]]
+            pos = math.sqrt(sum(bar.get(a, 0.0) ** 2 for a in ("x", "y", "z")))
+            vel = math.sqrt(sum(bar.get(a, 0.0) ** 2 for a in ("vx", "vy", "vz")))
+            for i in self.moving:  # eq. (94)'s spirit for vectors: the body's distance and speed
+                if spec.match[i].weight is None:
+                    self.weights[i] = vel if self.outputs[i].startswith("v") else pos
         self.trajectories = 0
         self.rhs_evaluations = 0
         self.steps = 0
@@ -152,12 +166,23 @@ class Level1Problem:
         differences of its acceleration otherwise)."""
         if self.spec.partials == "finite-difference":
             return False
-        ok = all(Q.get(n).kind == "state" and not Q.get(n).time_like for n in self.outputs)
+        single = len(self.case.stages) == 1
+        # end values: state quantities of the final state, and (single-stage flights) the
+        # vehicle quantities of the two ends (mass budget, transversality conditions (70))
+        ok = all((Q.get(n).kind == "state" and not Q.get(n).time_like) or (Q.get(n).kind == "vehicle" and single)
+                 for n in self.outputs)
         last = f"stage[{len(self.case.stages)}].duration"
         ok = ok and all(not n.endswith(".duration") or n == last for n in self.names)
-        # the capture's inputs act after the flight (eq. (62)), and the parameters of force
-        # terms live in p, outside the sensitivity columns
-        ok = ok and not any(n.startswith(("capture.", "forces.")) for n in self.names)
+        # the parameters of force terms live in p, outside the sensitivity columns; the
+        # capture's inputs act after the flight (eq. (62)) and enter through the end values
+        ok = ok and not any(n.startswith("forces.") for n in self.names)
+        ok = ok and (single or not any(n.startswith("capture.") for n in self.names))
+        # orbit elements integrate no variational equations (non-variational problems, l. 1019)
+        ok = ok and getattr(self.model.composer.formulation, "cartesian", True)
+        # the epoch also moves the planets of the force terms: each must give its epoch derivative
+        ok = ok and ("epoch" not in self.names or all(
+            getattr(c.kernels, "time_partial", None) is not None or "t" not in c.kernels.depends
+            for sd in self.model.dynamics for c in (pl.c for pl in sd.structure.forces)))
         if self.spec.partials == "integrated" and not ok:
             from ..errors import WorkbenchError
 
@@ -206,7 +231,47 @@ class Level1Problem:
                 y = np.array([flight.value(n) for n in self.outputs])
             except NUMERICAL_FAULTS as exc:  # an end value that cannot be formed: a failed flight
                 flight.ok, flight.message = False, f"numerical fault in the end values ({fault_text(exc)})"
+        flight.achieved = y
+        if self.moving and flight.ok:
+            bar = self._moving_targets(flight, self.inputs(x))
+            y = y.copy()
+            for i in self.moving:
+                y[i] += self.targets[i] - bar[self.outputs[i]]
         return flight, y
+
+    def _moving_targets(self, flight, inputs, epoch_shift=0.0, time_shift=0.0) -> dict:
+        """The EPHEM targets of a flight (about its final centre, at its final time)."""
+        shifted = dict(inputs)
+        shifted["epoch"] = inputs["epoch"] + epoch_shift
+        return self.model.arrival_targets(shifted, flight.final_center or None, flight.final_t + time_shift)
+
+    def reported(self, ev: Evaluation) -> tuple[dict, dict]:
+        """(achieved, targets) of an evaluation as reports show them: the values reached and,
+        with EPHEM's moving targets, the targets of that flight (not the fixed ones the solver
+        is handed)."""
+        achieved = dict(zip(self.outputs, map(float, getattr(ev.flight, "achieved", ev.y))))
+        targets = dict(zip(self.outputs, map(float, self.targets)))
+        if self.moving and ev.flight.ok:
+            targets.update(self._moving_targets(ev.flight, ev.flight.inputs))
+        return achieved, targets
+
+    def _moving_partials(self, flight) -> np.ndarray:
+        """dY-bar/dX of the moving targets: through the epoch and the flight time only."""
+        D = np.zeros((len(self.outputs), len(self.names)))
+        inputs = flight.inputs
+        for j, name in enumerate(self.names):
+            if name == "epoch":
+                shift = ("epoch_shift",)
+            elif name.endswith(".duration"):
+                shift = ("time_shift",)
+            else:
+                continue
+            h = 60.0  # s
+            plus = self._moving_targets(flight, inputs, **{shift[0]: h})
+            minus = self._moving_targets(flight, inputs, **{shift[0]: -h})
+            for i in self.moving:
+                D[i, j] = (plus[self.outputs[i]] - minus[self.outputs[i]]) / (2 * h)
+        return D
 
     def evaluate(self, x, partials: bool = False, flag: str = "", record: bool = True,
                  defer: bool = False) -> Evaluation:
@@ -237,10 +302,11 @@ class Level1Problem:
             G = self._finite_difference_G(x, y, tau)
         rec = None
         if record:
+            shown = getattr(flight, "achieved", y)  # the values reached (moving targets: not y - shift)
             rec = RunRecord(len(self.records) + 1, flag if partials or flag in ("E", "P") else "",
                             flight.switches, tau, flight.final_t,
-                            dict(zip(self.names, map(float, x))), dict(zip(self.outputs, map(float, y))),
-                            self.trajectories)
+                            dict(zip(self.names, map(float, x))), dict(zip(self.outputs, map(float, shown))),
+                            self.trajectories, tuple(flight.shifts))
             self.records.append(rec)
             if self.observer and not defer:
                 self.observer(rec)
@@ -261,8 +327,18 @@ class Level1Problem:
             self.best = ev
 
     def _integrated_G(self, flight: Flight) -> np.ndarray:
+        """G from the sensitivity columns: the gradients of the end conditions on the final
+        state, and for the vehicle quantities (eqs. (70a)-(70d)) and the capture's modified
+        arrival velocity (eq. (62), the jump of eq. (86)) the chain through both ends of the
+        trajectory and the inputs (:meth:`FlightModel.chain_partials`)."""
         S = flight.sens  # (NY, n): d y_final / d x_j
-        return np.array([flight.gradient(n) @ S for n in self.outputs])
+        capture_x = any(n.startswith("capture.") for n in self.names)
+        chained = [n for n in self.outputs if Q.get(n).kind == "vehicle" or (capture_x and flight.arrival_speed)]
+        C = dict(zip(chained, self.model.chain_partials(flight, chained))) if chained else {}
+        G = np.array([C[n] if n in C else flight.gradient(n) @ S for n in self.outputs])
+        if self.moving:
+            G -= self._moving_partials(flight)
+        return G
 
     def _finite_difference_G(self, x, y, tau) -> np.ndarray:
         """Eq. (80) with perturbations that adapt to the response (l. 706-708).
@@ -367,7 +443,9 @@ def result_of(problem: Level1Problem, case: Case, mode: str, status: str, messag
                     if problem.names else {})
     if best is not None:
         result.solution = dict(zip(problem.names, map(float, best.x)))
-        result.achieved = dict(zip(problem.outputs, map(float, best.y)))
+        result.achieved, result.targets = problem.reported(best)
+        if problem.moving and result.setup:  # DESIRE as the solution's flight has it (EPHEM, l. 1503)
+            result.setup["targets"] = [result.targets[n] for n in problem.outputs]
         if not message:
             result.message = f"tau = {best.tau:.3g}"
     return result
