@@ -230,11 +230,94 @@ def q_lambda_r_z(t, y, c, p, o, d, od):
     return y[ILR + 2]
 
 
+# --- gradients of the state components: unit vectors (exact, and no differences to fly) -----
+@kernel
+def _unit(g, i):
+    _zero(g)
+    g[i] = 1.0
+
+
+@kernel
+def g_x(t, y, c, p, o, d, od, g):
+    _unit(g, IR)
+
+
+@kernel
+def g_y(t, y, c, p, o, d, od, g):
+    _unit(g, IR + 1)
+
+
+@kernel
+def g_z(t, y, c, p, o, d, od, g):
+    _unit(g, IR + 2)
+
+
+@kernel
+def g_vx(t, y, c, p, o, d, od, g):
+    _unit(g, IV)
+
+
+@kernel
+def g_vy(t, y, c, p, o, d, od, g):
+    _unit(g, IV + 1)
+
+
+@kernel
+def g_vz(t, y, c, p, o, d, od, g):
+    _unit(g, IV + 2)
+
+
+@kernel
+def g_mass(t, y, c, p, o, d, od, g):
+    _unit(g, IM)
+
+
+@kernel
+def g_lambda_m(t, y, c, p, o, d, od, g):
+    _unit(g, ILM)
+
+
+@kernel
+def g_lambda_v_x(t, y, c, p, o, d, od, g):
+    _unit(g, ILV)
+
+
+@kernel
+def g_lambda_v_y(t, y, c, p, o, d, od, g):
+    _unit(g, ILV + 1)
+
+
+@kernel
+def g_lambda_v_z(t, y, c, p, o, d, od, g):
+    _unit(g, ILV + 2)
+
+
+@kernel
+def g_lambda_r_x(t, y, c, p, o, d, od, g):
+    _unit(g, ILR)
+
+
+@kernel
+def g_lambda_r_y(t, y, c, p, o, d, od, g):
+    _unit(g, ILR + 1)
+
+
+@kernel
+def g_lambda_r_z(t, y, c, p, o, d, od, g):
+    _unit(g, ILR + 2)
+
+
 # --- thrust and loads, from the stage summary --------------------------------------------
 @kernel
 def q_engine(t, y, c, p, o, d, od):
     """1 while the engine is on (a thrust direction), 0 otherwise."""
     return 1.0 if (c[C_U] != 0.0 or c[C_U + 1] != 0.0 or c[C_U + 2] != 0.0) else 0.0
+
+
+@kernel
+def q_throttle(t, y, c, p, o, d, od):
+    """The engine factor: 1 or 0 with a bang-bang engine, u in [0, 1] with a smoothed throttle."""
+    return math.sqrt(c[C_U] ** 2 + c[C_U + 1] ** 2 + c[C_U + 2] ** 2)
 
 
 @kernel
@@ -301,18 +384,18 @@ QUANTITIES = (
        aliases=("path_angle",)),
     _q("theta", q_theta, "rad", "deg", "travel angle from the x axis, counting revolutions", "THETA, 485", 1.0,
        g_theta),
-    _q("x", q_x, "m", "m", "position, x component", "X, 487", 1e11),
-    _q("y", q_y, "m", "m", "position, y component", "Y, 488", 1e11),
-    _q("z", q_z, "m", "m", "position, z component", "Z, 489", 1e11),
-    _q("vx", q_vx, "m/s", "m/s", "velocity, x component", "VX, 490", 1e4),
-    _q("vy", q_vy, "m/s", "m/s", "velocity, y component", "VY, 491", 1e4),
-    _q("vz", q_vz, "m/s", "m/s", "velocity, z component", "VZ, 492", 1e4),
-    _q("mass", q_mass, "kg", "kg", "vehicle mass", "RMASS, 2159", 1e3),
+    _q("x", q_x, "m", "m", "position, x component", "X, 487", 1e11, g_x),
+    _q("y", q_y, "m", "m", "position, y component", "Y, 488", 1e11, g_y),
+    _q("z", q_z, "m", "m", "position, z component", "Z, 489", 1e11, g_z),
+    _q("vx", q_vx, "m/s", "m/s", "velocity, x component", "VX, 490", 1e4, g_vx),
+    _q("vy", q_vy, "m/s", "m/s", "velocity, y component", "VY, 491", 1e4, g_vy),
+    _q("vz", q_vz, "m/s", "m/s", "velocity, z component", "VZ, 492", 1e4, g_vz),
+    _q("mass", q_mass, "kg", "kg", "vehicle mass", "RMASS, 2159", 1e3, g_mass),
     _q("kappa", q_kappa, "1", "1", "switching function kappa = c lambda/m - lambda_m, eq. (47)", "CAPPA, 305", 10.0),
     _q("kappa_dot", q_kappa_dot, "1/s", "1/s", "rate of kappa, eq. (84)", "DCAPPA, 307", 1e-6),
     _q("energy", q_energy, "m^2/s^2", "m^2/s^2", "two-body energy per unit mass", "ENERGY, 462", 1e8),
     _q("lambda", q_lambda, "kg s/m", "kg s/m", "primer magnitude |Lambda|", "", 1.0),
-    _q("lambda_m", q_lambda_m, "1", "1", "mass adjoint lambda_m", "L7", 10.0),
+    _q("lambda_m", q_lambda_m, "1", "1", "mass adjoint lambda_m", "L7", 10.0, g_lambda_m),
     _q("psi", q_psi, "rad", "deg", "thrust (primer) angle from the x axis", "PSI, 342", 1.0),
     _q("psi_dot", q_psi_dot, "rad/s", "deg/s", "rate of the primer angle", "DPSI, 478", 1e-6),
     _q("altitude", q_altitude, "m", "m", "distance above the central body's reference radius", "ALT, 1263", 1e5),
@@ -324,15 +407,17 @@ QUANTITIES = (
        "(Lambda/lambda_m), z component: the flyby condition of eq. (69)", "", 0.1),
     _q("latitude", q_latitude, "rad", "deg", "geocentric latitude", "", 1.0),
     _q("longitude", q_longitude, "rad", "deg", "east longitude in the rotating (Earth-fixed) frame", "", 1.0),
-    _q("lambda_v.x", q_lambda_v_x, "kg s/m", "kg s/m", "primer vector Lambda, x component (L1)", "L1", 1.0),
-    _q("lambda_v.y", q_lambda_v_y, "kg s/m", "kg s/m", "primer vector Lambda, y component (L2)", "L2", 1.0),
-    _q("lambda_v.z", q_lambda_v_z, "kg s/m", "kg s/m", "primer vector Lambda, z component (L3)", "L3", 1.0),
-    _q("lambda_r.x", q_lambda_r_x, "kg/m", "kg/m", "position adjoint Lambda_r, x component (L4)", "L4", 1e-6),
-    _q("lambda_r.y", q_lambda_r_y, "kg/m", "kg/m", "position adjoint Lambda_r, y component (L5)", "L5", 1e-6),
-    _q("lambda_r.z", q_lambda_r_z, "kg/m", "kg/m", "position adjoint Lambda_r, z component (L6)", "L6", 1e-6),
+    _q("lambda_v.x", q_lambda_v_x, "kg s/m", "kg s/m", "primer vector Lambda, x component (L1)", "L1", 1.0, g_lambda_v_x),
+    _q("lambda_v.y", q_lambda_v_y, "kg s/m", "kg s/m", "primer vector Lambda, y component (L2)", "L2", 1.0, g_lambda_v_y),
+    _q("lambda_v.z", q_lambda_v_z, "kg s/m", "kg s/m", "primer vector Lambda, z component (L3)", "L3", 1.0, g_lambda_v_z),
+    _q("lambda_r.x", q_lambda_r_x, "kg/m", "kg/m", "position adjoint Lambda_r, x component (L4)", "L4", 1e-6, g_lambda_r_x),
+    _q("lambda_r.y", q_lambda_r_y, "kg/m", "kg/m", "position adjoint Lambda_r, y component (L5)", "L5", 1e-6, g_lambda_r_y),
+    _q("lambda_r.z", q_lambda_r_z, "kg/m", "kg/m", "position adjoint Lambda_r, z component (L6)", "L6", 1e-6, g_lambda_r_z),
     _q("thrust_angle", q_thrust_angle, "rad", "deg", "angle from the air-relative velocity to the thrust, "
        "signed about +z (eq. (43))", "ALFA", 1.0),
     _q("engine", q_engine, "1", "1", "engine indicator: 1 thrusting, 0 coasting (eq. (49))", "", 1.0),
+    _q("throttle", q_throttle, "1", "1", "engine throttle: 1 or 0 (eq. (49)), between them with a smoothed "
+       "throttle", "", 1.0),
     _q("thrust_acceleration", q_thrust_acceleration, "m/s^2", "m/s^2", "thrust acceleration a, eq. (40)",
        "PUSH", 10.0),
     _q("axial_load", q_axial_load, "1", "1", "thrust and aerodynamic acceleration along the vehicle axis, in g "

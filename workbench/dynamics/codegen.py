@@ -668,11 +668,21 @@ def digest(source: str, files) -> str:
     return h.hexdigest()[:20]
 
 
+# modules loaded in this process by (source, files): reading a flight's quantities asks for
+# its stage's module at every point, and the digest reads every kernel file
+_LOADED: dict[tuple, object] = {}
+
+
 def load(source: str, files):
     """Import the module for ``source`` from the cache folder (written once, atomically)."""
+    memo = (source, tuple(sorted(files)))
+    mod = _LOADED.get(memo)
+    if mod is not None:
+        return mod
     key = digest(source, files)
     name = f"wb_dynamics_{key}"
     if name in sys.modules:
+        _LOADED[memo] = sys.modules[name]
         return sys.modules[name]
     folder = cache_dir()
     folder.mkdir(parents=True, exist_ok=True)
@@ -690,4 +700,5 @@ def load(source: str, files):
     except BaseException:
         del sys.modules[name]
         raise
+    _LOADED[memo] = mod
     return mod
