@@ -24,6 +24,10 @@ force term (:class:`ForceKernels`)
 control law (:class:`ControlKernels`)
     ``direction(t, y, p, o, d, od) -> (ux, uy, uz)`` and optionally
     ``direction_jacobian(t, y, p, o, d, od, U)`` adding du/d(R, V, Lambda) to ``U[0:3, 0:9]``.
+    The engine is on or off by a slot of ``d`` (``engine_slot``), always on, or throttled:
+    ``throttle(t, y, p, o, d, od, h) -> (eps, deps_dh)`` with ``h`` the switching value
+    ``(f Lambda.u + lambda_m mdot) / |mdot0|`` (kappa of eq. (47) at constant flow); the
+    variational equations then carry ``d eps = deps_dh dh``.
 propulsion (:class:`PropulsionKernels`)
     ``thrust(t, y, p, o, d, od) -> (f, mdot)``: thrust acceleration F/m (m/s^2) and flow
     rate (kg/s, <= 0) at full throttle; optionally ``jacobian(..., G)`` adding their
@@ -94,6 +98,8 @@ class ControlKernels:
     depends: tuple[str, ...] = ("lambda",)  # of r, v, lambda, t
     engine_slot: int | None = None  # local slot of d holding the engine flag (None: always on)
     costates: bool = False  # integrate the adjoint equations on this stage
+    # a continuous throttle instead of the engine flag: (t, y, p, o, d, od, h) -> (eps, d eps/dh)
+    throttle: Callable | None = None
 
 
 @dataclass(frozen=True)

@@ -188,6 +188,10 @@ _inp("psi_dot0", "rad/s", "deg/s", "initial thrust-angle rate, eqs. (76)-(77)", 
 _inp("kappa0", "1", "1", "initial switching function, eq. (78)", "KAPPA, 345", 10.0)
 _inp("kappa_dot0", "1/s", "1/s", "initial switching-function rate, eqs. (76)-(77)", "DKAPPA, 346", 1e-6)
 _inp("lambda0", "kg s/m", "kg s/m", "initial primer magnitude (a scale factor)", "LAM, 357", 1.0)
+_inp("smoothing.epsilon", "1", "1", "smoothing parameter epsilon of the smoothed throttle (the homotopy's "
+     "continuation parameter; 0 is the bang-bang engine)", "", 1.0)
+_inp("smoothing.multiplier", "1", "1", "cost multiplier nu0 of the smoothed fuel-optimal problem: "
+     "lambda_m(t_f) = nu0", "", 1.0)
 
 # --- launch vehicles: Earth-fixed start, stage extras, atmospheric flight -----------------
 _EF = (("latitude", "rad", "deg", "launch-site north latitude phi (geocentric)", "LAT, 45", 1.0),

@@ -53,6 +53,9 @@ class StageSpec:
     alpha_table: tuple[float, ...] = ()
     # optimal steering restricted to a set of fixed angles (ALF, eqs. (50)-(52)), rad
     fixed_angles: tuple[float, ...] = ()
+    # optimal steering with coast arcs, the throttle smoothed ("log" or "quadratic"): the
+    # homotopy's problems (workbench.runners.homotopy); "" is the bang-bang engine
+    smoothing: str = ""
 
 
 @dataclass(frozen=True)

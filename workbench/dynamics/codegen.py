@@ -289,6 +289,32 @@ class _Writer:
         self.emit()
 
     # -- the right-hand side ------------------------------------------------------------
+    def engine(self, I):
+        """Lines setting the engine factor ``eps``, the direction ``dx, dyy, dz``, the thrust
+        direction ``u = eps (dx, dyy, dz)`` and the full-throttle ``f, mdot``.
+
+        ``eps`` is the control's discrete engine flag (or 1), or, for a control with a
+        ``throttle`` kernel, a continuous throttle of the switching value
+        ``hsw = (f Lambda.dir + lambda_m mdot) / |mdot0|`` (eq. (47)'s kappa for a constant
+        flow rate, kappa zeta(r) with solar power): then also ``eps_h = d eps / d hsw`` and
+        ``lamd = Lambda.dir`` for the variational equations."""
+        ctl, prop = self.s.control, self.s.propulsion
+        ck = ctl.c.kernels
+        direction = f"dx, dyy, dz = {self.ref(ck.direction)}(t, y, {self.ctx(ctl)})"
+        thrust = f"f, mdot = {self.ref(prop.c.kernels.thrust)}(t, y, {self.ctx(prop)})"
+        if ck.throttle is not None:
+            self.emit(f"{direction}\n{thrust}", I)
+            self.emit(f"lamd = y[{ILV}] * dx + y[{ILV + 1}] * dyy + y[{ILV + 2}] * dz", I)
+            self.emit(f"hsw = (f * lamd + y[{ILM}] * mdot) / (-y[{IMD}])", I)
+            self.emit(f"eps, eps_h = {self.ref(ck.throttle)}(t, y, {self.ctx(ctl)}, hsw)", I)
+            self.emit("u = (eps * dx, eps * dyy, eps * dz)", I)
+            return
+        if ck.engine_slot is not None:
+            self.emit(f"eps = float(d[{ctl.od + ck.engine_slot}])", I)
+        else:
+            self.emit("eps = 1.0", I)
+        self.emit(f"{direction}\nu = (eps * dx, eps * dyy, eps * dz)\n{thrust}", I)
+
     def rhs(self):
         """``_rhs`` (the state block) and ``_rhs_var`` (with k sensitivity columns): plain
         functions, compiled with the RHS signature on first use (:func:`compiled`), so that
@@ -298,7 +324,6 @@ class _Writer:
 
     def _rhs(self, name: str, variational: bool):
         s = self.s
-        ctl, prop = s.control, s.propulsion
         thrusting = s.thrusting
         self.emit(f"def {name}(t, y, p, d, k, dy, w):")
         I = 1  # noqa: E741
@@ -309,14 +334,7 @@ class _Writer:
             self.emit(f"{var} = {self.ref(pl.c.kernels.evaluate)}(t, y, p, {pl.o})", I)
             svc_var[id(pl.c)] = var
         if thrusting:
-            ck = ctl.c.kernels
-            if ck.engine_slot is not None:
-                self.emit(f"eps = float(d[{ctl.od + ck.engine_slot}])", I)
-            else:
-                self.emit("eps = 1.0", I)
-            self.emit(f"dx, dyy, dz = {self.ref(ck.direction)}(t, y, {self.ctx(ctl)})", I)
-            self.emit("u = (eps * dx, eps * dyy, eps * dz)", I)
-            self.emit(f"f, mdot = {self.ref(prop.c.kernels.thrust)}(t, y, {self.ctx(prop)})", I)
+            self.engine(I)
         else:
             self.emit("eps = 0.0\nu = (0.0, 0.0, 0.0)\nf = 0.0\nmdot = 0.0", I)
         self.emit("ax = 0.0\nay = 0.0\naz = 0.0", I)
@@ -389,8 +407,14 @@ class _Writer:
         I = 2  # noqa: E741
         self.emit(f"b = {NY} * (1 + j)", I)
         self.emit("\n".join(f"s{i} = y[b + {i}]" for i in range(NY)), I)
-        # du = eps U dz
-        if thrusting and us:
+        throttled = thrusting and s.control.c.kernels.throttle is not None
+        if throttled:
+            # du = eps U dz + dir deps, deps = eps_h dhsw: the throttle follows the state
+            for r in range(3):
+                terms = " + ".join(f"U[{r}, {c}] * s{_U_SLOT[c]}" for c in us) or "0.0"
+                self.emit(f"dd{r} = {terms}", I)
+        elif thrusting and us:
+            # du = eps U dz
             for r in range(3):
                 terms = " + ".join(f"U[{r}, {c}] * s{_U_SLOT[c]}" for c in us)
                 self.emit(f"du{r} = eps * ({terms})", I)
@@ -402,6 +426,12 @@ class _Writer:
             self.emit("dmd = " + " + ".join(f"G[1, {c}] * s{_Q_SLOT[c]}" for c in qs), I)
         else:
             self.emit("df = 0.0\ndmd = 0.0", I)
+        if throttled:
+            self.emit(f"dlamd = dx * s{ILV} + dyy * s{ILV + 1} + dz * s{ILV + 2} + y[{ILV}] * dd0 + "
+                      f"y[{ILV + 1}] * dd1 + y[{ILV + 2}] * dd2", I)
+            self.emit(f"deps = eps_h * (df * lamd + f * dlamd + s{ILM} * mdot + y[{ILM}] * dmd + hsw * s{IMD}) "
+                      f"/ (-y[{IMD}])", I)
+            self.emit("du0 = eps * dd0 + dx * deps\ndu1 = eps * dd1 + dyy * deps\ndu2 = eps * dd2 + dz * deps", I)
         zx = [z for z in zs_all if z < 7]
         zu = [z for z in zs_all if z >= 7]
         for r in range(3):
@@ -410,10 +440,13 @@ class _Writer:
                 terms.append(f"u[{r}] * df + f * du{r}")
             self.emit(f"dy[b + {IV + r}] = " + (" + ".join(terms) if terms else "0.0"), I)
         self.emit(f"dy[b + {IR}] = s{IV}\ndy[b + {IR + 1}] = s{IV + 1}\ndy[b + {IR + 2}] = s{IV + 2}", I)
-        self.emit(f"dy[b + {IM}] = eps * dmd\ndy[b + {IC}] = 0.0\ndy[b + {IMD}] = 0.0", I)
+        self.emit(f"dy[b + {IM}] = eps * dmd{' + deps * mdot' if throttled else ''}\ndy[b + {IC}] = 0.0\n"
+                  f"dy[b + {IMD}] = 0.0", I)
         if s.costates:
             zax = [z for z in zs_adj if z < 7]
             zau = [z for z in zs_adj if z >= 7]
+            # the variation of the flow term's weight eps lambda_m
+            dwm = f"(eps * s{ILM} + lm * deps)" if throttled else f"eps * s{ILM}"
             if thrusting:
                 self.emit(f"dlu = s{ILV} * u[0] + s{ILV + 1} * u[1] + s{ILV + 2} * u[2] + "
                           "L[0] * du0 + L[1] * du1 + L[2] * du2", I)
@@ -424,7 +457,7 @@ class _Writer:
                     terms += [f"HA[{r}, {z}] * du{z - 7}" for z in zau]
                     terms += [f"{JA}[{i}, {r}] * s{ILV + i}" for i in range(3)]
                 if thrusting and r in qs:  # q and z coincide on R, V, m
-                    terms.append(f"dlu * G[0, {r}] + eps * s{ILM} * G[1, {r}]")
+                    terms.append(f"dlu * G[0, {r}] + {dwm} * G[1, {r}]")
                     terms.append(" + ".join(f"HT[{r}, {c}] * s{_Q_SLOT[c]}" for c in qs))
                 self.emit(f"dh{r} = " + (" + ".join(terms) if terms else "0.0"), I)
             self.emit(f"dy[b + {ILV}] = -s{ILR} - dh3\ndy[b + {ILV + 1}] = -s{ILR + 1} - dh4\n"
@@ -432,7 +465,7 @@ class _Writer:
             self.emit(f"dy[b + {ILR}] = -dh0\ndy[b + {ILR + 1}] = -dh1\ndy[b + {ILR + 2}] = -dh2\n"
                       f"dy[b + {ILM}] = -dh6", I)
             if thrusting:
-                terms = ["dlu * G[0, 7]", f"eps * s{ILM} * G[1, 7]"]
+                terms = ["dlu * G[0, 7]", f"{dwm} * G[1, 7]"]
                 if 7 in qs:
                     terms.append(" + ".join(f"HT[7, {c}] * s{_Q_SLOT[c]}" for c in qs))
                 self.emit(f"dy[b + {ILC}] = -(" + " + ".join(terms) + ")", I)
@@ -450,12 +483,7 @@ class _Writer:
         for pl in s.services:
             self.emit(f"sv_{pl.ident} = {self.ref(pl.c.kernels.evaluate)}(t, y, p, {pl.o})", 1)
         if s.thrusting:
-            ck = s.control.c.kernels
-            self.emit(f"eps = float(d[{s.control.od + ck.engine_slot}])" if ck.engine_slot is not None
-                      else "eps = 1.0", 1)
-            self.emit(f"dx, dyy, dz = {self.ref(ck.direction)}(t, y, {self.ctx(s.control)})", 1)
-            self.emit("u = (eps * dx, eps * dyy, eps * dz)", 1)
-            self.emit(f"f, mdot = {self.ref(s.propulsion.c.kernels.thrust)}(t, y, {self.ctx(s.propulsion)})", 1)
+            self.engine(1)
         else:
             self.emit("eps = 0.0\nu = (0.0, 0.0, 0.0)\nf = 0.0\nmdot = 0.0", 1)
         self.emit(f"for i in range(3):\n    c[{C_U} + i] = u[i]\n    c[{C_THRUST} + i] = f * u[i]\n"

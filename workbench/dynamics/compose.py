@@ -14,6 +14,7 @@ stage                                     control plugin
 ========================================  ================
 ``steering: optimal``                     ``primer``
 ``steering: optimal`` + ``fixed_angles``  ``fixed-angles``
+a smoothed throttle (the homotopy)        ``primer-smoothed``
 ``steering: specified``                   ``specified``
 ``steering: specified`` + ``alpha_table`` ``alfcoe``
 ``steering: none``                        (no thrust)
@@ -52,7 +53,9 @@ def control_name(stage) -> str | None:
     if stage.steering == "none" or stage.thrust_input == "none":
         return None
     if stage.steering == "optimal":
-        return "fixed-angles" if stage.fixed_angles else "primer"
+        if stage.fixed_angles:
+            return "fixed-angles"
+        return "primer-smoothed" if stage.smoothing and stage.coast else "primer"
     return "alfcoe" if stage.alpha_table else "specified"
 
 
