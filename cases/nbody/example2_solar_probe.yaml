@@ -65,6 +65,8 @@ level1:
     primer_over_lambda_m.x: 0
     primer_over_lambda_m.y: 0
   tolerance: 1.0e-3          # TOLER
+  solver:
+    use: nbody-hybrid        # NBODY's iterator (the manual's run counts; the default is trust-region)
 
 output:
   interval: 100 d            # DELMAX = 8 640 000 s

@@ -72,6 +72,8 @@ level1:
     gamma: 0 deg
   optimize: [flow_rate, isp, launch_speed, retro_speed]   # OPTA, OPTC, OPTVB1, OPTVB2
   partials: finite-difference            # required by the transversality conditions (l. 710)
+  solver:
+    use: nbody-hybrid        # NBODY's iterator (the manual's run counts; the default is trust-region)
 
 output:
   interval: 400 d            # DELMAX = 3.456e7 s

@@ -68,6 +68,8 @@ level1:
     gamma: 0 deg
   tolerance: 1.0e-6          # level 1 solved tightly, so that Gamma(Z) is smooth for level 2
   maxnum: 6000               # MAXNUM: all trajectories of both levels
+  solver:
+    use: nbody-hybrid        # NBODY's iterator (the manual's run counts; the default is trust-region)
 
 level2:
   vary:                      # IAA = 408, 418, 429, 430, from the first guesses of the input

@@ -86,6 +86,8 @@ level1:
     v: 7643.8 m/s
     gamma: 0 deg
   tolerance: 1.0e-4
+  solver:
+    use: nbody-hybrid        # NBODY's iterator (the manual's run counts; the default is trust-region)
 
 output:
   interval: 100 s            # DELMAX

@@ -87,6 +87,8 @@ level1:
     v: 7643.8 m/s
     gamma: 0 deg
   tolerance: 1.0e-4
+  solver:
+    use: nbody-hybrid        # NBODY's iterator (the manual's run counts; the default is trust-region)
 
 level2:
   vary:                      # IAA = 48, 1

@@ -20,7 +20,9 @@ class NbodyHybrid:
       tau rises after falling, then the next variable; each cycle starts with increments
       reduced by ``search_shrink`` (flag E at the start of each search sequence).
     * The search yields to linear correction when tau < tau* or when it fails to halve
-      tau within 15 N trajectories (the 15N rule).
+      tau within 15 N trajectories (the 15N rule). Its increments are capped at
+      ``max_increment`` typical magnitudes of each variable (beyond NBODY, whose doubling
+      had no bound).
     * When both have failed in turn, linear correction runs with chi = 1 and no test as
       a last-ditch effort (flag P).
     """
@@ -32,12 +34,15 @@ class NbodyHybrid:
         Option("search_shrink", float, 0.3, low=1e-3, high=0.99, description="factor on the univariate "
                "increments after each full cycle"),
         Option("last_ditch_runs", int, 6, low=0, description="undamped Newton runs (flag P) before giving up"),
+        Option("max_increment", float, 1.0, low=1e-6, description="largest univariate increment, in typical "
+               "magnitudes of the variable (the case's canonical units; NBODY's doubling had no cap)"),
     )
 
-    def __init__(self, max_cutbacks=8, search_shrink=0.3, last_ditch_runs=6):
+    def __init__(self, max_cutbacks=8, search_shrink=0.3, last_ditch_runs=6, max_increment=1.0):
         self.max_cutbacks = max_cutbacks
         self.search_shrink = search_shrink
         self.last_ditch_runs = last_ditch_runs
+        self.max_increment = max_increment
 
     def solve(self, problem, x0):
         tol, erstar = problem.spec.tolerance, problem.spec.erstar
@@ -47,6 +52,7 @@ class NbodyHybrid:
             return SolverOutcome(False, f"the first trajectory failed: {ev.flight.message}", ev)
         steps = np.array([problem.spec.search_step * (abs(v) if v != 0 else
                           problem_scale(problem, j)) for j, v in enumerate(x0)])
+        cap = self.max_increment * problem.variable_scales(x0)
         failed_newton = failed_search = False
         while True:
             if ev.tau < tol:
@@ -55,7 +61,7 @@ class NbodyHybrid:
                 return self._last_ditch(problem, ev, tol)
             if (ev.tau > erstar and not failed_search) or failed_newton:
                 flown = problem.trajectories
-                ev, improved_enough = self._search(problem, ev, steps, erstar)
+                ev, improved_enough = self._search(problem, ev, steps, erstar, cap)
                 # a search that could fly nothing new (its increments vanished) has failed too
                 failed_search = not improved_enough or problem.trajectories == flown
                 failed_newton = False
@@ -98,7 +104,7 @@ class NbodyHybrid:
             chi *= 0.5
         return ev, False
 
-    def _search(self, problem, ev, steps, erstar):
+    def _search(self, problem, ev, steps, erstar, cap):
         """Univariate search (the routine level 2 shares, l. 1143); returns (best evaluation,
         halved tau within 15N or reached tau*)."""
         start_tau = ev.tau
@@ -114,7 +120,7 @@ class NbodyHybrid:
             tried = used[0]
             ev, reached = univariate_cycle(trial, ev, steps, lambda c, b: c.tau < b.tau,
                                            may_try=lambda: used[0] < budget, done=lambda b: b.tau < erstar,
-                                           skipped=problem.check)
+                                           skipped=problem.check, cap=cap)
             if reached:
                 return ev, True
             if used[0] == tried:

@@ -93,6 +93,38 @@ class MatchSpec:
     line: int | None = None
 
 
+# the level-1 solver of a case that names none: the globalized Newton method (NBODY's hybrid
+# iterator, ``nbody-hybrid``, is named by the cases that reproduce the manual's runs)
+DEFAULT_SOLVER = "trust-region"
+
+
+@dataclass(frozen=True)
+class StartSpec:
+    """How ``costates: auto`` finds the costates (``level1.start``, beyond NBODY).
+
+    ``method``: ``homotopy`` (the smoothing homotopy from normalized starts, taken in turn
+    until one converges), ``multistart`` (``samples`` normalized random starts solved on
+    the exact problem, ranked by ``criterion``) or ``both`` (every start through the
+    homotopy, ranked). The starts are drawn on the unit sphere of the costates in the
+    case's canonical units with the generator seeded by ``seed``; ``workers`` processes
+    solve them (None: one per CPU, 1: in this process). ``smoothing`` is the penalty of the
+    smoothed throttle and ``epsilon`` the value the continuation from ``epsilon_start`` ends at,
+    before the exact switches. The converged starts are ranked by ``criterion`` (largest
+    first, or smallest with ``maximize: false``)."""
+
+    method: str = "both"
+    samples: int = 8
+    seed: int = 0
+    workers: int | None = None
+    smoothing: str = "log"
+    epsilon: float = 1e-6
+    epsilon_start: float = 1.0
+    criterion: str = "payload_ratio"
+    maximize: bool = True  # the best start has the largest criterion (False: the smallest)
+    solver: PluginUse = field(default_factory=lambda: PluginUse(DEFAULT_SOLVER))  # of the starts' problems
+    line: int | None = None
+
+
 @dataclass(frozen=True)
 class Level1Spec:
     preset: int  # NBODY NOPT: 0 free, 1 Cartesian rendezvous, 2 polar rendezvous, 6/7 free
@@ -104,12 +136,14 @@ class Level1Spec:
     partials: str = "auto"  # auto | integrated | finite-difference
     perturbation: float = -1e-4  # PERTNR: relative step of finite-difference partials
     search_step: float = -1e-2  # PERTEN: relative initial step of the univariate search
-    solver: PluginUse = field(default_factory=lambda: PluginUse("nbody-hybrid"))
+    solver: PluginUse = field(default_factory=lambda: PluginUse(DEFAULT_SOLVER))
     nbvp: int | None = None  # NBVP: the stage where the boundary-value problem (the costates)
     # starts; None: the first optimally steered stage (l. 1500)
     # OPTC, OPTA, OPTVB1, OPTVB2 as given (flow_rate, isp, launch_speed, retro_speed); their
     # (unknown, condition = 0) pairs are already in vary and match
     optimize: tuple[str, ...] = ()
+    # costates: auto: how the costates are found (None: the case gives them)
+    start: StartSpec | None = None
 
 
 @dataclass(frozen=True)

@@ -718,6 +718,9 @@ class _Converter:
         self.targets = tuple(t for t in targets if t)
         match = {}
         self.put(l1 + ("match",), match)
+        # NBODY's level 1 is its hybrid iterator (the case format's default is trust-region)
+        self.put(l1 + ("solver",), {"use": "nbody-hybrid"}, comment="NBODY's iterator: univariate search + damped "
+                 "Newton (l. 846-890)")
         n_opt = len(optimize)
         for i in range(1, max(len(targets), len(s.array("DESIRE")), len(s.array("WEIGHT"))) + 1):
             desire, weight = s.get("DESIRE", i), s.get("WEIGHT", i)

@@ -30,6 +30,8 @@ from ..engine.flight import Flight, FlightModel
 from ..registry import Registry
 from .faults import NUMERICAL_FAULTS, PluginFault, RunControl, fault_text, fly_guarded, guarded_plugin_call
 from .result import Result, RunRecord
+from ..engine.canonical import CanonicalUnits, costate_norm
+from .scaling import variable_scales
 
 TWO_PI = 2.0 * math.pi
 
@@ -75,6 +77,13 @@ class Stalled(RunControl):
 IDLE_LIMIT = 1000
 
 
+# outputs that are functions of the departure state alone (their partials need no
+# integration): the normalization of costates: auto
+DEPARTURE_OUTPUTS = ("costate_norm",)
+# inputs that are parameters of a control law (in p): their partials are differenced
+PARAMETER_PREFIXES = ("smoothing.",)
+
+
 def default_weight(q: Q.Quantity, target: float) -> float:
     """Eq. (94): w = y-bar if y-bar != 0; 1 if y-bar = 0; 360 deg for a zero path angle."""
     if target != 0.0:
@@ -105,12 +114,19 @@ class Level1Problem:
         self.records: list[RunRecord] = []
         self.first: Evaluation | None = None
         self.best: Evaluation | None = None
+        # parameters of the smoothed control live in p, outside the sensitivity columns: their
+        # columns of G are differenced while the others are integrated
+        self.differenced = [n for n in self.names if n.startswith(PARAMETER_PREFIXES)]
         self.integrated = self._integrated_partials_available()
         self._last: Evaluation | None = None  # the latest evaluation (a repeated X is not flown again)
         self.point_start = 0  # trajectories before the current point
         self.point_limit: int | None = None  # runs (one-line records) allowed for the current point
         self.point_records = 0  # records before the current point
         self._idle = 0  # search steps since the last trajectory (see check)
+        self._units = None
+        # a flight that passes below this distance from the central body fails (the starts
+        # of costates: auto: a random start can dive through the Sun, where Y(X) is chaotic)
+        self.min_radius: float | None = None
 
     # -- points of level 2 and sweeps -----------------------------------------------------
     def set_parameters(self, values) -> None:
@@ -152,9 +168,11 @@ class Level1Problem:
         differences of its acceleration otherwise)."""
         if self.spec.partials == "finite-difference":
             return False
-        ok = all(Q.get(n).kind == "state" and not Q.get(n).time_like for n in self.outputs)
+        ok = all((Q.get(n).kind == "state" and not Q.get(n).time_like) or n in DEPARTURE_OUTPUTS
+                 for n in self.outputs)
         last = f"stage[{len(self.case.stages)}].duration"
         ok = ok and all(not n.endswith(".duration") or n == last for n in self.names)
+        ok = ok and len(self.differenced) < len(self.names)
         # the capture's inputs act after the flight (eq. (62)), and the parameters of force
         # terms live in p, outside the sensitivity columns
         ok = ok and not any(n.startswith(("capture.", "forces.")) for n in self.names)
@@ -173,6 +191,17 @@ class Level1Problem:
         inp = dict(self.base_inputs)
         inp.update(zip(self.names, map(float, x)))
         return inp
+
+    def units(self):
+        """The case's canonical units (:class:`~.scaling.CanonicalUnits`), from its departure."""
+        if self._units is None:
+            self._units = CanonicalUnits.of(self.model, self.base_inputs)
+        return self._units
+
+    def variable_scales(self, x) -> np.ndarray:
+        """Typical magnitudes of the variables at X (SI; :func:`~.scaling.variable_scales`):
+        what a solver divides X by to work on variables of order one."""
+        return variable_scales(self.units(), self.names, x, self.base_inputs)
 
     def tau(self, y) -> float:
         """Eq. (93): sqrt(dY^T W^2 dY), W = diag(1/w)."""
@@ -201,6 +230,12 @@ class Level1Problem:
         self.rhs_evaluations += flight.rhs_evaluations
         self.steps += flight.steps
         y = np.full(len(self.outputs), np.nan)
+        if flight.ok and self.min_radius is not None:
+            r = np.sqrt(np.sum(flight.y[:, :3] ** 2, axis=1))
+            if np.min(r) < self.min_radius:
+                i = int(np.argmin(r))
+                flight.ok, flight.message = False, (f"the trajectory passes {r[i]:.4g} m from the central body's "
+                                                    f"centre (t = {flight.t[i]:.6g} s), inside its radius")
         if flight.ok:
             try:
                 y = np.array([flight.value(n) for n in self.outputs])
@@ -227,12 +262,15 @@ class Level1Problem:
             raise Faltered()
         G = None
         if partials and self.integrated:
-            flight, y = self._fly(x, self.names)
+            flight, y = self._fly(x, [n for n in self.names if n not in self.differenced])
             if flight.ok:
-                G = self._integrated_G(flight)
+                G = self._integrated_G(flight, x)
         else:
             flight, y = self._fly(x)
         tau = self.tau(y) if np.all(np.isfinite(y)) else math.inf
+        if G is not None and self.differenced and math.isfinite(tau):
+            cols = [self.names.index(n) for n in self.differenced]
+            G[:, cols] = self._finite_difference_G(x, y, tau, cols)[:, cols]
         if partials and not self.integrated and math.isfinite(tau):
             G = self._finite_difference_G(x, y, tau)
         rec = None
@@ -260,11 +298,35 @@ class Level1Problem:
         if self.best is None or ev.tau < self.best.tau:
             self.best = ev
 
-    def _integrated_G(self, flight: Flight) -> np.ndarray:
-        S = flight.sens  # (NY, n): d y_final / d x_j
-        return np.array([flight.gradient(n) @ S for n in self.outputs])
+    def _integrated_G(self, flight: Flight, x) -> np.ndarray:
+        """G from the sensitivity columns (d y_final / d x_j of the names flown with them);
+        the columns of :attr:`differenced` names are left 0 for the caller to fill."""
+        S = np.zeros((flight.sens.shape[0], len(self.names)))
+        for k, n in enumerate(flight.sens_names):
+            S[:, self.names.index(n)] = flight.sens[:, k]
+        return np.array([self._departure_row(n, x) if n in DEPARTURE_OUTPUTS else flight.gradient(n) @ S
+                         for n in self.outputs])
 
-    def _finite_difference_G(self, x, y, tau) -> np.ndarray:
+    def _departure_row(self, name: str, x) -> np.ndarray:
+        """d(output)/dX of an output that is a function of the departure state alone
+        (:data:`DEPARTURE_OUTPUTS`): central differences of the initial state, no integration."""
+        mu = self.model.environment(self.model._complete(self.inputs(x))).mu
+
+        def value(xv):
+            inputs = self.inputs(xv)
+            y0 = self.model.initial_state(inputs)
+            return costate_norm(CanonicalUnits.at(y0, mu), y0, inputs.get("smoothing.multiplier", 0.0))
+
+        h = 1e-6 * self.variable_scales(x)
+        row = np.empty(len(x))
+        for j in range(len(x)):
+            xp, xm = x.copy(), x.copy()
+            xp[j] += h[j]
+            xm[j] -= h[j]
+            row[j] = (value(xp) - value(xm)) / (2.0 * h[j])
+        return row
+
+    def _finite_difference_G(self, x, y, tau, columns=None) -> np.ndarray:
         """Eq. (80) with perturbations that adapt to the response (l. 706-708).
 
         The step of x_j is PERTNR x_j (PERTNR = -1e-4; the quantity's typical scale when
@@ -276,7 +338,7 @@ class Level1Problem:
         """
         n = len(x)
         G = np.zeros((len(y), n))
-        for j in range(n):
+        for j in (range(n) if columns is None else columns):
             scale = abs(x[j]) if x[j] != 0.0 else Q.get(self.names[j]).scale
             dx = self.spec.perturbation * scale
             for attempt in range(4):
@@ -374,8 +436,20 @@ def result_of(problem: Level1Problem, case: Case, mode: str, status: str, messag
 
 
 def run_level1(case: Case, registry: Registry, observer=None, should_stop=None) -> Result:
-    """Solve the case's level-1 problem with its solver plugin."""
+    """Solve the case's level-1 problem with its solver plugin (from normalized starts with
+    ``costates: auto``, :mod:`.multistart`)."""
+    if case.level1.start is not None:
+        from .multistart import run_auto
+
+        return run_auto(case, registry, observer, should_stop)
     t0 = time.perf_counter()
+    problem, status, message = solve_case(case, registry, observer, should_stop)
+    return result_of(problem, case, "level1", status, message, t0)
+
+
+def solve_case(case: Case, registry: Registry, observer=None, should_stop=None):
+    """Build and solve a case's level-1 problem from its own X: (problem, status, message);
+    MAXNUM, a stop request and a plugin's fault end as a status."""
     _, problem, solver = build(case, registry, observer, should_stop)
     try:
         status, message = solve(problem, solver, problem.x0())
@@ -385,4 +459,4 @@ def run_level1(case: Case, registry: Registry, observer=None, should_stop=None) 
         status, message = "cancelled", "cancelled; the best trajectory is kept"
     except PluginFault as exc:
         status, message = "failed", f"{exc}{_best_tau(problem)}"
-    return result_of(problem, case, "level1", status, message, t0)
+    return problem, status, message

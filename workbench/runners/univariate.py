@@ -10,6 +10,7 @@ eq. (134) for level 2).
 
 from __future__ import annotations
 
+import math
 from typing import Callable
 
 import numpy as np
@@ -18,7 +19,7 @@ import numpy as np
 def univariate_cycle(trial: Callable, best, steps: np.ndarray, better: Callable[[object, object], bool],
                      point: Callable = lambda e: e.x, may_try: Callable[[], bool] = lambda: True,
                      done: Callable[[object], bool] = lambda b: False,
-                     skipped: Callable[[], None] = lambda: None):
+                     skipped: Callable[[], None] = lambda: None, cap: np.ndarray | None = None):
     """One cycle of the univariate search over every variable in turn.
 
     For variable j the increment ``steps[j]`` is tried; while the candidate is ``better``
@@ -36,6 +37,10 @@ def univariate_cycle(trial: Callable, best, steps: np.ndarray, better: Callable[
     search step that tries nothing, where the caller honours a stop request and counts
     steps (Level1Problem.check), since no trajectory flies to do it.
 
+    ``cap`` (per variable) bounds the increments: an increment that would double past it
+    stays at it (the search then walks in steps of ``cap``), so an improving direction can
+    never carry a variable off to 1e14 in a few dozen doublings.
+
     Returns (best, ended_by_done).
     """
     for j in range(len(steps)):
@@ -52,6 +57,8 @@ def univariate_cycle(trial: Callable, best, steps: np.ndarray, better: Callable[
             if cand is not None and better(cand, best):
                 moved = point(cand)
                 s = 2.0 * s if np.array_equal(moved, x) else 2.0 * (moved[j] - base[j])
+                if cap is not None and abs(s) > cap[j]:
+                    s = math.copysign(cap[j], s)
                 best = cand
                 turned = True
                 if done(best):

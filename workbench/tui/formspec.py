@@ -15,6 +15,7 @@ import yaml
 
 from .. import quantities as Q
 from ..case.loader import PRESETS
+from ..case.model import DEFAULT_SOLVER
 from ..errors import WorkbenchError
 from . import yamledit
 
@@ -187,7 +188,9 @@ def build(text: str, registry, case=None) -> list[Section]:
 
     cost = _get(data, "costates", default={}) or {}
     sec = Section("Costates")
-    if isinstance(cost, dict) and any(k in cost for k in ("psi0", "psi_dot0", "kappa0", "kappa_dot0", "lambda0")):
+    if cost == "auto":
+        pass  # level1.start finds them: nothing to enter (the YAML editor sets the start)
+    elif isinstance(cost, dict) and any(k in cost for k in ("psi0", "psi_dot0", "kappa0", "kappa_dot0", "lambda0")):
         for k in ("psi0", "psi_dot0", "kappa0", "kappa_dot0", "lambda0"):
             sec.fields.append(b.quantity_field(("costates", k), k, k))
     else:
@@ -256,7 +259,7 @@ def _level1(b, l1, n_stages, case) -> list[Section]:
                                choices=tuple(n for n in names if n not in extra)))
 
     solver = Section("Solver")
-    b.plugin(solver, ("level1", "solver"), "solvers", "solver", "nbody-hybrid")
+    b.plugin(solver, ("level1", "solver"), "solvers", "solver", DEFAULT_SOLVER)
     return [sec, targets, vary, solver]
 
 
