@@ -45,14 +45,19 @@ def trust_region_step(J: np.ndarray, r: np.ndarray, radius: float, rcond: float 
     U, S, Vt = np.linalg.svd(J, full_matrices=False)
     b = U.T @ r
     keep = S > rcond * (S[0] if S.size else 0.0)
+    S = np.where(keep, S, 0.0)  # the dropped directions take no part in the step
     coef = np.where(keep, b / np.where(keep, S, 1.0), 0.0)
     p = -(Vt.T @ coef)
+
+    def q_of(mu):
+        d = S * S + mu
+        return np.divide(S * b, d, out=np.zeros_like(d), where=d > 0.0), d
+
     norm = float(np.linalg.norm(p))
     if norm > radius:
         mu = 0.0
         for _ in range(60):
-            d = S * S + mu
-            q = S * b / d
+            q, d = q_of(mu)
             qn = float(np.linalg.norm(q))
             if qn <= 0.0:
                 break
@@ -61,11 +66,11 @@ def trust_region_step(J: np.ndarray, r: np.ndarray, radius: float, rcond: float 
             phi = 1.0 / qn - 1.0 / radius
             if abs(phi) < 1e-10 / radius:
                 break
-            dphi = float(np.sum(q * q / d)) / qn ** 3
+            dphi = float(np.sum(np.divide(q * q, d, out=np.zeros_like(d), where=d > 0.0))) / qn ** 3
             if not dphi > 0.0:
                 break
             mu = max(mu - phi / dphi, 0.0)
-        p = -(Vt.T @ (S * b / (S * S + mu)))
+        p = -(Vt.T @ q_of(mu)[0])
         pn = float(np.linalg.norm(p))
         if pn > radius and pn > 0.0:
             p *= radius / pn
