@@ -242,6 +242,20 @@ _veh("delta_v", "m/s", "m/s", "ideal velocity increment, sum over stages of c ln
      "DELV, 477", lambda f: f.delta_v, 1e4)
 
 
+def _costate_norm(flight) -> float:
+    from .engine.canonical import CanonicalUnits, costate_norm
+    from .kernels.layout import P_MU
+
+    y0 = flight.y[0]
+    return costate_norm(CanonicalUnits.at(y0, float(flight.params[0][P_MU])), y0,
+                        flight.inputs.get("smoothing.multiplier", 0.0))
+
+
+_veh("costate_norm", "1", "1", "size of the adjoint vector (Lambda, Lambda_r, lambda_m) at departure in "
+     "canonical units (M/V, M/L, 1; L = |R_0|, V = sqrt(mu/L), M = m_0), with the cost multiplier nu0 of "
+     "a smoothed problem: 1 on the unit sphere of costates: auto", "", _costate_norm)
+
+
 # --- electric spacecraft (workbench.engine.electric_vehicle; l. 1294-1357) -----------------
 _inp("electric.power", "W", "kW", "electric power at 1 AU P_r (stage 1's thrust input, eq. (7))",
      "POWER, 397", 1e4)

@@ -20,8 +20,8 @@ from ..yamlio import load as load_yaml
 from . import electric as electric_sections
 from . import launch
 from . import thrust_program
-from .model import (Case, EventSpec, Level1Spec, Level2Spec, Level2Variable, MatchSpec, PluginUse,
-                    StageSpec, SweepSpec)
+from .model import (DEFAULT_SOLVER, Case, EventSpec, Level1Spec, Level2Spec, Level2Variable, MatchSpec,
+                    PluginUse, StageSpec, StartSpec, SweepSpec)
 
 SCHEMA = 1
 PRESETS = {
@@ -316,16 +316,23 @@ def _case(data, marks, file, registry) -> Case:
                      f"({inputs['stage[1].duration']:g} s), got {init['earth_fixed']['vertical_rise']!r}")
 
     # --- costates ------------------------------------------------------------------
-    cost = ctx.mapping(data, "costates", "costates")
     direct_keys = ("lambda_v", "lambda_r", "lambda_m")
     alt_keys = ("psi0", "psi_dot0", "kappa0", "kappa_dot0", "lambda0")
-    ctx.known(cost, direct_keys + alt_keys, "costates")
     optimal = any(s.steering == "optimal" for s in stages)
+    auto = data.get("costates") == "auto"
+    if auto:
+        cost, form = _auto_costates(ctx, data, stages, alt_keys)
+    else:
+        if isinstance(data.get("costates"), str):
+            ctx.fail(data, "costates", "costates", f"expected a mapping (lambda_v, lambda_r, lambda_m, or "
+                     f"psi0, psi_dot0, kappa0, kappa_dot0, lambda0) or auto, got {data['costates']!r}")
+        cost = ctx.mapping(data, "costates", "costates")
+        ctx.known(cost, direct_keys + alt_keys, "costates")
+        form = "alternative" if any(k in cost for k in alt_keys) else "direct"
     if any(k in cost for k in alt_keys) and any(k in cost for k in direct_keys):
         ctx.fail(cost, None, "costates", "give either lambda_v/lambda_r/lambda_m (LAMDA) or the "
                  "alternative set psi0, psi_dot0, kappa0, kappa_dot0, lambda0 (eqs. 74-79), not both")
-    form = "alternative" if any(k in cost for k in alt_keys) else "direct"
-    if optimal and not cost:
+    if optimal and not cost and not auto:
         ctx.fail(data, None, "costates", "optimal steering needs initial costates: lambda_v, lambda_r, "
                  "lambda_m, or psi0, psi_dot0, kappa0, kappa_dot0, lambda0")
     if form == "direct":
@@ -335,7 +342,7 @@ def _case(data, marks, file, registry) -> Case:
             for ax, x in zip("xyz", vec):
                 inputs[f"{qname}.{ax}"] = x
         inputs["costate.lambda_m"] = ctx.number(cost, "lambda_m", "costates.lambda_m", "1", default=0.0)
-        if optimal and all(inputs[f"costate.lambda_v.{a}"] == 0.0 for a in "xyz"):
+        if optimal and all(inputs[f"costate.lambda_v.{a}"] == 0.0 for a in "xyz") and not auto:
             ctx.fail(cost, "lambda_v", "costates.lambda_v", "the primer vector must not be zero")
     else:
         if dims != 2:
@@ -373,7 +380,7 @@ def _case(data, marks, file, registry) -> Case:
     # --- level 1 --------------------------------------------------------------------
     level1 = None
     if "level1" in data:
-        level1 = _level1(ctx, data, dims, stages, form, registry, electric)
+        level1 = _level1(ctx, data, dims, stages, form, registry, electric, auto)
 
     # --- level 2 and sweeps -----------------------------------------------------------
     level2 = _level2(ctx, data, inputs, level1, registry) if "level2" in data else None
@@ -431,10 +438,66 @@ def preset_fill(nopt: int, dims: int) -> tuple[list[str], list[str]]:
     return list(vary), list(match)
 
 
-def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spec:
+def _auto_costates(ctx, data, stages, alt_keys) -> tuple[dict, str]:
+    """``costates: auto``: no costate input; level 1 finds them (``level1.start``). Their form
+    follows level1.vary (the alternative set if it names psi0, ...), the placeholders are
+    replaced by the starts. The costates must start at departure with a boundary-value
+    problem to find them."""
+    l1 = data.get("level1")
+    if not isinstance(l1, dict):
+        ctx.fail(data, "costates", "costates", "auto needs a level-1 problem (a level1 section): the costates "
+                 "are found by solving it")
+    first = next((s for s in stages if s.steering == "optimal"), None)
+    if first is None:
+        ctx.fail(data, "costates", "costates", "auto is for optimal steering (a stage with steering: optimal)")
+    nbvp = l1.get("nbvp", first.index)
+    if first.index != 1 or nbvp != 1:
+        ctx.fail(data, "costates", "costates", f"auto needs the costates to start at departure (stage 1 optimally "
+                 f"steered, level1.nbvp 1); here they start at stage {nbvp if first.index == 1 else first.index}")
+    vary = l1.get("vary") if isinstance(l1.get("vary"), list) else []
+    if any(str(v) in alt_keys for v in vary):
+        return {"lambda0": 1.0}, "alternative"
+    return {"lambda_v": [1.0, 0.0, 0.0]}, "direct"
+
+
+START_METHODS = ("homotopy", "multistart", "both")
+
+
+def _start(ctx, l1, auto, stages, registry) -> "StartSpec | None":
+    """``level1.start`` (with ``costates: auto``): method, samples, seed, workers, smoothing, epsilon."""
+    if "start" not in l1:
+        if not auto:
+            return None
+        solver = ctx.use({}, "solver", "level1.start.solver", "solvers", registry, default={"use": DEFAULT_SOLVER})
+        return StartSpec(solver=solver, line=ctx.marks.line(l1, None))
+    if not auto:
+        ctx.fail(l1, "start", "level1.start", "needs costates: auto (the starts replace given costates)")
+    st = ctx.mapping(l1, "start", "level1.start")
+    ctx.known(st, ("method", "samples", "seed", "workers", "smoothing", "epsilon", "epsilon_start", "criterion",
+                   "maximize", "solver"), "level1.start")
+    method = ctx.choice(st, "method", "level1.start.method", START_METHODS, "both")
+    samples = _whole(ctx, st, "samples", "level1.start.samples", 8)
+    seed = _whole(ctx, st, "seed", "level1.start.seed", 0, low=0)
+    workers = _whole(ctx, st, "workers", "level1.start.workers", None)
+    smoothing = ctx.choice(st, "smoothing", "level1.start.smoothing", ("log", "quadratic"), "log")
+    epsilon = ctx.number(st, "epsilon", "level1.start.epsilon", "1", low=0.0, strict_low=True, high=0.5,
+                         default=1e-6)
+    epsilon_start = ctx.number(st, "epsilon_start", "level1.start.epsilon_start", "1", low=epsilon, strict_low=True,
+                               default=max(1.0, 10.0 * epsilon))
+    criterion = _output_quantity(ctx, st, "criterion", "level1.start.criterion", "payload_ratio")
+    maximize = ctx.flag(st, "maximize", "level1.start.maximize", True)
+    solver = ctx.use(st, "solver", "level1.start.solver", "solvers", registry, default={"use": DEFAULT_SOLVER})
+    if method != "multistart" and not any(s.steering == "optimal" and s.coast for s in stages):
+        ctx.fail(st, "method", "level1.start.method", f"{method} smooths the engine switches, and no optimally "
+                 "steered stage has coast arcs (coast: true); use multistart")
+    return StartSpec(method, samples, seed, workers, smoothing, epsilon, epsilon_start, criterion, maximize, solver,
+                     ctx.marks.line(l1, "start"))
+
+
+def _level1(ctx, data, dims, stages, form, registry, electric=None, auto=False) -> Level1Spec:
     l1 = ctx.mapping(data, "level1", "level1")
     ctx.known(l1, ("preset", "nopt", "vary", "match", "tolerance", "erstar", "maxnum", "partials",
-                   "perturbation", "search_step", "solver", "nbvp", "optimize"), "level1")
+                   "perturbation", "search_step", "solver", "nbvp", "optimize", "start"), "level1")
     if "preset" in l1 and "nopt" in l1:
         ctx.fail(l1, "nopt", "level1.nopt", "give preset or nopt, not both")
     if "nopt" in l1:
@@ -526,7 +589,7 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spe
     if optimize and partials == "integrated":
         ctx.fail(l1, "partials", "level1.partials", "the transversality conditions of level1.optimize need "
                  "finite-difference partials (l. 710): give auto or finite-difference, got 'integrated'")
-    solver = ctx.use(l1, "solver", "level1.solver", "solvers", registry, default={"use": "nbody-hybrid"})
+    solver = ctx.use(l1, "solver", "level1.solver", "solvers", registry, default={"use": DEFAULT_SOLVER})
     maxnum = l1.get("maxnum", 500)
     if isinstance(maxnum, bool) or not isinstance(maxnum, int) or maxnum < 1:
         ctx.fail(l1, "maxnum", "level1.maxnum", f"expected a whole number >= 1, got {maxnum!r}")
@@ -537,7 +600,7 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None) -> Level1Spe
         maxnum=maxnum, partials=partials,
         perturbation=ctx.number(l1, "perturbation", "level1.perturbation", "1", default=-1e-4),
         search_step=ctx.number(l1, "search_step", "level1.search_step", "1", default=-1e-2),
-        solver=solver, nbvp=nbvp, optimize=optimize)
+        solver=solver, nbvp=nbvp, optimize=optimize, start=_start(ctx, l1, auto, stages, registry))
 
 
 def _optimize(ctx, l1, stages, electric, vary, matches) -> tuple[str, ...]:

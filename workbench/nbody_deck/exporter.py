@@ -304,6 +304,10 @@ def _initial_state(d):
 
 def _costates(d):
     c, inp = d.case, d.inputs
+    if c.level1 is not None and c.level1.start is not None:
+        d.note("costates", "costates: auto has no NBODY input (NBODY needs LAMDA or PS...): run the case and "
+               "write its solution's costates into the case")
+        return
     if c.costate_form == "alternative":
         if inp["psi0"] == 0.0:
             d.note("costates.psi0", "NBODY uses the alternative set only when PS != 0 (l. 1439)")

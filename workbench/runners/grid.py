@@ -46,6 +46,7 @@ from .level2 import optimizer_of
 from .points import extrapolate, points_result
 from .result import Result, SweepPoint
 from .sweep import continuation, make_runner, solve_point, z_names
+from .workers import become_worker
 
 
 @dataclass
@@ -348,40 +349,8 @@ def _pool(case: Case, registry: Registry, workers: int) -> _Pool:
 
 
 def _init_worker(case: Case, registry: Registry | None, parent: int) -> None:
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's: it stops the grid
-    # a forked worker inherits the parent's handlers (the CLI's stop request): a SIGTERM or
-    # SIGHUP sent to a worker must end it, as it ends any process
-    for name in ("SIGTERM", "SIGHUP"):
-        if hasattr(signal, name):
-            signal.signal(getattr(signal, name), signal.SIG_DFL)
-    _die_with_parent(parent)
+    become_worker(parent)
     registry = registry or default_registry()
     runner = make_runner(case, registry)
     optimizer = optimizer_of(registry, case.level2) if case.level2 else None
     _WORKER[_Pool.token] = (runner, optimizer)
-
-
-
-def _die_with_parent(parent: int) -> None:
-    """Workers never outlive the parent: on Linux the kernel kills a worker whose parent
-    dies (prctl PR_SET_PDEATHSIG), whatever killed the parent (SIGKILL included); elsewhere
-    a thread watches the parent's pid. A parent already gone ends the worker at once."""
-    if sys.platform.startswith("linux"):
-        try:
-            import ctypes
-
-            PR_SET_PDEATHSIG = 1
-            if ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL)) == 0:
-                if os.getppid() != parent:  # the parent died before prctl took effect
-                    os._exit(1)
-                return
-        except (OSError, AttributeError):
-            pass
-    import threading
-
-    def watch():
-        while os.getppid() == parent:
-            time.sleep(1.0)
-        os._exit(1)
-
-    threading.Thread(target=watch, name="parent-watch", daemon=True).start()

@@ -19,6 +19,15 @@ Contract (``workbench run CASE --json FILE``), stable keys:
 ``stages``        per stage: index, delta_v, mass_ratio, t_start, t_end
 ``timing``        wall_s, trajectories, rhs_evaluations, steps
 
+With ``costates: auto`` (``level1.start``):
+
+``start``         method, samples, seed, criterion, solved (starts that ran), converged,
+                  won (the index of the start whose solution is the result), optima (the
+                  distinct local optima: criterion, final_mass, payload_ratio, switches,
+                  starts), starts (per start: index, status, message, method, criterion,
+                  final_mass, payload_ratio, switches, tau, runs, trajectories, wall_s, and
+                  for the homotopy its steps, last epsilon and smoothed_final_mass)
+
 Level 2 and sweeps add:
 
 ``criterion``     {name, value, unit}: Gamma (IBB) of the final solution
@@ -156,6 +165,7 @@ class Result:
     points: list[SweepPoint] = field(default_factory=list)  # sweeps, grids, level 2
     sweep: dict = field(default_factory=dict)  # scheme, quantities, criterion
     criterion: dict = field(default_factory=dict)  # {name, value} (SI) of the final solution
+    start: dict = field(default_factory=dict)  # costates: auto: the method, the starts, which won, the optima
 
     @property
     def converged(self) -> bool:
@@ -201,6 +211,8 @@ class Result:
             out["criterion"] = dict(_valunit(name, self.criterion["value"]), name=name)
         if self.sweep:
             out["sweep"] = dict(self.sweep)
+        if self.start:
+            out["start"] = dict(self.start)
         if self.points or self.mode in ("sweep", "level2"):
             out["points"] = [p.to_json() for p in self.points]
         out["timing"] = {"wall_s": self.wall_s, "trajectories": self.trajectories,

@@ -1,0 +1,201 @@
+"""``costates: auto``: level 1 without any costate input (normalized starts, the smoothing
+homotopy, multi-start on a study executor), and the case syntax with its messages.
+
+Truth: the manual's Example 1 start problem (payload ratio 0.6285279, DELV 22769.807 m/s,
+l. 1748), the same 3-D rendezvous solved from given costates (the exact-switch solution
+the homotopy must reach), and the optimality of the result (the case's own level 1 at
+tau < TOLER with the exact switches).
+"""
+
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from workbench.case import load_case, loads_case
+from workbench.errors import CaseError
+from workbench.runners import run
+from workbench.runners.multistart import StartOutcome, distinct_optima, rank, run_auto
+
+ROOT = Path(__file__).resolve().parents[2]
+RENDEZVOUS = ROOT / "cases" / "rendezvous" / "earth_to_nea_3d.yaml"
+EXAMPLE1_AUTO = ROOT / "cases" / "nbody" / "example1_jupiter_rendezvous_start_auto.yaml"
+
+
+def with_start(case, **changes):
+    return replace(case, level1=replace(case.level1, start=replace(case.level1.start, **changes)))
+
+
+@pytest.fixture(scope="module")
+def rendezvous():
+    """The 3-D rendezvous, two seeded starts through the homotopy, in this process."""
+    case = with_start(load_case(RENDEZVOUS), samples=2, seed=0, workers=1)
+    return case, run(case)
+
+
+def test_the_rendezvous_is_solved_without_costates(rendezvous):
+    case, result = rendezvous
+    assert result.status == "converged", result.message
+    start = result.start
+    assert start["method"] == "both" and start["converged"] == 2 and start["won"] in (1, 2)
+    assert len(start["optima"]) == 1 and start["optima"][0]["switches"] == result.final_flight.switches
+    # the case's own problem (NOPT 1, exact switches) holds at its tolerance
+    assert result.achieved["x"] == pytest.approx(9.39730183e10, abs=1.5e11 * 1e-9 * 3)
+    assert result.achieved["vz"] == pytest.approx(2558.7992, abs=29784.69 * 1e-9 * 3)
+    assert set(result.solution) == set(case.level1.vary)
+
+
+def test_the_homotopy_ends_within_a_gram_of_the_exact_switches(rendezvous):
+    """At epsilon = 1e-6 the smoothed solution's final mass is within 1e-3 kg of the
+    exact-switch solution's (the issue's check; 2.9e-4 kg measured)."""
+    _, result = rendezvous
+    for s in result.start["starts"]:
+        assert s["status"] == "converged"
+        assert s["homotopy"]["epsilon"] == pytest.approx(1e-6)
+        assert abs(s["homotopy"]["smoothed_final_mass"] - s["final_mass"]) < 1e-3  # kg
+
+
+def test_the_solution_is_the_one_given_costates_give(rendezvous):
+    """The rendezvous solved as an ordinary case from the auto solution's costates (rounded
+    to 4 digits, as a user would copy them): the same trajectory, to 1 g of final mass."""
+    case, result = rendezvous
+    lv = [round(result.solution[f"costate.lambda_v.{a}"], 6) for a in "xyz"]
+    lr = [float(f"{result.solution[f'costate.lambda_r.{a}']:.4e}") for a in "xyz"]
+    lm = result.final_flight.inputs["costate.lambda_m"]
+    text = RENDEZVOUS.read_text().replace("costates: auto", f"costates:\n  lambda_v: {lv}\n  lambda_r: {lr}\n"
+                                          f"  lambda_m: {lm!r}")
+    given = run(loads_case(text, str(RENDEZVOUS)))
+    assert given.status == "converged"
+    assert given.headline()["final_mass"] == pytest.approx(result.headline()["final_mass"], abs=1e-3)
+
+
+def test_the_result_records_which_start_won(rendezvous):
+    import json
+
+    _, result = rendezvous
+    data = json.loads(result.json_text())
+    assert data["start"]["won"] == result.start["won"]
+    assert [s["index"] for s in data["start"]["starts"]] == [1, 2]
+    assert "won (both)" in data["message"]
+
+
+def test_example1_start_problem_without_lamda():
+    """Example 1's start problem from four seeded normalized starts: the manual's optimum,
+    payload ratio 0.6285279 and DELV 22769.807 m/s (l. 1748), two switches."""
+    result = run(load_case(EXAMPLE1_AUTO))
+    assert result.status == "converged", result.message
+    h = result.headline()
+    assert abs(h["payload_ratio"] - 0.6285279) < 2e-4
+    assert abs(h["delta_v"] - 22769.807) < 10.0  # m/s
+    assert result.final_flight.switches == 2
+    assert max(o["criterion"] for o in result.start["optima"]) == pytest.approx(h["payload_ratio"], abs=1e-6)
+
+
+def test_the_starts_are_independent_of_the_executor(rendezvous):
+    """A start is a pure function of (case, direction): two threads give the result of one
+    process, start by start."""
+    case, serial = rendezvous
+    with ThreadPoolExecutor(2) as pool:
+        pooled = run_auto(case, executor=pool)
+    assert pooled.start["won"] == serial.start["won"]
+    for a, b in zip(pooled.start["starts"], serial.start["starts"]):
+        assert a["final_mass"] == b["final_mass"] and a["runs"] == b["runs"]
+
+
+def test_multistart_on_the_exact_problem_with_a_process_pool():
+    """Multi-start (no smoothing) on the default process pool: each start reaches the exact
+    problem's solution, the same as the homotopy's (1 g)."""
+    case = with_start(load_case(RENDEZVOUS), method="multistart", samples=2, seed=0, workers=2)
+    result = run(case)
+    assert result.start["solved"] == 2
+    done = [s for s in result.start["starts"] if s["status"] == "converged"]
+    assert done, result.message
+    assert result.status == "converged"
+    assert result.headline()["final_mass"] == pytest.approx(837.1708, abs=1e-3)  # kg, the homotopy's (above)
+
+
+def test_distinct_optima_are_grouped_by_criterion_and_switches():
+    outs = [StartOutcome(1, "converged", "", "homotopy", criterion=0.4734653, switches=3),
+            StartOutcome(2, "converged", "", "homotopy", criterion=0.6285159, switches=2),
+            StartOutcome(3, "not-converged", "", "homotopy"),
+            StartOutcome(4, "converged", "", "homotopy", criterion=0.6285159 + 1e-9, switches=2)]
+    ranked = rank(outs, maximize=True)
+    assert [o.index for o in ranked] == [4, 2, 1]
+    optima = distinct_optima(ranked)
+    assert [(o["switches"], sorted(o["starts"])) for o in optima] == [(2, [2, 4]), (3, [1])]
+
+
+# --- the case syntax ---------------------------------------------------------------------
+def rendezvous_text(**replacements):
+    text = RENDEZVOUS.read_text()
+    for a, b in replacements.items():
+        assert a in text
+        text = text.replace(a, b)
+    return text
+
+
+def test_auto_with_its_defaults():
+    case = loads_case(rendezvous_text(), "r.yaml")
+    s = case.level1.start
+    assert (s.method, s.samples, s.seed, s.smoothing, s.epsilon, s.epsilon_start) == ("both", 8, 0, "log", 1e-6, 1.0)
+    assert s.solver.name == "trust-region" and case.costate_form == "direct"
+
+
+@pytest.mark.parametrize("old, new, where, says", [
+    ("costates: auto", "costates: automatic", "r.yaml:36: costates:", "or auto, got 'automatic'"),
+    ("  tolerance: 1.0e-9", "  tolerance: 1.0e-9\n  start: {method: fastest}", "r.yaml:48: level1.start.method:",
+     "expected one of homotopy, multistart, both"),
+    ("  tolerance: 1.0e-9", "  tolerance: 1.0e-9\n  start: {samples: 0}", "r.yaml:48: level1.start.samples:",
+     "expected a whole number >= 1"),
+    ("  tolerance: 1.0e-9", "  tolerance: 1.0e-9\n  start: {epsilon: 2}", "r.yaml:48: level1.start.epsilon:",
+     "expected a value <= 0.5"),
+    ("  tolerance: 1.0e-9", "  tolerance: 1.0e-9\n  start: {seeds: 3}", "r.yaml:48: level1.start.seeds:",
+     "unknown key 'seeds'"),
+    ("      coast: true", "      coast: false", "r.yaml:48: level1.start.method:", "no optimally steered stage has coast"),
+])
+def test_bad_start_sections_are_located(old, new, where, says):
+    text = rendezvous_text(**{old: new})
+    if "coast: false" in new:
+        text = text.replace("  tolerance: 1.0e-9", "  tolerance: 1.0e-9\n  start: {method: homotopy}")
+    with pytest.raises(CaseError) as err:
+        loads_case(text, "r.yaml")
+    message = str(err.value)
+    assert message.startswith(where) and says in message, message
+
+
+def test_start_needs_auto_and_auto_needs_level1():
+    given = "costates:\n  lambda_v: [0.01, 0.02, 0.0]\n  lambda_r: [0, 0, 0]\n  lambda_m: 1"
+    with pytest.raises(CaseError, match=r"level1\.start: needs costates: auto"):
+        loads_case(rendezvous_text(**{"costates: auto": given, "  tolerance: 1.0e-9":
+                                      "  tolerance: 1.0e-9\n  start: {samples: 3}"}), "r.yaml")
+    text = RENDEZVOUS.read_text().split("\nlevel1:")[0]
+    with pytest.raises(CaseError, match=r"costates: auto needs a level-1 problem"):
+        loads_case(text, "r.yaml")
+
+
+def test_directions_are_uniform_on_the_sphere():
+    """The starts' directions: unit vectors whose mean over many draws is near 0 and whose
+    components have variance 1/n (uniform on S^(n-1))."""
+    from workbench.engine.flight import FlightModel
+    from workbench.runners.starts import CostateStarts
+
+    case = load_case(RENDEZVOUS)
+    space = CostateStarts(case, FlightModel(case))
+    d = space.draw(np.random.default_rng(0), 4000)
+    assert np.allclose(np.linalg.norm(d, axis=1), 1.0)
+    assert np.all(np.abs(d.mean(axis=0)) < 0.05)
+    assert np.allclose(d.var(axis=0), 1.0 / d.shape[1], rtol=0.1)
+
+
+def test_the_starts_run_on_a_dask_cluster(rendezvous):
+    """Any concurrent.futures.Executor serves: a local Dask cluster's (DESIGN.md sec. 6),
+    with the same starts' outcomes as one process."""
+    distributed = pytest.importorskip("distributed")
+    case, serial = rendezvous
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
+                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+        result = run_auto(case, executor=client.get_executor())
+    assert result.status == "converged"
+    assert [s["final_mass"] for s in result.start["starts"]] == [s["final_mass"] for s in serial.start["starts"]]

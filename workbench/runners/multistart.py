@@ -1,0 +1,437 @@
+"""``costates: auto``: a level-1 problem solved without any costate input.
+
+``level1.start`` (:class:`~workbench.case.model.StartSpec`) chooses the method:
+
+* ``multistart``: ``samples`` normalized random starts (:mod:`.starts`), each solved on the
+  exact problem by the case's solver;
+* ``homotopy``: the smoothing homotopy (:mod:`.homotopy`) from the first start, then from
+  the next while none has converged (``samples`` tries at most);
+* ``both``: every start through the homotopy.
+
+The starts of ``multistart`` and ``both`` run on a study executor: any
+``concurrent.futures.Executor`` (a process pool by default, ``workers`` processes; a
+``dask.distributed`` client's ``get_executor()`` on a cluster), since each start is the
+pure function :func:`solve_start` of a picklable :class:`StartTask` (the case and the
+start's direction) that builds what it needs itself. The converged starts are ranked by
+the criterion; the distinct local optima (criterion and number of switches) are reported
+with the starts that found each. The best one is then solved as the case's own level-1
+problem (its solver, its costate parameterization, the exact switches), which makes the
+result: its records and trajectory are the case's, and ``result.start`` records the method,
+which start won, every start's outcome and the optima.
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+import os
+import time
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass, field, replace
+from types import MappingProxyType
+
+import numpy as np
+
+from ..case.model import Case
+from ..engine.flight import FlightModel
+from ..registry import Registry, default_registry
+from ..report import g
+from .faults import NUMERICAL_FAULTS, PluginFault, fault_text
+from .grid import START_METHOD
+from .homotopy import HomotopyOutcome, continue_smoothing
+from .level1 import IDLE_LIMIT, BudgetExhausted, Cancelled, Stalled, result_of, solve_case
+from .points import PointRunner
+from .result import Result, SweepNote
+from .scaling import is_costate
+from .starts import MULTIPLIER, CostateStarts
+from .workers import become_worker
+
+
+
+@dataclass
+class StartTask:
+    """One start: what a worker needs (picklable)."""
+
+    case: Case
+    index: int
+    direction: np.ndarray  # unit vector of the free direct costates, canonical units
+    method: str  # "homotopy" (smoothing homotopy, then the exact switches) or "exact"
+    parent: int = 0  # the study's process (its workers set themselves up, :mod:`.workers`)
+
+
+@dataclass
+class StartOutcome:
+    index: int
+    status: str  # converged | not-converged | failed
+    message: str
+    method: str
+    inputs: dict = field(default_factory=dict)  # the case's own inputs of the solution (costates, other unknowns)
+    criterion: float = math.nan
+    final_mass: float = math.nan
+    payload_ratio: float = math.nan
+    switches: int = 0
+    tau: float = math.nan
+    runs: int = 0
+    trajectories: int = 0
+    rhs_evaluations: int = 0
+    steps: int = 0
+    wall_s: float = 0.0
+    homotopy_steps: int = 0
+    epsilon: float = math.nan  # the last epsilon of the homotopy
+    smoothed_final_mass: float = math.nan  # the final mass of the smoothed solution there, kg
+    flight: object = None  # the solution's trajectory (or the best one tried)
+
+    @property
+    def converged(self) -> bool:
+        return self.status == "converged"
+
+    def to_json(self) -> dict:
+        def num(v):
+            return v if isinstance(v, (int, float)) and math.isfinite(v) else None
+        out = {"index": self.index, "status": self.status, "message": self.message, "method": self.method,
+               "criterion": num(self.criterion), "final_mass": num(self.final_mass),
+               "payload_ratio": num(self.payload_ratio), "switches": self.switches, "tau": num(self.tau),
+               "runs": self.runs, "trajectories": self.trajectories, "wall_s": self.wall_s}
+        if self.method == "homotopy":
+            out["homotopy"] = {"steps": self.homotopy_steps, "epsilon": num(self.epsilon),
+                               "smoothed_final_mass": num(self.smoothed_final_mass)}
+        return out
+
+
+def solve_start(task: StartTask, registry: Registry | None = None, should_stop=None) -> StartOutcome:
+    """Solve one start (in a worker or in this process): the homotopy or the exact problem
+    in the gauge nu0 = 1 with coast arcs, the case's own problem without; never raises but
+    for a stop request (:class:`Cancelled`) and bad input."""
+    become_worker(task.parent)
+    t0 = time.perf_counter()
+    registry = registry or default_registry()
+    case = task.case
+    spec = case.level1.start
+    space = CostateStarts(case, FlightModel(case, registry))
+    out = StartOutcome(task.index, "not-converged", "", task.method)
+    runners: list[PointRunner] = []
+
+    def runner_of(c):
+        r = PointRunner(c, registry, None, should_stop, spec.criterion, maxnum=case.level1.maxnum)
+        r.problem.min_radius = r.model.environment(dict(c.inputs)).radius or None
+        runners.append(r)
+        return r
+
+    try:
+        if not space.gauged:
+            runner = runner_of(space.own_case(spec.solver))
+            start = space.direct_inputs(task.direction)
+            runner.problem.set_parameters(space.case_inputs(runner.model, start, neutral=True))
+        else:
+            if task.method == "homotopy":
+                start = _homotopy(space, spec, runner_of, task.direction, out)
+                if start is None:
+                    return _counted(out, runners, t0)
+            else:
+                start = space.direct_inputs(_flying(space, runner_of(space.gauge_case()), task.direction))
+            runner = runner_of(space.gauge_case())
+            runner.problem.set_parameters(start)
+        x = runner.problem.x0()
+        runner.start({}, first=True)
+        pt = runner.finish(x)
+        best = runner.problem.best
+        out.status, out.message = pt.status, pt.message
+        out.tau = best.tau if best is not None else math.nan
+        out.flight = best.flight if best is not None else None
+        if best is not None and math.isfinite(best.tau):
+            out.inputs = _case_inputs(space, runner, best.x)
+        if pt.converged:
+            f = pt.flight
+            out.criterion = f.value(spec.criterion)
+            out.final_mass, out.payload_ratio, out.switches = f.final_mass, f.payload_ratio, f.switches
+    except BudgetExhausted:
+        out.message = f"MAXNUM = {case.level1.maxnum} trajectories reached"
+    except Stalled:
+        out.message = f"stalled: {IDLE_LIMIT} search steps without a new trajectory"
+    except PluginFault as exc:
+        out.status, out.message = "failed", str(exc)
+    except NUMERICAL_FAULTS as exc:
+        out.status, out.message = "failed", f"numerical fault ({fault_text(exc)})"
+    return _counted(out, runners, t0)
+
+
+def _homotopy(space: CostateStarts, spec, runner_of, direction, out: StartOutcome) -> dict | None:
+    """The smoothing homotopy from a start: on the sphere of (costates, nu0) with the cost
+    multiplier free (Jiang, Baoyin and Li's normalization), and if that fails on the sphere
+    of the costates with nu0 = 1 (the throttle then bounded away from 0 and 1 at epsilon = 1,
+    which suits a strong engine on a long flight better: Example 1). Returns the exact
+    problem's start (direct costates on its unit sphere, the other unknowns), or None with
+    ``out`` saying why."""
+    n = len(space.direct)
+    message = ""
+    for free in (True, False):
+        d = np.array(direction[:n + int(free)], dtype=float)
+        d /= np.linalg.norm(d)
+        smooth = runner_of(space.gauge_case(spec.smoothing, multiplier=free))
+        try:
+            d = _flying(space, smooth, d)
+            start = space.direct_inputs(d)
+            smooth.problem.set_parameters(start)
+            h = continue_smoothing(smooth, spec)
+        except BudgetExhausted:  # each formulation has MAXNUM trajectories
+            h = HomotopyOutcome("not-converged", f"MAXNUM = {smooth.problem.spec.maxnum} trajectories reached")
+        except Stalled:
+            h = HomotopyOutcome("not-converged", f"stalled: {IDLE_LIMIT} search steps without a new trajectory")
+        out.homotopy_steps, out.epsilon, out.smoothed_final_mass = h.steps, h.epsilon, h.final_mass
+        if h.status == "converged":
+            values = dict(zip(smooth.problem.names, map(float, h.x)))
+            return {**{k: v for k, v in start.items() if k != MULTIPLIER}, **space.exact_start(smooth.model, values),
+                    **{k: values[k] for k in space.physical}}
+        message += f"{'; ' if message else ''}{'nu0 free' if free else 'nu0 = 1'}: {h.message}"
+        out.flight = smooth.problem.best.flight if smooth.problem.best else out.flight
+    out.message = f"homotopy: {message}"
+    return None
+
+
+def _case_inputs(space: CostateStarts, runner: PointRunner, x) -> dict:
+    """The case's own inputs (its costate parameterization, its other unknowns) at X of a
+    start's problem."""
+    values = dict(zip(runner.problem.names, map(float, x)))
+    if not space.gauged:  # the case's own problem: its variables, and the costates it holds
+        held = {n: v for n, v in runner.problem.base_inputs.items() if is_costate(n)}
+        return {**held, **values}
+    direct = {n: v for n, v in values.items() if n.startswith("costate.")}
+    out = space.case_inputs(runner.model, direct)
+    out.update({n: v for n, v in values.items() if not n.startswith("costate.")})
+    return out
+
+
+MAX_COASTING = 8  # the times a start may be moved toward coasting before it counts as failed
+
+
+def _flying(space: CostateStarts, runner: PointRunner, direction: np.ndarray) -> np.ndarray:
+    """The start's direction, or the direction moved toward coasting
+    (:meth:`CostateStarts.toward_coasting`) until its first trajectory flies; every trial
+    counts against MAXNUM."""
+    problem = runner.problem
+    trial = direction
+    for k in range(MAX_COASTING + 1):
+        problem.set_parameters(space.direct_inputs(trial))
+        ev = problem.evaluate(problem.x0(), record=False)
+        if math.isfinite(ev.tau):
+            return trial
+        trial = space.toward_coasting(direction, k + 1)
+    return direction
+
+
+def _counted(out: StartOutcome, runners, t0) -> StartOutcome:
+    for r in runners:
+        p = r.problem
+        out.runs += len(p.records)
+        out.trajectories += p.trajectories
+        out.rhs_evaluations += p.rhs_evaluations
+        out.steps += p.steps
+    out.wall_s = time.perf_counter() - t0
+    return out
+
+
+# --- the study ------------------------------------------------------------------------------
+class _Inline(Executor):
+    """Starts solved in this process, in the order submitted (``workers: 1``)."""
+
+    def __init__(self, registry, should_stop):
+        self.registry, self.should_stop = registry, should_stop
+
+    def submit(self, fn, *args, **kwargs):
+        f = Future()
+        try:
+            f.set_result(fn(*args, registry=self.registry, should_stop=self.should_stop))
+        except Cancelled:
+            raise
+        except BaseException as exc:  # noqa: BLE001 - delivered through the future, as a pool would
+            f.set_exception(exc)
+        return f
+
+
+def default_executor(workers: int, registry, should_stop) -> tuple[Executor, bool]:
+    """The study executor of ``workers`` processes (in this process for 1), and whether the
+    caller owns it (shuts it down)."""
+    if workers <= 1:
+        return _Inline(registry, should_stop), False
+    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context(START_METHOD)), True
+
+
+def run_starts(tasks: list[StartTask], executor: Executor, should_stop, on_done) -> tuple[list, str]:
+    """Submit every task, call ``on_done(outcome)`` as each ends; a stop request cancels the
+    starts not yet begun (those running finish). Returns (outcomes, why it stopped early)."""
+    futures = {executor.submit(solve_start, t): t for t in tasks}
+    outcomes, stopped = [], ""
+    try:
+        while futures:
+            done, _ = wait(list(futures), timeout=0.2, return_when=FIRST_COMPLETED)
+            for f in done:
+                task = futures.pop(f)
+                try:
+                    out = f.result()
+                except BrokenProcessPool:
+                    raise
+                except Cancelled:
+                    raise
+                except Exception as exc:  # noqa: BLE001 - the start failed; the study goes on
+                    out = StartOutcome(task.index, "failed", f"the start raised {fault_text(exc)}", task.method)
+                outcomes.append(out)
+                on_done(out)
+            if futures and should_stop():
+                for f in [f for f in futures if f.cancel()]:
+                    futures.pop(f)
+                stopped = "cancelled"
+    except BrokenProcessPool:
+        stopped = "a worker process died"
+        for f, task in futures.items():
+            outcomes.append(StartOutcome(task.index, "failed", stopped, task.method))
+    return outcomes, stopped
+
+
+def rank(outcomes: list[StartOutcome], maximize: bool) -> list[StartOutcome]:
+    """The converged starts, best criterion first (ties: the lower start index)."""
+    ok = [o for o in outcomes if o.converged and math.isfinite(o.criterion)]
+    return sorted(ok, key=lambda o: ((-o.criterion if maximize else o.criterion), o.index))
+
+
+def distinct_optima(ranked: list[StartOutcome], rel: float = 1e-6) -> list[dict]:
+    """Distinct local optima among converged starts: the same number of switches and a
+    criterion equal to ``rel`` (relative) are one optimum."""
+    optima: list[dict] = []
+    for o in ranked:
+        for opt in optima:
+            if opt["switches"] == o.switches and abs(opt["criterion"] - o.criterion) <= rel * max(abs(o.criterion), 1e-300):
+                opt["starts"].append(o.index)
+                break
+        else:
+            optima.append({"criterion": o.criterion, "final_mass": o.final_mass, "payload_ratio": o.payload_ratio,
+                           "switches": o.switches, "starts": [o.index], "inputs": dict(o.inputs)})
+    return optima
+
+
+def run_auto(case: Case, registry: Registry | None = None, observer=None, should_stop=None,
+             executor: Executor | None = None) -> Result:
+    """Solve the case's level-1 problem with ``costates: auto`` (see the module text)."""
+    t0 = time.perf_counter()
+    registry = registry or default_registry()
+    should_stop = should_stop or (lambda: False)
+    spec = case.level1.start
+    space = CostateStarts(case, FlightModel(case, registry))
+    method = {"homotopy": "homotopy", "both": "homotopy", "multistart": "exact"}[spec.method]
+    if not space.gauged:
+        method = "exact"  # no coast arcs: nothing to smooth (the loader refuses homotopy there)
+    directions = space.draw(np.random.default_rng(spec.seed), spec.samples, multiplier=method == "homotopy")
+    tasks = [StartTask(case, i + 1, d, method, os.getpid()) for i, d in enumerate(directions)]
+
+    def note(out: StartOutcome):
+        if observer is None:
+            return
+        text = (f"START {out.index} of {len(tasks)}: {out.status}"
+                + (f", {spec.criterion} = {g(out.criterion)}, {out.switches} switches" if out.converged else
+                   f" ({out.message})")
+                + (f"; homotopy {out.homotopy_steps} steps to epsilon = {out.epsilon:.3g}" if out.method == "homotopy"
+                   and out.homotopy_steps else "") + f"; {out.trajectories} trajectories, {out.wall_s:.2f} s")
+        observer(SweepNote(text))
+
+    outcomes, stopped = [], ""
+    if spec.method == "homotopy":  # one start after the other until one converges
+        for task in tasks:
+            if should_stop():
+                stopped = "cancelled"
+                break
+            try:
+                out = solve_start(task, registry, should_stop)
+            except Cancelled:
+                stopped = "cancelled"
+                break
+            outcomes.append(out)
+            note(out)
+            if out.converged:
+                break
+    else:
+        owned = executor is None
+        if owned:
+            workers = min(spec.workers or os.cpu_count() or 1, len(tasks))
+            executor, owned = default_executor(workers, registry, should_stop)
+        try:
+            outcomes, stopped = run_starts(tasks, executor, should_stop, note)
+        except Cancelled:
+            stopped = "cancelled"
+        finally:
+            if owned:
+                executor.shutdown(wait=True, cancel_futures=True)
+    outcomes.sort(key=lambda o: o.index)
+    ranked = rank(outcomes, spec.maximize)
+    optima = distinct_optima(ranked)
+    info = {"method": spec.method, "samples": spec.samples, "seed": spec.seed, "criterion": spec.criterion,
+            "solved": len(outcomes), "converged": len(ranked), "won": min(optima[0]["starts"]) if optima else None,
+            "optima": [{k: v for k, v in o.items() if k != "inputs"} for o in optima],
+            "starts": [o.to_json() for o in outcomes]}
+    counts = [sum(getattr(o, k) for o in outcomes) for k in ("trajectories", "rhs_evaluations", "steps")]
+    rescued = None
+    if not ranked and not stopped:
+        rescued = _rescue(space, outcomes, registry, observer, should_stop)
+    if rescued is not None:
+        won, problem, status, message = rescued
+        info["won"] = won.index
+        summary = (f"no start converged on its normalized problem; the case's own problem converged from the "
+                   f"closest, start {won.index} (tau = {won.tau:.3g} there)")
+        result = result_of(problem, space.own_case(), "level1", status, f"{message}; {summary}", t0)
+        return _finish(result, case, info, counts)
+    if not ranked:
+        best = min((o for o in outcomes if o.flight is not None and math.isfinite(o.tau)), key=lambda o: o.tau,
+                   default=None)
+        why = "cancelled" if stopped == "cancelled" else "not-converged"
+        message = (f"none of the {len(outcomes)} starts converged ({stopped or spec.method})"
+                   + (f"; the best, start {best.index}, ended at tau = {best.tau:.3g}: {best.message}; its "
+                      "trajectory is kept" if best else ""))
+        result = Result(status=why, message=message, case_name=case.name, case_file=case.file, mode="level1",
+                        trajectories=counts[0], rhs_evaluations=counts[1], steps=counts[2],
+                        wall_s=time.perf_counter() - t0, final_flight=best.flight if best else None)
+        result.start = info
+        return result
+    # the best optimum's lowest start: the criterion's last digits differ from start to start
+    won = next(o for o in ranked if o.index == min(optima[0]["starts"]))
+    # the winner as the case's own problem: its solver, its parameterization, exact switches
+    problem, status, message = _solve_own(space, won.inputs, registry, observer, should_stop)
+    summary = (f"start {won.index} of {len(tasks)} won ({spec.method}): {spec.criterion} = {g(won.criterion)}; "
+               f"{len(ranked)} of {len(outcomes)} starts converged, {len(optima)} distinct "
+               f"optim{'um' if len(optima) == 1 else 'a'}" + (f"; {stopped}" if stopped else ""))
+    result = result_of(problem, space.own_case(), "level1", status, f"{message}; {summary}", t0)
+    return _finish(result, case, info, counts)
+
+
+def _finish(result: Result, case: Case, info: dict, counts) -> Result:
+    """The case's result with every start's trajectories counted and the start record."""
+    result.case_file = case.file
+    result.trajectories += counts[0]
+    result.rhs_evaluations += counts[1]
+    result.steps += counts[2]
+    result.start = info
+    return result
+
+
+RESCUES = 3  # the closest unconverged starts tried as the case's own problem when none converged
+
+
+def _rescue(space: CostateStarts, outcomes, registry, observer, should_stop):
+    """No start converged: the case's own problem (its solver and all its unknowns: for
+    Example 3 the optimum vehicle parameters too) from the best points of the
+    :data:`RESCUES` starts that came closest. Returns (start, problem, status, message) of the
+    first that converges, or None."""
+    close = sorted((o for o in outcomes if o.inputs and math.isfinite(o.tau)), key=lambda o: o.tau)[:RESCUES]
+    for o in close:
+        if should_stop():
+            return None
+        problem, status, message = _solve_own(space, o.inputs, registry, observer, should_stop)
+        if status == "converged":
+            return o, problem, status, message
+    return None
+
+
+def _solve_own(space: CostateStarts, inputs: dict, registry, observer, should_stop):
+    """The case's own level-1 problem from ``inputs``: (problem, status, message)."""
+    own = space.own_case()
+    merged = dict(own.inputs)
+    merged.update(inputs)
+    return solve_case(replace(own, inputs=MappingProxyType(merged)), registry, observer, should_stop)
