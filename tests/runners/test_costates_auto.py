@@ -199,3 +199,20 @@ def test_the_starts_run_on_a_dask_cluster(rendezvous):
         result = run_auto(case, executor=client.get_executor())
     assert result.status == "converged"
     assert [s["final_mass"] for s in result.start["starts"]] == [s["final_mass"] for s in serial.start["starts"]]
+
+
+def test_a_sweep_starts_from_the_costates_auto_finds():
+    """costates: auto before a sweep: the start problem is solved first (Example 1's optimum,
+    0.6285279, l. 1748), then the sweep goes on from its solution (theta 138 -> 137 deg)."""
+    text = EXAMPLE1_AUTO.read_text().split("\noutput:")[0] + """
+sweep:
+  scheme: manual
+  quantity: target.theta
+  values: [137 deg]
+"""
+    result = run(loads_case(text, str(EXAMPLE1_AUTO)))
+    assert result.status == "converged", result.message
+    assert result.start["won"] is not None
+    first, second = result.points
+    assert abs(first.payload_ratio - 0.6285279) < 2e-4
+    assert second.converged and abs(second.payload_ratio - first.payload_ratio) < 0.02  # 0.62296 measured

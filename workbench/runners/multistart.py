@@ -435,3 +435,17 @@ def _solve_own(space: CostateStarts, inputs: dict, registry, observer, should_st
     merged = dict(own.inputs)
     merged.update(inputs)
     return solve_case(replace(own, inputs=MappingProxyType(merged)), registry, observer, should_stop)
+
+
+def resolve_costates(case: Case, registry: Registry | None = None, observer=None, should_stop=None):
+    """A level-2 or sweep case with ``costates: auto``: its level-1 start problem solved by
+    :func:`run_auto` first, then the case with the solution's costates (and level-1 X) as its
+    inputs. Returns (that case, None), or (None, the start problem's result) when it did not
+    converge."""
+    first = run_auto(replace(case, level2=None, sweep=None), registry, observer, should_stop)
+    if first.status != "converged" or first.final_flight is None:
+        return None, first
+    inputs = dict(case.inputs)
+    inputs.update({n: v for n, v in first.final_flight.inputs.items() if is_costate(n)})
+    inputs.update(first.solution)
+    return replace(case, inputs=MappingProxyType(inputs), level1=replace(case.level1, start=None)), first

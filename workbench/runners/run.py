@@ -34,8 +34,18 @@ def run(case: Case, registry: Registry | None = None, observer=None, should_stop
     t0 = time.perf_counter()
     registry = registry or default_registry()
     try:
+        start = None
+        if case.mode != "level1" and case.level1 is not None and case.level1.start is not None:
+            from .multistart import resolve_costates  # costates: auto, before level 2 or a sweep
+
+            case, start = resolve_costates(case, registry, observer, should_stop)
+            if case is None:
+                return start
         mode = registry.get("modes", case.mode)()
-        return mode.run(case, registry, observer, should_stop)
+        result = mode.run(case, registry, observer, should_stop)
+        if start is not None:
+            result.start = start.start
+        return result
     except WorkbenchError:
         raise
     except Exception as exc:  # noqa: BLE001 - a result with the reason, not a traceback
