@@ -216,3 +216,24 @@ sweep:
     first, second = result.points
     assert abs(first.payload_ratio - 0.6285279) < 2e-4
     assert second.converged and abs(second.payload_ratio - first.payload_ratio) < 0.02  # 0.62296 measured
+
+
+@pytest.mark.parametrize("integrator, tolerance", [
+    ("use: dp87\n    rtol: 1.0e-12\n    atol: 1.0e-12", 1e-10),
+    ("use: nbody-rk4\n    eref: 1.0e-5", 1e-8),   # the issue's EREF, partials out of the step test
+])
+def test_level1_converges_tightly_where_the_integrator_allows(rendezvous, integrator, tolerance):
+    """From the auto solution's costates rounded to 4 digits: tau below 1e-10 with RK8(7) at
+    1e-12, and below 1e-8 with NBODY's RK4 at EREF 1e-5, the partials out of the step test
+    (the issue reports "both schemes bogged down" at 1e-7 and tighter under NBODY's rule)."""
+    _, result = rendezvous
+    inputs = result.final_flight.inputs
+    lv = [float(f"{inputs[f'costate.lambda_v.{a}']:.4e}") for a in "xyz"]
+    lr = [float(f"{inputs[f'costate.lambda_r.{a}']:.4e}") for a in "xyz"]
+    text = RENDEZVOUS.read_text().replace("costates: auto", f"costates:\n  lambda_v: {lv}\n  lambda_r: {lr}\n"
+                                          f"  lambda_m: {inputs['costate.lambda_m']!r}")
+    text = text.replace("use: dp87\n    rtol: 1.0e-11\n    atol: 1.0e-11", integrator)
+    text = text.replace("  tolerance: 1.0e-9", f"  tolerance: {tolerance!r}")
+    given = run(loads_case(text, str(RENDEZVOUS)))
+    assert given.status == "converged", given.message
+    assert given.records[-1].error < tolerance
