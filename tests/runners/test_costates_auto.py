@@ -63,7 +63,7 @@ def test_the_solution_is_the_one_given_costates_give(rendezvous):
     case, result = rendezvous
     lv = [round(result.solution[f"costate.lambda_v.{a}"], 6) for a in "xyz"]
     lr = [float(f"{result.solution[f'costate.lambda_r.{a}']:.4e}") for a in "xyz"]
-    lm = result.final_flight.inputs["costate.lambda_m"]
+    lm = result.start["costates"]["costate.lambda_m"]
     text = RENDEZVOUS.read_text().replace("costates: auto", f"costates:\n  lambda_v: {lv}\n  lambda_r: {lr}\n"
                                           f"  lambda_m: {lm!r}")
     given = run(loads_case(text, str(RENDEZVOUS)))

@@ -402,8 +402,11 @@ def run_auto(case: Case, registry: Registry | None = None, observer=None, should
 
 
 def _finish(result: Result, case: Case, info: dict, counts) -> Result:
-    """The case's result with every start's trajectories counted and the start record."""
+    """The case's result with every start's trajectories counted and the start record (with
+    the costate inputs of the result, all of them: what a case would give to fly it)."""
     result.case_file = case.file
+    if result.final_flight is not None:
+        info["costates"] = {n: v for n, v in result.final_flight.inputs.items() if is_costate(n)}
     result.trajectories += counts[0]
     result.rhs_evaluations += counts[1]
     result.steps += counts[2]

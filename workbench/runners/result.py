@@ -22,9 +22,10 @@ Contract (``workbench run CASE --json FILE``), stable keys:
 With ``costates: auto`` (``level1.start``):
 
 ``start``         method, samples, seed, criterion, solved (starts that ran), converged,
-                  won (the index of the start whose solution is the result), optima (the
-                  distinct local optima: criterion, final_mass, payload_ratio, switches,
-                  starts), starts (per start: index, status, message, method, criterion,
+                  won (the index of the start whose solution is the result), costates
+                  (every costate input of the result, SI: what a case gives to fly it),
+                  optima (the distinct local optima: criterion, final_mass, payload_ratio,
+                  switches, starts), starts (per start: index, status, message, method, criterion,
                   final_mass, payload_ratio, switches, tau, runs, trajectories, wall_s, and
                   for the homotopy its steps, last epsilon and smoothed_final_mass)
 
