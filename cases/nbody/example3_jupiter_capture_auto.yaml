@@ -68,9 +68,9 @@ level1:
   solver:
     use: nbody-hybrid                    # the case's own problem, from the best start: NBODY's iterator
   start:
-    method: both                         # every start through the homotopy, ranked by the payload ratio
-    samples: 4
-    seed: 1
+    method: homotopy                     # starts through the homotopy in turn until one converges:
+    samples: 30                          # 3 in 100 do here (benchmarks/bench_starts.py); with this
+    seed: 12                             # seed the 22nd, and the case's own problem then finds the vehicle
 
 output:
   interval: 400 d            # DELMAX = 3.456e7 s

@@ -22,6 +22,7 @@ from workbench.runners.multistart import StartOutcome, distinct_optima, rank, ru
 ROOT = Path(__file__).resolve().parents[2]
 RENDEZVOUS = ROOT / "cases" / "rendezvous" / "earth_to_nea_3d.yaml"
 EXAMPLE1_AUTO = ROOT / "cases" / "nbody" / "example1_jupiter_rendezvous_start_auto.yaml"
+EXAMPLE3_AUTO = ROOT / "cases" / "nbody" / "example3_jupiter_capture_auto.yaml"
 
 
 def with_start(case, **changes):
@@ -78,7 +79,7 @@ def test_the_result_records_which_start_won(rendezvous):
     data = json.loads(result.json_text())
     assert data["start"]["won"] == result.start["won"]
     assert [s["index"] for s in data["start"]["starts"]] == [1, 2]
-    assert "won (both)" in data["message"]
+    assert "won (both;" in data["message"]
 
 
 def test_example1_start_problem_without_lamda():
@@ -91,6 +92,18 @@ def test_example1_start_problem_without_lamda():
     assert abs(h["delta_v"] - 22769.807) < 10.0  # m/s
     assert result.final_flight.switches == 2
     assert max(o["criterion"] for o in result.start["optima"]) == pytest.approx(h["payload_ratio"], abs=1e-6)
+
+
+def test_example3_optimum_without_the_alternative_set():
+    """Example 3 (seven variables, four transversality conditions) from normalized starts:
+    the homotopy on the costates with the vehicle at the case's first guesses, then the
+    case's own problem with NBODY's iterator: the manual's optimum, payload ratio 0.04976
+    and Isp 3100.2576 s (l. 2449-2501)."""
+    result = run(load_case(EXAMPLE3_AUTO))
+    assert result.status == "converged", result.message
+    assert abs(result.headline()["payload_ratio"] - 0.04976) < 5e-5
+    assert abs(result.solution["stage[1].isp"] - 3100.2576) < 1.0  # s
+    assert result.start["method"] == "homotopy" and result.start["converged"] == 1
 
 
 def test_the_starts_are_independent_of_the_executor(rendezvous):

@@ -57,7 +57,7 @@ class StartTask:
     index: int
     direction: np.ndarray  # unit vector of the free direct costates, canonical units
     method: str  # "homotopy" (smoothing homotopy, then the exact switches) or "exact"
-    parent: int = 0  # the study's process (its workers set themselves up, :mod:`.workers`)
+    parent: int | None = None  # the study's process (its workers set themselves up, :mod:`.workers`)
 
 
 @dataclass
@@ -103,7 +103,8 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
     """Solve one start (in a worker or in this process): the homotopy or the exact problem
     in the gauge nu0 = 1 with coast arcs, the case's own problem without; never raises but
     for a stop request (:class:`Cancelled`) and bad input."""
-    become_worker(task.parent)
+    if task.parent is not None:
+        become_worker(task.parent)
     t0 = time.perf_counter()
     registry = registry or default_registry()
     case = task.case
@@ -296,7 +297,8 @@ def rank(outcomes: list[StartOutcome], maximize: bool) -> list[StartOutcome]:
 
 def distinct_optima(ranked: list[StartOutcome], rel: float = 1e-6) -> list[dict]:
     """Distinct local optima among converged starts: the same number of switches and a
-    criterion equal to ``rel`` (relative) are one optimum."""
+    criterion equal to ``rel`` (relative; the solutions differ within the level-1 tolerance)
+    are one optimum."""
     optima: list[dict] = []
     for o in ranked:
         for opt in optima:
@@ -362,7 +364,7 @@ def run_auto(case: Case, registry: Registry | None = None, observer=None, should
                 executor.shutdown(wait=True, cancel_futures=True)
     outcomes.sort(key=lambda o: o.index)
     ranked = rank(outcomes, spec.maximize)
-    optima = distinct_optima(ranked)
+    optima = distinct_optima(ranked, rel=max(1e-6, 10.0 * case.level1.tolerance))
     info = {"method": spec.method, "samples": spec.samples, "seed": spec.seed, "criterion": spec.criterion,
             "solved": len(outcomes), "converged": len(ranked), "won": min(optima[0]["starts"]) if optima else None,
             "optima": [{k: v for k, v in o.items() if k != "inputs"} for o in optima],
@@ -394,7 +396,8 @@ def run_auto(case: Case, registry: Registry | None = None, observer=None, should
     won = next(o for o in ranked if o.index == min(optima[0]["starts"]))
     # the winner as the case's own problem: its solver, its parameterization, exact switches
     problem, status, message = _solve_own(space, won.inputs, registry, observer, should_stop)
-    summary = (f"start {won.index} of {len(tasks)} won ({spec.method}): {spec.criterion} = {g(won.criterion)}; "
+    summary = (f"start {won.index} of {len(tasks)} won ({spec.method}; {spec.criterion} = {g(won.criterion)} on the "
+               f"starts' problem); "
                f"{len(ranked)} of {len(outcomes)} starts converged, {len(optima)} distinct "
                f"optim{'um' if len(optima) == 1 else 'a'}" + (f"; {stopped}" if stopped else ""))
     result = result_of(problem, space.own_case(), "level1", status, f"{message}; {summary}", t0)
