@@ -22,6 +22,7 @@ from workbench.runners.multistart import StartOutcome, distinct_optima, rank, ru
 ROOT = Path(__file__).resolve().parents[2]
 RENDEZVOUS = ROOT / "cases" / "rendezvous" / "earth_to_nea_3d.yaml"
 EXAMPLE1_AUTO = ROOT / "cases" / "nbody" / "example1_jupiter_rendezvous_start_auto.yaml"
+EXAMPLE2_AUTO = ROOT / "cases" / "nbody" / "example2_solar_probe_auto.yaml"
 EXAMPLE3_AUTO = ROOT / "cases" / "nbody" / "example3_jupiter_capture_auto.yaml"
 
 
@@ -92,6 +93,19 @@ def test_example1_start_problem_without_lamda():
     assert abs(h["delta_v"] - 22769.807) < 10.0  # m/s
     assert result.final_flight.switches == 2
     assert max(o["criterion"] for o in result.start["optima"]) == pytest.approx(h["payload_ratio"], abs=1e-6)
+
+
+def test_example2_optimum_without_the_alternative_set():
+    """Example 2 (no coast arcs: multi-start on its own problem, psi0 and psi_dot0 from the
+    starts, the launch speed from the case's guess): the manual's solution, payload ratio
+    0.05638 accurate (0.056444 printed at TOLER 1e-3, l. 1938), psi0 near -88.27 deg."""
+    import math
+
+    result = run(load_case(EXAMPLE2_AUTO))
+    assert result.status == "converged", result.message
+    assert abs(result.headline()["payload_ratio"] - 0.05638) < 5e-5
+    assert abs(math.degrees(result.solution["psi0"]) + 88.27) < 2.0
+    assert result.start["converged"] >= 1 and len(result.start["optima"]) >= 1
 
 
 def test_example3_optimum_without_the_alternative_set():

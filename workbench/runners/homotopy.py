@@ -7,14 +7,16 @@ penalty weight epsilon; at epsilon = 1 the throttle is smooth and the problem is
 an energy-optimal one, whose basin is large), then continues in epsilon toward 0 and ends
 with the exact switches:
 
-1. the normalized problem (:mod:`.starts`: all direct costates, on the unit sphere) with
-   the smoothed throttle at epsilon = epsilon_start (1 by default), from the start;
+1. the normalized problem (:mod:`.starts`: all direct costates and the cost multiplier
+   nu0 on the unit sphere, or nu0 = 1) with the smoothed throttle at epsilon_start (1 by
+   default), from the start;
 2. the continuation epsilon(s) = epsilon_start (epsilon_end / epsilon_start)^s, s from 0
-   to 1 (uniform steps in log epsilon), by the sweep machinery (:func:`.sweep.continuation`): each step's X
-   extrapolated from the previous solutions, the step sized for a starting level-1 error
-   ``target_error``, cut back when the start is too far off or the iteration falters;
+   to 1 (uniform steps in log epsilon), by the sweep machinery
+   (:func:`.sweep.continuation`): each step's X extrapolated (quadratically, through the
+   last three solutions), the step sized for a starting level-1 error of 0.1, cut back
+   when the start error exceeds 0.5 or the iteration falters;
 3. the exact problem (the primer's switches located as events) from the last smoothed
-   solution.
+   solution, its costates scaled back onto their unit sphere (the same ray).
 
 The last smoothed solution and the exact one are both kept: their final masses differ by
 the penalty's effect, which vanishes with epsilon (the benchmark and the tests compare them).

@@ -100,8 +100,8 @@ class StartOutcome:
 
 
 def solve_start(task: StartTask, registry: Registry | None = None, should_stop=None) -> StartOutcome:
-    """Solve one start (in a worker or in this process): the homotopy or the exact problem
-    in the gauge nu0 = 1 with coast arcs, the case's own problem without; never raises but
+    """Solve one start (in a worker or in this process): the homotopy or the exact problem,
+    normalized, with coast arcs; the case's own problem without; never raises but
     for a stop request (:class:`Cancelled`) and bad input."""
     if task.parent is not None:
         become_worker(task.parent)
@@ -120,7 +120,7 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
         return r
 
     try:
-        if not space.gauged:
+        if not space.normalized:
             runner = runner_of(space.own_case(spec.solver))
             start = space.direct_inputs(task.direction)
             runner.problem.set_parameters(space.case_inputs(runner.model, start, neutral=True))
@@ -130,8 +130,8 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
                 if start is None:
                     return _counted(out, runners, t0)
             else:
-                start = space.direct_inputs(_flying(space, runner_of(space.gauge_case()), task.direction))
-            runner = runner_of(space.gauge_case())
+                start = space.direct_inputs(_flying(space, runner_of(space.normalized_case()), task.direction))
+            runner = runner_of(space.normalized_case())
             runner.problem.set_parameters(start)
         x = runner.problem.x0()
         runner.start({}, first=True)
@@ -169,7 +169,7 @@ def _homotopy(space: CostateStarts, spec, runner_of, direction, out: StartOutcom
     for free in (True, False):
         d = np.array(direction[:n + int(free)], dtype=float)
         d /= np.linalg.norm(d)
-        smooth = runner_of(space.gauge_case(spec.smoothing, multiplier=free))
+        smooth = runner_of(space.normalized_case(spec.smoothing, multiplier=free))
         try:
             d = _flying(space, smooth, d)
             start = space.direct_inputs(d)
@@ -194,7 +194,7 @@ def _case_inputs(space: CostateStarts, runner: PointRunner, x) -> dict:
     """The case's own inputs (its costate parameterization, its other unknowns) at X of a
     start's problem."""
     values = dict(zip(runner.problem.names, map(float, x)))
-    if not space.gauged:  # the case's own problem: its variables, and the costates it holds
+    if not space.normalized:  # the case's own problem: its variables, and the costates it holds
         held = {n: v for n, v in runner.problem.base_inputs.items() if is_costate(n)}
         return {**held, **values}
     direct = {n: v for n, v in values.items() if n.startswith("costate.")}
@@ -320,7 +320,7 @@ def run_auto(case: Case, registry: Registry | None = None, observer=None, should
     spec = case.level1.start
     space = CostateStarts(case, FlightModel(case, registry))
     method = {"homotopy": "homotopy", "both": "homotopy", "multistart": "exact"}[spec.method]
-    if not space.gauged:
+    if not space.normalized:
         method = "exact"  # no coast arcs: nothing to smooth (the loader refuses homotopy there)
     directions = space.draw(np.random.default_rng(spec.seed), spec.samples, multiplier=method == "homotopy")
     tasks = [StartTask(case, i + 1, d, method, os.getpid()) for i, d in enumerate(directions)]

@@ -8,14 +8,15 @@ sign). NBODY fixes the factor by holding one costate (lambda_m, or lambda_1 with
 arcs), which leaves the user to guess a value of the right size and sign. Here:
 
 * the starts are drawn uniformly on the unit sphere of the direct costates (Lambda,
-  Lambda_r, lambda_m) in the case's canonical units (:mod:`.scaling`: M/V, M/L and 1), so
-  every direction is equally likely and each component has the size the solutions have;
-* with coast arcs the factor is fixed by the cost multiplier instead,
-  nu0 = lambda_m(t_f) = 1 (the transversality condition of the free final mass with unit
-  weight on it), and all the direct costates are unknowns: the *gauge problem*
-  (:meth:`CostateStarts.gauge_case`), whose solution is the same trajectory as the case's
-  own. The smoothed problems of the homotopy (:mod:`.homotopy`) are posed in this gauge
-  (nu0 is their penalty's weight);
+  Lambda_r, lambda_m) in the case's canonical units (:mod:`workbench.engine.canonical`:
+  M/V, M/L and 1), so every direction is equally likely and each component has the size
+  the solutions have;
+* with coast arcs all the direct costates are unknowns and the factor is fixed by one more
+  end condition, ``costate_norm`` = 1: the *normalized problem*
+  (:meth:`CostateStarts.normalized_case`), whose solution flies the case's own trajectory.
+  The smoothed problems of the homotopy (:mod:`.homotopy`) add their cost multiplier nu0 to
+  the unknowns and to the norm, with the condition lambda_m(t_f) = nu0 (Jiang, Baoyin and
+  Li's normalization), or hold nu0 = 1;
 * without coast arcs lambda_m does not act on the trajectory, and the case's own problem
   (its parameterization: LAMDA with the thrust for lambda_1, or the alternative set with
   lambda0 = |Lambda| = 1) is solved from each start.
@@ -80,8 +81,8 @@ class CostateStarts:
         self.units = CanonicalUnits.of(model, dict(case.inputs))
 
     @property
-    def gauged(self) -> bool:
-        """Solved in the gauge nu0 = lambda_m(t_f) = 1 (coast arcs) rather than the case's own."""
+    def normalized(self) -> bool:
+        """Solved as the normalized problem (coast arcs) rather than the case's own."""
         return self.coast
 
     # -- drawing ----------------------------------------------------------------------------
@@ -125,7 +126,7 @@ class CostateStarts:
         return v / np.linalg.norm(v)
 
     # -- problems ---------------------------------------------------------------------------
-    def gauge_case(self, smoothing: str | None = None, epsilon: float = 1.0, multiplier: bool = True) -> Case:
+    def normalized_case(self, smoothing: str | None = None, epsilon: float = 1.0, multiplier: bool = True) -> Case:
         """The normalized problem: all free direct costates and the case's other unknowns
         (but the optimum vehicle parameters) for the case's end conditions (but their
         transversality conditions) and ``costate_norm`` = 1; with ``smoothing`` ("log" or
@@ -165,7 +166,7 @@ class CostateStarts:
     # -- conversions ------------------------------------------------------------------------
     def case_inputs(self, model, direct: dict, neutral: bool = False) -> dict:
         """The case's own costate inputs for the direct costates ``direct`` (SI) at the
-        departure of ``model`` (a flight model of the case or its gauge problem): the direct
+        departure of ``model`` (a flight model of the case or its normalized problem): the direct
         set itself, or the alternative set of eqs. (74)-(78) inverted. ``neutral``: the
         alternative costates the case does not vary keep their defaults (kappa0 = 0: without
         coast arcs lambda_m acts only as the flyby conditions' divisor)."""
