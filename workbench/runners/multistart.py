@@ -3,7 +3,7 @@
 ``level1.start`` (:class:`~workbench.case.model.StartSpec`) chooses the method:
 
 * ``multistart``: ``samples`` normalized random starts (:mod:`.starts`), each solved on the
-  exact problem by the case's solver;
+  exact problem by the starts' solver (``level1.start.solver``, trust-region by default);
 * ``homotopy``: the smoothing homotopy (:mod:`.homotopy`) from the first start, then from
   the next while none has converged (``samples`` tries at most);
 * ``both``: every start through the homotopy.
@@ -17,7 +17,9 @@ the criterion; the distinct local optima (criterion and number of switches) are 
 with the starts that found each. The best one is then solved as the case's own level-1
 problem (its solver, its costate parameterization, the exact switches), which makes the
 result: its records and trajectory are the case's, and ``result.start`` records the method,
-which start won, every start's outcome and the optima.
+which start won, every start's outcome and the optima. When no start converges, the closest
+three are tried as the case's own problem before the run ends not converged with the best
+trajectory kept.
 """
 
 from __future__ import annotations
@@ -46,7 +48,6 @@ from .result import Result, SweepNote
 from .scaling import is_costate
 from .starts import MULTIPLIER, CostateStarts
 from .workers import become_worker
-
 
 
 @dataclass
