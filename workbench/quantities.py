@@ -208,6 +208,10 @@ _inp("psi_dot0", "rad/s", "deg/s", "initial thrust-angle rate, eqs. (76)-(77)", 
 _inp("kappa0", "1", "1", "initial switching function, eq. (78)", "KAPPA, 345", 10.0)
 _inp("kappa_dot0", "1/s", "1/s", "initial switching-function rate, eqs. (76)-(77)", "DKAPPA, 346", 1e-6)
 _inp("lambda0", "kg s/m", "kg s/m", "initial primer magnitude (a scale factor)", "LAM, 357", 1.0)
+_inp("smoothing.epsilon", "1", "1", "smoothing parameter epsilon of the smoothed throttle (the homotopy's "
+     "continuation parameter; 0 is the bang-bang engine)", "", 1.0)
+_inp("smoothing.multiplier", "1", "1", "cost multiplier nu0 of the smoothed fuel-optimal problem: "
+     "lambda_m(t_f) = nu0", "", 1.0)
 
 # --- launch vehicles: Earth-fixed start, stage extras, atmospheric flight -----------------
 _EF = (("latitude", "rad", "deg", "launch-site north latitude phi (geocentric)", "LAT, 45", 1.0),
@@ -256,6 +260,20 @@ _veh("payload_ratio", "1", "1",
      lambda f: f.payload_ratio)
 _veh("delta_v", "m/s", "m/s", "ideal velocity increment, sum over stages of c ln(m_start/m_end)",
      "DELV, 477", lambda f: f.delta_v, 1e4)
+
+
+def _costate_norm(flight) -> float:
+    from .engine.canonical import CanonicalUnits, costate_norm
+    from .kernels.layout import P_MU
+
+    y0 = flight.y[0]
+    return costate_norm(CanonicalUnits.at(y0, float(flight.params[0][P_MU])), y0,
+                        flight.inputs.get("smoothing.multiplier", 0.0))
+
+
+_veh("costate_norm", "1", "1", "size of the adjoint vector (Lambda, Lambda_r, lambda_m) at departure in "
+     "canonical units (M/V, M/L, 1; L = |R_0|, V = sqrt(mu/L), M = m_0), with the cost multiplier nu0 of "
+     "a smoothed problem: 1 on the unit sphere of costates: auto", "", _costate_norm)
 
 
 # --- electric spacecraft (workbench.engine.electric_vehicle; l. 1294-1357) -----------------

@@ -73,6 +73,8 @@ level1:
   optimize: [flow_rate, isp, launch_speed, retro_speed]   # OPTA, OPTC, OPTVB1, OPTVB2
   partials: finite-difference            # as NBODY, whose transversality conditions needed them (l. 710);
                                          # auto integrates them: 4 runs, 4 trajectories
+  solver:
+    use: nbody-hybrid        # NBODY's iterator (the manual's run counts; the default is trust-region)
 
 output:
   interval: 400 d            # DELMAX = 3.456e7 s

@@ -38,7 +38,10 @@ BALLISTIC = FIXED.replace("      steering: optimal\n      alpha_reference: circu
 
 
 def _cases():
-    out = [(p.name, lambda p=p: load_case(p)) for p in sorted((ROOT / "cases" / "nbody").glob("*.yaml"))]
+    # every bundled case that gives its costates (a costates: auto case's are placeholders
+    # until its level 1 has found them)
+    paths = [p for p in sorted((ROOT / "cases" / "nbody").glob("*.yaml")) if "costates: auto" not in p.read_text()]
+    out = [(p.name, lambda p=p: load_case(p)) for p in paths]
     out.append(("alfcoe table", lambda: loads_case(TABLE.replace("REFERENCE", "circumferential"), "t.yaml")))
     out.append(("fixed angles", lambda: loads_case(FIXED, "f.yaml")))
     out.append(("no thrust", lambda: loads_case(BALLISTIC, "b.yaml")))

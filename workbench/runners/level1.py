@@ -30,6 +30,8 @@ from ..engine.flight import Flight, FlightModel
 from ..registry import Registry
 from .faults import NUMERICAL_FAULTS, PluginFault, RunControl, fault_text, fly_guarded, guarded_plugin_call
 from .result import Result, RunRecord
+from ..engine.canonical import CanonicalUnits, costate_norm
+from .scaling import variable_scales
 
 TWO_PI = 2.0 * math.pi
 
@@ -73,6 +75,13 @@ class Stalled(RunControl):
 # vanish against X = -6e24 tries nothing and would loop forever). Far above the few
 # cached re-evaluations an honest solver makes between two trajectories.
 IDLE_LIMIT = 1000
+
+
+# outputs that are functions of the departure state alone (their partials need no
+# integration): the normalization of costates: auto
+DEPARTURE_OUTPUTS = ("costate_norm",)
+# inputs that are parameters of a control law (in p): their partials are differenced
+PARAMETER_PREFIXES = ("smoothing.",)
 
 
 def default_weight(q: Q.Quantity, target: float) -> float:
@@ -119,12 +128,19 @@ class Level1Problem:
         self.records: list[RunRecord] = []
         self.first: Evaluation | None = None
         self.best: Evaluation | None = None
+        # parameters of the smoothed control live in p, outside the sensitivity columns: their
+        # columns of G are differenced while the others are integrated
+        self.differenced = [n for n in self.names if n.startswith(PARAMETER_PREFIXES)]
         self.integrated = self._integrated_partials_available()
         self._last: Evaluation | None = None  # the latest evaluation (a repeated X is not flown again)
         self.point_start = 0  # trajectories before the current point
         self.point_limit: int | None = None  # runs (one-line records) allowed for the current point
         self.point_records = 0  # records before the current point
         self._idle = 0  # search steps since the last trajectory (see check)
+        self._units = None
+        # a flight that passes below this distance from the central body fails (the starts
+        # of costates: auto: a random start can dive through the Sun, where Y(X) is chaotic)
+        self.min_radius: float | None = None
 
     # -- points of level 2 and sweeps -----------------------------------------------------
     def set_parameters(self, values) -> None:
@@ -168,11 +184,14 @@ class Level1Problem:
             return False
         single = len(self.case.stages) == 1
         # end values: state quantities of the final state, and (single-stage flights) the
-        # vehicle quantities of the two ends (mass budget, transversality conditions (70))
+        # vehicle quantities of the two ends (mass budget, transversality conditions (70)),
+        # and functions of the departure state alone (costate_norm)
         ok = all((Q.get(n).kind == "state" and not Q.get(n).time_like) or (Q.get(n).kind == "vehicle" and single)
-                 for n in self.outputs)
+                 or n in DEPARTURE_OUTPUTS for n in self.outputs)
         last = f"stage[{len(self.case.stages)}].duration"
         ok = ok and all(not n.endswith(".duration") or n == last for n in self.names)
+        # a control law's parameters (smoothing.*) are differenced beside the integrated columns
+        ok = ok and len(self.differenced) < len(self.names)
         # the parameters of force terms live in p, outside the sensitivity columns; the
         # capture's inputs act after the flight (eq. (62)) and enter through the end values
         ok = ok and not any(n.startswith("forces.") for n in self.names)
@@ -198,6 +217,17 @@ class Level1Problem:
         inp = dict(self.base_inputs)
         inp.update(zip(self.names, map(float, x)))
         return inp
+
+    def units(self):
+        """The case's canonical units (:class:`~.scaling.CanonicalUnits`), from its departure."""
+        if self._units is None:
+            self._units = CanonicalUnits.of(self.model, self.base_inputs)
+        return self._units
+
+    def variable_scales(self, x) -> np.ndarray:
+        """Typical magnitudes of the variables at X (SI; :func:`~.scaling.variable_scales`):
+        what a solver divides X by to work on variables of order one."""
+        return variable_scales(self.units(), self.names, x, self.base_inputs)
 
     def tau(self, y) -> float:
         """Eq. (93): sqrt(dY^T W^2 dY), W = diag(1/w)."""
@@ -226,6 +256,12 @@ class Level1Problem:
         self.rhs_evaluations += flight.rhs_evaluations
         self.steps += flight.steps
         y = np.full(len(self.outputs), np.nan)
+        if flight.ok and self.min_radius is not None:
+            r = np.sqrt(np.sum(flight.y[:, :3] ** 2, axis=1))
+            if np.min(r) < self.min_radius:
+                i = int(np.argmin(r))
+                flight.ok, flight.message = False, (f"the trajectory passes {r[i]:.4g} m from the central body's "
+                                                    f"centre (t = {flight.t[i]:.6g} s), inside its radius")
         if flight.ok:
             try:
                 y = np.array([flight.value(n) for n in self.outputs])
@@ -292,12 +328,15 @@ class Level1Problem:
             raise Faltered()
         G = None
         if partials and self.integrated:
-            flight, y = self._fly(x, self.names)
+            flight, y = self._fly(x, [n for n in self.names if n not in self.differenced])
             if flight.ok:
-                G = self._integrated_G(flight)
+                G = self._integrated_G(flight, x)
         else:
             flight, y = self._fly(x)
         tau = self.tau(y) if np.all(np.isfinite(y)) else math.inf
+        if G is not None and self.differenced and math.isfinite(tau):
+            cols = [self.names.index(n) for n in self.differenced]
+            G[:, cols] = self._finite_difference_G(x, y, tau, cols)[:, cols]
         if partials and not self.integrated and math.isfinite(tau):
             G = self._finite_difference_G(x, y, tau)
         rec = None
@@ -326,21 +365,48 @@ class Level1Problem:
         if self.best is None or ev.tau < self.best.tau:
             self.best = ev
 
-    def _integrated_G(self, flight: Flight) -> np.ndarray:
+    def _integrated_G(self, flight: Flight, x) -> np.ndarray:
         """G from the sensitivity columns: the gradients of the end conditions on the final
         state, and for the vehicle quantities (eqs. (70a)-(70d)) and the capture's modified
         arrival velocity (eq. (62), the jump of eq. (86)) the chain through both ends of the
-        trajectory and the inputs (:meth:`FlightModel.chain_partials`)."""
-        S = flight.sens  # (NY, n): d y_final / d x_j
+        trajectory and the inputs (:meth:`FlightModel.chain_partials`). The columns of the
+        :attr:`differenced` names (not flown as columns) are left 0 for the caller to fill."""
+        cols = [self.names.index(n) for n in flight.sens_names]
+        S = np.zeros((flight.sens.shape[0], len(self.names)))
+        S[:, cols] = flight.sens  # d y_final / d x_j
         capture_x = any(n.startswith("capture.") for n in self.names)
         chained = [n for n in self.outputs if Q.get(n).kind == "vehicle" or (capture_x and flight.arrival_speed)]
-        C = dict(zip(chained, self.model.chain_partials(flight, chained))) if chained else {}
-        G = np.array([C[n] if n in C else flight.gradient(n) @ S for n in self.outputs])
+        C = {}
+        if chained:
+            for n, row in zip(chained, self.model.chain_partials(flight, chained)):
+                C[n] = np.zeros(len(self.names))
+                C[n][cols] = row
+        G = np.array([self._departure_row(n, x) if n in DEPARTURE_OUTPUTS else C[n] if n in C
+                      else flight.gradient(n) @ S for n in self.outputs])
         if self.moving:
             G -= self._moving_partials(flight)
         return G
 
-    def _finite_difference_G(self, x, y, tau) -> np.ndarray:
+    def _departure_row(self, name: str, x) -> np.ndarray:
+        """d(output)/dX of an output that is a function of the departure state alone
+        (:data:`DEPARTURE_OUTPUTS`): central differences of the initial state, no integration."""
+        mu = self.model.environment(self.model._complete(self.inputs(x))).mu
+
+        def value(xv):
+            inputs = self.inputs(xv)
+            y0 = self.model.initial_state(inputs)
+            return costate_norm(CanonicalUnits.at(y0, mu), y0, inputs.get("smoothing.multiplier", 0.0))
+
+        h = 1e-6 * self.variable_scales(x)
+        row = np.empty(len(x))
+        for j in range(len(x)):
+            xp, xm = x.copy(), x.copy()
+            xp[j] += h[j]
+            xm[j] -= h[j]
+            row[j] = (value(xp) - value(xm)) / (2.0 * h[j])
+        return row
+
+    def _finite_difference_G(self, x, y, tau, columns=None) -> np.ndarray:
         """Eq. (80) with perturbations that adapt to the response (l. 706-708).
 
         The step of x_j is PERTNR x_j (PERTNR = -1e-4; the quantity's typical scale when
@@ -352,7 +418,7 @@ class Level1Problem:
         """
         n = len(x)
         G = np.zeros((len(y), n))
-        for j in range(n):
+        for j in (range(n) if columns is None else columns):
             scale = abs(x[j]) if x[j] != 0.0 else Q.get(self.names[j]).scale
             dx = self.spec.perturbation * scale
             for attempt in range(4):
@@ -452,8 +518,20 @@ def result_of(problem: Level1Problem, case: Case, mode: str, status: str, messag
 
 
 def run_level1(case: Case, registry: Registry, observer=None, should_stop=None) -> Result:
-    """Solve the case's level-1 problem with its solver plugin."""
+    """Solve the case's level-1 problem with its solver plugin (from normalized starts with
+    ``costates: auto``, :mod:`.multistart`)."""
+    if case.level1.start is not None:
+        from .multistart import run_auto
+
+        return run_auto(case, registry, observer, should_stop)
     t0 = time.perf_counter()
+    problem, status, message = solve_case(case, registry, observer, should_stop)
+    return result_of(problem, case, "level1", status, message, t0)
+
+
+def solve_case(case: Case, registry: Registry, observer=None, should_stop=None):
+    """Build and solve a case's level-1 problem from its own X: (problem, status, message);
+    MAXNUM, a stop request and a plugin's fault end as a status."""
     _, problem, solver = build(case, registry, observer, should_stop)
     try:
         status, message = solve(problem, solver, problem.x0())
@@ -463,4 +541,4 @@ def run_level1(case: Case, registry: Registry, observer=None, should_stop=None) 
         status, message = "cancelled", "cancelled; the best trajectory is kept"
     except PluginFault as exc:
         status, message = "failed", f"{exc}{_best_tau(problem)}"
-    return result_of(problem, case, "level1", status, message, t0)
+    return problem, status, message
