@@ -1,11 +1,7 @@
 """Shared fixtures: the bundled cases and a helper to build cases from text."""
 
-from pathlib import Path
-
 import pytest
-
-ROOT = Path(__file__).resolve().parents[1]
-CASES = ROOT / "cases"
+from paths import CASES
 
 
 @pytest.fixture(scope="session")

@@ -7,7 +7,7 @@ from workbench import epochs
 from workbench.case import loads_case
 from workbench.errors import CaseError
 
-from conftest import CASES
+from paths import CASES
 
 JUPITER = (CASES / "nbody" / "earth_jupiter_soi_shift.yaml").read_text()
 MARS = (CASES / "nbody" / "earth_mars_nbody_rendezvous.yaml").read_text()

@@ -2,14 +2,12 @@
 whose optimum is known in closed form."""
 
 import math
-from pathlib import Path
-
 import pytest
 
 from workbench.case import load_case, loads_case
 from workbench.constants import AU, MU_SUN
 
-CASES = Path(__file__).resolve().parents[2] / "cases" / "nbody"
+from paths import NBODY_CASES as CASES
 
 # Ballistic flight from periapsis at 1 AU (tangential start, v > circular speed). Level 1
 # varies the starting speed to give the two-body energy E = -mu / (2 a) of a = 1.5 AU;

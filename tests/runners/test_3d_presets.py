@@ -19,11 +19,11 @@ from workbench.registry import default_registry
 from workbench.runners import run
 from workbench.runners.level1 import build
 
-from conftest import CASES
+from paths import NBODY_CASES
 
 
 def _case_3d():
-    s = (CASES / "example3_jupiter_capture_level2.yaml").read_text()
+    s = (NBODY_CASES / "example3_jupiter_capture_level2.yaml").read_text()
     s = s[:s.index("level2:")].replace("  dimensions: 2", "  dimensions: 3")
     s = s.replace("  velocity: [0 m/s, 29765.2 m/s, 0 m/s]", "  velocity: [0 m/s, 29760.67 m/s, 519.47 m/s]")
     a, b = s.index("costates:"), s.index("level1:")
@@ -86,7 +86,7 @@ def test_nopt_5_stays_two_dimensional():
 
 
 def _case_3d_text_with(line):
-    s = (CASES / "example3_jupiter_capture_level2.yaml").read_text()
+    s = (NBODY_CASES / "example3_jupiter_capture_level2.yaml").read_text()
     s = s[:s.index("level2:")].replace("  dimensions: 2", "  dimensions: 3").replace("  nopt: 3", line)
     a, b = s.index("costates:"), s.index("level1:")
     return s[:a] + "costates:\n  lambda_v: [-0.18, 0.86, 0.0]\n  lambda_m: 6.8\n\n" + s[b:]

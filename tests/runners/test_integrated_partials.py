@@ -23,7 +23,7 @@ from workbench.case.model import PluginUse
 from workbench.registry import default_registry
 from workbench.runners.level1 import build
 
-from conftest import CASES
+from paths import NBODY_CASES
 
 TIGHT = PluginUse("dp87", MappingProxyType({"rtol": 1e-12, "atol": 1e-12}))
 
@@ -43,7 +43,7 @@ CHECKS = [
 def test_integrated_partials_match_finite_differences(name, rel):
     epoch = name.endswith("+epoch")  # the departure epoch instead of lambda_6: it moves the
     name = name.split("+")[0]  # start, the planets of the perturbations and the targets
-    case = load_case(CASES / name)
+    case = load_case(NBODY_CASES / name)
     vary = tuple(n if n != "costate.lambda_r.z" or not epoch else "epoch" for n in case.level1.vary)
     case = replace(case, integrator=TIGHT, level1=replace(case.level1, partials="auto", vary=vary))
     if name.startswith("earth_mars"):  # with the perturbations in (XMASS = 1)

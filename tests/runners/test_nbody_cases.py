@@ -10,12 +10,12 @@ import pytest
 from workbench.case import load_case
 from workbench.cli import main
 
-from conftest import CASES
+from paths import NBODY_CASES
 
 
 def test_earth_mars_rendezvous_from_the_two_body_solution(tmp_path, capsys):
     out = tmp_path / "mars.json"
-    assert main(["run", str(CASES / "earth_mars_nbody_rendezvous.yaml"), "--no-full", "--json", str(out)]) == 0
+    assert main(["run", str(NBODY_CASES / "earth_mars_nbody_rendezvous.yaml"), "--no-full", "--json", str(out)]) == 0
     text = capsys.readouterr().out
     data = json.loads(out.read_text())
     assert data["status"] == "converged"
@@ -55,7 +55,7 @@ def test_earth_mars_rendezvous_from_the_two_body_solution(tmp_path, capsys):
 
 def test_earth_jupiter_flight_prints_its_origin_shifts(tmp_path, capsys):
     out = tmp_path / "jupiter.json"
-    assert main(["run", str(CASES / "earth_jupiter_soi_shift.yaml"), "--json", str(out)]) == 0
+    assert main(["run", str(NBODY_CASES / "earth_jupiter_soi_shift.yaml"), "--json", str(out)]) == 0
     text = capsys.readouterr().out
     data = json.loads(out.read_text())
     assert data["status"] == "converged" and data["runs"] <= 8
@@ -69,7 +69,7 @@ def test_earth_jupiter_flight_prints_its_origin_shifts(tmp_path, capsys):
     from workbench.registry import default_registry
     from workbench.runners.level1 import build
 
-    _, problem, _ = build(load_case(CASES / "earth_jupiter_soi_shift.yaml"), default_registry())
+    _, problem, _ = build(load_case(NBODY_CASES / "earth_jupiter_soi_shift.yaml"), default_registry())
     assert problem.integrated
 
 
@@ -81,7 +81,7 @@ def test_a_sweep_over_the_departure_epoch_moves_the_targets():
     from workbench.case import loads_case
     from workbench.runners import run
 
-    text = (CASES / "earth_jupiter_soi_shift.yaml").read_text()
+    text = (NBODY_CASES / "earth_jupiter_soi_shift.yaml").read_text()
     t0 = epochs.parse("2032-04-15T00:00:00 TDB") / 86400.0
     text += f"\nsweep:\n  scheme: manual\n  quantity: epoch\n  values: [{t0 + 2.0} d]\n  criterion: final_mass\n"
     r = run(loads_case(text, "sweep.yaml"))
