@@ -1,0 +1,196 @@
+"""Shadows of a body on a spacecraft: the conical umbra and penumbra (MAESTRO's SHADOW and
+SHORB2, CR-132910 l. 7560-7810, inventory 5.1).
+
+The Sun (radius R_s, at distance d in direction u-hat from the body's centre) and the body
+(radius R) define two cones about the anti-Sun axis -u-hat:
+
+* the umbra converges behind the body with half-angle alpha_u, sin(alpha_u) = (R_s - R) / d,
+  apex at R / sin(alpha_u) behind the centre;
+* the penumbra diverges from an apex R / sin(alpha_p) on the Sun's side, sin(alpha_p) =
+  (R_s + R) / d.
+
+With x = -r . u-hat the distance behind the centre along the axis and y the distance from
+the axis, a cone's surface is y cos(alpha) + s x sin(alpha) = R (s = +1 umbra, -1 penumbra),
+so the signed distance of a point outside the cone is
+
+    D = y cos(alpha) + s x sin(alpha) - R        (negative inside; SHADOW's "distance to cone")
+
+A cone touches the body along the circle x = s R sin(alpha): only points beyond it
+(x > s R sin(alpha), and short of the umbra's apex) can be in that cone's shadow.
+
+which is smooth along a trajectory and serves as an event function. :func:`region` names
+the region of a point, :func:`sunlit_fraction` gives the visible fraction of the solar disk
+(the two disks' overlap, Montenbruck and Gill, *Satellite Orbits*, 2000, sect. 3.4.2).
+
+On a fixed conic (SHORB2), r = p / (1 + e cos nu): with the Sun at elevation delta above the
+orbit plane and its projection at true anomaly gamma, theta = nu - gamma and
+X = cos(theta), the cone condition squared twice is a quartic in X (the same reduction as
+SHORB2's, l. 7769-7787, derived here afresh in these variables):
+
+    L = p^2 cos^2(alpha) (1 - cos^2(delta) X^2),
+    K = R (1 + e cos(gamma) X) - s p cos(delta) sin(alpha) X,   M = -R e sin(gamma),
+    (L - K^2 - M^2 (1 - X^2))^2 = 4 K^2 M^2 (1 - X^2).
+
+Its real roots in [-1, 1] give candidate anomalies theta = +-acos(X); those that satisfy the
+cone equation before squaring, on the cone's own nappe, are the crossings, each classed as
+entry or exit by the sign of dD/dnu. :func:`orbit_shadow` returns them.
+
+SI: m, rad.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+R_SUN = 6.957e8  # m, IAU 2015 nominal solar radius
+
+SUNLIT, PENUMBRA, UMBRA = "sunlit", "penumbra", "umbra"
+
+
+def _axis(r, r_sun):
+    r = np.asarray(r, dtype=float)
+    r_sun = np.asarray(r_sun, dtype=float)
+    d = float(np.linalg.norm(r_sun))
+    u = r_sun / d
+    x = -float(r @ u)
+    y = float(np.linalg.norm(r + x * u))
+    return x, y, d
+
+
+def cone_distances(r, r_sun, radius: float, sun_radius: float = R_SUN) -> tuple[float, float]:
+    """(D_umbra, D_penumbra), m: the signed distances of the point ``r`` (body-centred) from the
+    two cones, negative inside. ``r_sun``: the Sun's position from the body's centre."""
+    x, y, d = _axis(r, r_sun)
+    su = (sun_radius - radius) / d
+    sp = (sun_radius + radius) / d
+    cu, cp = math.sqrt(1.0 - su * su), math.sqrt(1.0 - sp * sp)
+    du = y * cu + x * su - radius
+    dp = y * cp - x * sp - radius
+    # on the Sun's side of a cone's circle of contact, or beyond the umbra's apex (the other
+    # nappe), a point is outside that cone
+    if x <= radius * su or x > radius / su:
+        du = abs(du)
+    if x <= -radius * sp:
+        dp = abs(dp)
+    return du, dp
+
+
+def region(r, r_sun, radius: float, sun_radius: float = R_SUN) -> str:
+    """``"umbra"``, ``"penumbra"`` or ``"sunlit"`` for the point ``r`` (outside the body)."""
+    du, dp = cone_distances(r, r_sun, radius, sun_radius)
+    if du < 0.0:
+        return UMBRA
+    return PENUMBRA if dp < 0.0 else SUNLIT
+
+
+def sunlit_fraction(r, r_sun, radius: float, sun_radius: float = R_SUN) -> float:
+    """The fraction of the solar disk seen from ``r``: 1 in sunlight, 0 in umbra, the area of
+    the Sun's apparent disk not covered by the body's in between."""
+    r = np.asarray(r, dtype=float)
+    to_sun = np.asarray(r_sun, dtype=float) - r
+    a = math.asin(min(1.0, sun_radius / float(np.linalg.norm(to_sun))))  # apparent radii
+    b = math.asin(min(1.0, radius / float(np.linalg.norm(r))))
+    c = math.acos(max(-1.0, min(1.0, float(-r @ to_sun) / (np.linalg.norm(r) * np.linalg.norm(to_sun)))))
+    if c >= a + b:
+        return 1.0
+    if c <= b - a:
+        return 0.0
+    if c <= a - b:  # annular: the body's disk inside the Sun's
+        return 1.0 - (b * b) / (a * a)
+    x = (c * c + a * a - b * b) / (2.0 * c)
+    y = math.sqrt(max(a * a - x * x, 0.0))
+    area = a * a * math.acos(x / a) + b * b * math.acos((c - x) / b) - c * y
+    return 1.0 - area / (math.pi * a * a)
+
+
+class Crossing(NamedTuple):
+    true_anomaly: float  # rad, in (-pi, pi]
+    kind: str  # "umbra" or "penumbra"
+    entry: bool  # True entering the cone, False leaving it
+
+
+def orbit_shadow(p: float, e: float, P, Q, r_sun, radius: float, sun_radius: float = R_SUN) -> list[Crossing]:
+    """The crossings of the umbra and penumbra on the conic r = p / (1 + e cos nu) with
+    pericentre direction ``P`` and ``Q`` ninety degrees ahead (unit vectors), the Sun fixed at
+    ``r_sun`` (SHORB2), sorted by true anomaly. An empty list: the orbit never enters the
+    shadow (or stays in it: check :func:`region` at any point)."""
+    P = np.asarray(P, dtype=float)
+    Q = np.asarray(Q, dtype=float)
+    W = np.cross(P, Q)
+    r_sun = np.asarray(r_sun, dtype=float)
+    d = float(np.linalg.norm(r_sun))
+    u = r_sun / d
+    # the cone axis is -u: the Sun's elevation delta above the plane and the true anomaly
+    # gamma of the anti-Sun direction's projection
+    delta = math.asin(max(-1.0, min(1.0, float(-u @ W))))
+    gamma = math.atan2(float(-u @ Q), float(-u @ P))
+    cd, cg, sg = math.cos(delta), math.cos(gamma), math.sin(gamma)
+    out = []
+    for kind, s, sa in ((UMBRA, 1.0, (sun_radius - radius) / d), (PENUMBRA, -1.0, (sun_radius + radius) / d)):
+        ca = math.sqrt(1.0 - sa * sa)
+        # L = l0 + l2 X^2; K = k0 + k1 X; M constant
+        l0, l2 = p * p * ca * ca, -p * p * ca * ca * cd * cd
+        k0, k1 = radius, radius * e * cg - s * p * cd * sa
+        m = -radius * e * sg
+        # F = L - K^2 - M^2 (1 - X^2) = f0 + f1 X + f2 X^2
+        f0, f1, f2 = l0 - k0 * k0 - m * m, -2.0 * k0 * k1, l2 - k1 * k1 + m * m
+        # F^2 - 4 K^2 M^2 (1 - X^2) = 0
+        quartic = np.polynomial.polynomial.polymul([f0, f1, f2], [f0, f1, f2])
+        quartic = np.polynomial.polynomial.polysub(
+            quartic, 4.0 * m * m * np.polynomial.polynomial.polymul(np.polynomial.polynomial.polymul([k0, k1], [k0, k1]),
+                                                                    [1.0, 0.0, -1.0]))
+        roots = np.roots(quartic[::-1]) if np.any(quartic) else np.array([])
+        seen: list[float] = []
+        for root in roots:
+            if abs(root.imag) > 1e-7 or abs(root.real) > 1.0 + 1e-9:
+                continue
+            X = max(-1.0, min(1.0, root.real))
+            for theta in (math.acos(X), -math.acos(X)):
+                nu = math.remainder(theta + gamma, 2.0 * math.pi)
+                if 1.0 + e * math.cos(nu) <= 0.0:
+                    continue  # beyond a hyperbola's asymptotes
+                nu = _polish(p, e, P, Q, u, radius, nu, s, sa, ca)
+                if any(abs(math.remainder(nu - v, 2.0 * math.pi)) < 1e-7 for v in seen):
+                    continue  # a double root (e = 0 squares F), found twice
+                g, valid = _signed_distance(p, e, P, Q, u, radius, nu, s, sa, ca)
+                if not valid or abs(g) > 1e-6 * radius:  # a root of the squared equations only
+                    continue
+                slope = (_signed_distance(p, e, P, Q, u, radius, nu + 1e-7, s, sa, ca)[0]
+                         - _signed_distance(p, e, P, Q, u, radius, nu - 1e-7, s, sa, ca)[0])
+                if slope == 0.0:
+                    continue  # grazing
+                seen.append(nu)
+                out.append(Crossing(nu, kind, slope < 0.0))
+    return sorted(out, key=lambda c: c.true_anomaly)
+
+
+def _polish(p, e, P, Q, u, radius, nu, s, sa, ca) -> float:
+    """The root of the unsquared D(nu) near ``nu`` by the secant method: the roots of the
+    quartic lose digits where it has a double root (a circular orbit, or the Sun's projection
+    on the line of apsides: the second squaring is then of a zero)."""
+    h = 1e-6
+    a, b = nu - h, nu + h
+    fa = _signed_distance(p, e, P, Q, u, radius, a, s, sa, ca)[0]
+    fb = _signed_distance(p, e, P, Q, u, radius, b, s, sa, ca)[0]
+    for _ in range(30):
+        if fb == fa:
+            break
+        c = b - fb * (b - a) / (fb - fa)
+        a, fa = b, fb
+        b = c
+        fb = _signed_distance(p, e, P, Q, u, radius, b, s, sa, ca)[0]
+        if abs(b - a) < 1e-15:
+            break
+    return math.remainder(b, 2.0 * math.pi) if abs(b - nu) < 1e-3 else nu
+
+
+def _signed_distance(p, e, P, Q, u, radius, nu, s, sa, ca) -> tuple[float, bool]:
+    """D of the module text at true anomaly ``nu`` for one cone, and whether the point lies
+    where that cone casts shadow (past the circle of contact, short of the umbra's apex)."""
+    r = p / (1.0 + e * math.cos(nu)) * (math.cos(nu) * P + math.sin(nu) * Q)
+    x = -float(r @ u)
+    y = float(np.linalg.norm(r + x * u))
+    return y * ca + s * x * sa - radius, not (x <= s * radius * sa or (s > 0.0 and x > radius / sa))
