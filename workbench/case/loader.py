@@ -46,7 +46,7 @@ SWEEP_KEYS = {
     "manual": ("quantity", "values", "points"),
     "automatic": ("quantity", "values") + _SWEEP_STEP_KEYS,
     "multidimensional": ("to", "print_at") + _SWEEP_STEP_KEYS,
-    "grid": ("grid", "workers") + _SWEEP_STEP_KEYS,
+    "grid": ("grid", "workers", "executor") + _SWEEP_STEP_KEYS,
 }
 
 
@@ -966,7 +966,20 @@ def _sweep(ctx, data, inputs, level1, level2) -> SweepSpec:
         fit_order=_whole(ctx, sw, "fit_order", "sweep.fit_order", 1, low=0),
         fit_points=_whole(ctx, sw, "fit_points", "sweep.fit_points", 2),
         falter_runs=_whole(ctx, sw, "falter_runs", "sweep.falter_runs", None),
-        workers=_whole(ctx, sw, "workers", "sweep.workers", None), line=ctx.marks.line(data, "sweep"))
+        workers=_whole(ctx, sw, "workers", "sweep.workers", None), executor=_executor(ctx, sw),
+        line=ctx.marks.line(data, "sweep"))
+
+
+def _executor(ctx, sw):
+    """``sweep.executor``: ``processes`` (the local pool, the default) or a Dask scheduler's
+    address, where a grid's points run (:mod:`workbench.executors`)."""
+    from ..executors import is_address
+
+    value = sw.get("executor", "processes")
+    if value != "processes" and not is_address(value):
+        ctx.fail(sw, "executor", "sweep.executor", f"expected processes (the local pool) or a Dask scheduler "
+                 f"address such as tcp://127.0.0.1:8786, got {value!r}")
+    return value
 
 
 def _manual_points(ctx, sw, settable, inputs, level1):

@@ -237,6 +237,7 @@ class SweepSpec:
     fit_points: int = 2  # MAXPTS
     falter_runs: int | None = None  # runs per point before the iteration "falters"
     workers: int | None = None  # grid: processes (None: one per CPU; 1: in this process)
+    executor: str = "processes"  # grid: the local pool, or a Dask scheduler address (tcp://...)
     line: int | None = None
 
 
@@ -280,6 +281,14 @@ class Case(_Picklable):
         if self.level2 is not None:
             return "level2"
         return "level1" if self.level1 is not None and self.level1.vary else "trajectory"
+
+    def with_values(self, values, registry=None) -> "Case":
+        """A copy with quantities changed by name, values with units as in a case file
+        (``{"stage[1].isp": "3100 s"}``), validated by the loader
+        (:func:`workbench.case.values.with_values`)."""
+        from .values import with_values
+
+        return with_values(self, values, registry)
 
     def with_inputs(self, **changes) -> "Case":
         """A copy with some inputs replaced (SI values by quantity name)."""

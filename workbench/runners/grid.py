@@ -10,16 +10,28 @@ parent failed; from the case's own X at the root. A start whose level-1 error ex
 ``max_error`` is carried there from the ancestor by the multidimensional continuation of
 eq. (135) (step control as in the automatic sweep), as is one whose iteration falters.
 The start of every point depends only on its ancestors, so the results do not depend on
-the number of workers or on the order in which they finish. Workers are forked on Linux
-(:data:`START_METHOD`), spawned elsewhere (the case is pickled to them).
+the number of workers, on the executor or on the order in which they finish.
+
+The points run on a study executor: a local process pool by default (``sweep.workers``
+processes, forked on Linux (:data:`START_METHOD`), spawned elsewhere), any
+``concurrent.futures.Executor`` given to :func:`run_grid` (a ``dask.distributed`` client's
+``get_executor()``), or the Dask cluster whose scheduler address ``sweep.executor`` names
+(:mod:`workbench.executors`). Each point is the pure function :func:`solve_grid_point` of two
+picklable arguments, the :class:`GridJob` (the case, a registry that is not the installed
+one, the plugins the parent has) and the point's :class:`_Task`; the flight model, the
+level-1 problem and the compiled dynamics are built once per worker process (and thread)
+and cached there, keyed by the job's token. A worker checks that it has the parent's
+plugins before it solves anything.
 
 Each point has its own MAXNUM (``level1.maxnum``, or ``level2.maxnum``). Progress is reported
 per point (:class:`~.result.SweepPoint` events with ``progress``); the one-line records of
 all points are in the result, in grid order.
 
 A point whose solver or integrator raises is a ``failed`` point and the grid goes on. A worker
-that dies (killed, out of memory) breaks the pool: the grid ends ``failed`` with a message
-naming the worker and the point, and every point solved before is kept. Workers ignore
+of the local pool that dies (killed, out of memory) breaks the pool: the grid ends ``failed``
+with a message naming the worker, and every point solved before is kept. On a Dask cluster
+the scheduler re-runs the points of a dead worker on another one (``allowed-failures``
+times); a point it gives up on is a ``failed`` point naming the dead workers. Workers ignore
 Ctrl-C (the parent stops the grid and lets the points being solved finish; a second Ctrl-C
 kills them), end on SIGTERM or SIGHUP, and die with the parent.
 """
@@ -31,15 +43,17 @@ import multiprocessing
 import os
 import signal
 import sys
+import threading
 import time
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+import uuid
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..case.model import Case
-from ..registry import Registry, default_registry
+from ..registry import KINDS, Registry, default_registry
 from .faults import NUMERICAL_FAULTS, PluginFault, fault_text
 from .level1 import IDLE_LIMIT, BudgetExhausted, Cancelled, Stalled
 from .level2 import optimizer_of
@@ -47,6 +61,18 @@ from .points import extrapolate, points_result
 from .result import Result, SweepPoint
 from .sweep import continuation, make_runner, solve_point, z_names
 from .workers import become_worker
+
+
+@dataclass(frozen=True)
+class GridJob:
+    """What every point of one grid shares (picklable): sent with each point, built once per
+    worker process and thread (:func:`_built`)."""
+
+    token: str  # names this grid in the workers' caches
+    case: Case
+    registry: Registry | None = None  # None: the installed plugins (what the workers load)
+    plugins: tuple = ()  # (kind, names) of the parent's registry: a worker must have the same
+    parent: int | None = None  # the local pool's parent process (its workers set themselves up)
 
 
 @dataclass
@@ -77,26 +103,66 @@ def grid_plan(shape: tuple, root: tuple) -> tuple[list[tuple], dict]:
     return order, parent
 
 
-def run_grid(case: Case, registry: Registry, observer=None, should_stop=None) -> Result:
-    """Solve every point of the case's grid (``sweep.scheme: grid``)."""
+def points_plan(points: list[dict], own: dict, scale: dict) -> tuple[list[tuple], dict]:
+    """A study of a list of points (SI by quantity): the tree of warm starts. The root is the
+    point nearest the case's own values, and each point's parent its neighbour in the
+    minimum spanning tree grown from there (Prim's algorithm; distances in units of each
+    quantity's ``scale``, ties to the lower index): a start depends on the points alone."""
+    names = list(own)
+    P = np.array([[p.get(n, own[n]) / scale[n] for n in names] for p in points], dtype=float).reshape(len(points), -1)
+    o = np.array([own[n] / scale[n] for n in names], dtype=float)
+    root = int(np.argmin(np.linalg.norm(P - o, axis=1))) if len(points) else 0
+    parent = {(root,): None}
+    order = [(root,)]
+    best = np.linalg.norm(P - P[root], axis=1)
+    link = np.full(len(points), root)
+    inside = np.zeros(len(points), bool)
+    inside[root] = True
+    while len(order) < len(points):
+        k = int(np.argmin(np.where(inside, np.inf, best)))
+        inside[k] = True
+        parent[(k,)] = (int(link[k]),)
+        order.append((k,))
+        d = np.linalg.norm(P - P[k], axis=1)
+        closer = ~inside & (d < best)
+        best[closer], link[closer] = d[closer], k
+    return order, parent
+
+
+def run_grid(case: Case, registry: Registry, observer=None, should_stop=None,
+             executor: Executor | None = None, points: list[dict] | None = None) -> Result:
+    """Solve every point of the case's grid (``sweep.scheme: grid``), or every one of
+    ``points`` (SI values by quantity; a quantity a point leaves out keeps the case's value),
+    on ``executor`` (default: what ``sweep.executor`` and ``sweep.workers`` say)."""
     t0 = time.perf_counter()
     spec = case.sweep
     should_stop = should_stop or (lambda: False)
-    names = list(spec.quantities)
-    axes = [np.asarray(v, dtype=float) for v in spec.values]
-    shape = tuple(len(a) for a in axes)
     runner = make_runner(case, registry)  # in this process: own values, counts, inline points
-    own = runner.problem.parameters(names)
-    root = tuple(int(np.argmin(np.abs(a - v))) for a, v in zip(axes, own))
-    order, parent = grid_plan(shape, root)
+    if points is None:
+        names = list(spec.quantities)
+        axes = [np.asarray(v, dtype=float) for v in spec.values]
+        shape = tuple(len(a) for a in axes)
+        own = runner.problem.parameters(names)
+        root = tuple(int(np.argmin(np.abs(a - v))) for a, v in zip(axes, own))
+        order, parent = grid_plan(shape, root)
+
+        def values_of(idx):
+            return {n: float(a[i]) for n, a, i in zip(names, axes, idx)}
+    else:
+        names = list(dict.fromkeys(n for p in points for n in p))
+        axes = None
+        shape = (len(points),)
+        own = runner.problem.parameters(names)
+        scale = {n: max(np.ptp([p.get(n, v) for p in points] + [v]), abs(v), 1e-300) for n, v in zip(names, own)}
+        order, parent = points_plan(points, dict(zip(names, map(float, own))), scale)
+
+        def values_of(idx):
+            return {n: float(points[idx[0]].get(n, v)) for n, v in zip(names, own)}
     children = {idx: [c for c in order if parent[c] == idx] for idx in order}
     zn = z_names(case)
     start = {"values": dict(zip(names, map(float, own))), "x": runner.problem.x0(),
              "z": runner.problem.parameters(zn) if zn else None}
     done: dict[tuple, SweepPoint] = {}
-
-    def values_of(idx):
-        return {n: float(a[i]) for n, a, i in zip(names, axes, idx)}
 
     def task_of(idx) -> _Task:
         chain, p = [], parent[idx]
@@ -109,7 +175,7 @@ def run_grid(case: Case, registry: Registry, observer=None, should_stop=None) ->
         bx = runner.solution_x(base)
         bz = np.array([base.solution[n] for n in zn]) if zn else None
         x, z = bx, bz
-        g = parent.get(chain[0]) if base is done[chain[0]] else None
+        g = parent.get(chain[0]) if base is done[chain[0]] and axes is not None else None
         if g is not None and done[g].converged:
             axis = _line_axis(g, chain[0], idx)
             if axis is not None:
@@ -119,9 +185,12 @@ def run_grid(case: Case, registry: Registry, observer=None, should_stop=None) ->
                     z = extrapolate(s[:2], [np.array([done[g].solution[n] for n in zn]), bz], s[2])[0]
         return _Task(idx, values_of(idx), x, z, dict(base.parameters), bx, True)
 
-    workers = min(spec.workers or os.cpu_count() or 1, len(order))
+    job = GridJob(uuid.uuid4().hex, case, None if registry is default_registry() else registry,
+                  plugin_names(registry))
     status, message = "converged", ""
-    executor = _Inline(runner, registry, should_stop) if workers <= 1 else _pool(case, registry, workers)
+    executor, closer = _executor_of(executor, spec, len(order), job, runner, registry, should_stop)
+    if isinstance(executor, _Pool):
+        job = GridJob(job.token, job.case, job.registry, job.plugins, os.getpid())
     try:
         futures: dict[Future, tuple] = {}
         # the pool's workers as last seen: a broken pool may drop its own table before the
@@ -130,7 +199,7 @@ def run_grid(case: Case, registry: Registry, observer=None, should_stop=None) ->
 
         def submit(idx):
             try:
-                futures[executor.submit(_solve_task, executor.token, task_of(idx))] = idx
+                futures[executor.submit(solve_grid_point, job, task_of(idx))] = idx
             except BrokenProcessPool as exc:  # a worker died since the last result came back
                 raise _WorkerDied(_dead_workers(executor, seen)) from exc
             seen.update(getattr(executor, "_processes", None) or {})
@@ -144,7 +213,7 @@ def run_grid(case: Case, registry: Registry, observer=None, should_stop=None) ->
             except (Cancelled, KeyboardInterrupt):
                 raise
             except Exception as exc:  # noqa: BLE001 - the point failed; the grid goes on
-                pt = SweepPoint(0, "point", values_of(idx), "failed", f"the point raised {fault_text(exc)}")
+                pt = SweepPoint(0, "point", values_of(idx), "failed", _point_failure(exc))
                 pt.grid_index = idx
             done[idx] = pt
             pt.progress = (len(done), len(order))
@@ -179,11 +248,45 @@ def run_grid(case: Case, registry: Registry, observer=None, should_stop=None) ->
         status, message = "failed", (f"the grid stopped on a numerical fault ({fault_text(exc)}); "
                                      f"the {len(done)} points solved are kept")
     except BaseException:  # a second Ctrl-C: stop the workers at once, not after their points
-        executor.shutdown(kill=True)
+        if isinstance(executor, _Pool):
+            executor.shutdown(kill=True)
         raise
     finally:
-        executor.shutdown()
-    return _result(runner, case, spec, order, done, status, message, t0, shape)
+        closer()
+    result = _result(runner, case, spec, order, done, status, message, t0, shape)
+    if points is not None:
+        result.sweep.update(scheme="points", quantities=names)
+    return result
+
+
+def plugin_names(registry: Registry) -> tuple:
+    """(kind, names) of every plugin kind of ``registry``: what a worker must have too."""
+    return tuple((kind, tuple(registry.names(kind))) for kind in KINDS)
+
+
+def _point_failure(exc: BaseException) -> str:
+    """Why a point came back with an exception instead of a result."""
+    if type(exc).__name__ == "KilledWorker":  # dask.distributed gave up re-running it
+        return f"the Dask workers solving it died ({exc}); the point is not solved"
+    return f"the point raised {fault_text(exc)}"
+
+
+def _executor_of(executor, spec, n_points, job, runner, registry, should_stop):
+    """(executor, close it) for the grid: the one given (left open), the Dask cluster that
+    ``sweep.executor`` names, or the local pool of ``sweep.workers`` (inline for 1)."""
+    if executor is not None:
+        return executor, lambda: None
+    address = getattr(spec, "executor", None)
+    if address and address != "processes":
+        from ..executors import dask_executor
+
+        return dask_executor(address)
+    workers = min(spec.workers or os.cpu_count() or 1, n_points)
+    if workers <= 1:
+        pool = _Inline(job, runner, registry, should_stop)
+    else:
+        pool = _pool(workers)
+    return pool, pool.shutdown
 
 
 class _WorkerDied(Exception):
@@ -252,11 +355,36 @@ def _result(runner, case, spec, order, done, status, message, t0, shape) -> Resu
 
 
 # --- executing a point, here or in a worker process ------------------------------------------
-_WORKER = {}
+# (job token, thread) -> (runner, optimizer): built once per grid in each worker process and
+# thread (a Dask worker may run points in several threads; a runner is not shared by two)
+_BUILT: dict[tuple, tuple] = {}
+_KEEP = 8  # grids remembered per process (a long-lived Dask worker serves many)
 
 
-def _solve_task(token, task: _Task) -> SweepPoint:
-    runner, optimizer = _WORKER[token]
+def _built(job: GridJob) -> tuple:
+    key = (job.token, threading.get_ident())
+    got = _BUILT.get(key)
+    if got is None:
+        registry = job.registry or default_registry()
+        if job.plugins:
+            missing = [f"{kind} {name}" for kind, names in job.plugins for name in names
+                       if name not in registry.names(kind)]
+            if missing:
+                raise PluginFault(f"the worker on {os.uname().nodename} (pid {os.getpid()}) lacks plugins "
+                                  f"the study uses: {', '.join(missing)}; install the same packages there")
+        runner = make_runner(job.case, registry)
+        optimizer = optimizer_of(registry, job.case.level2) if job.case.level2 else None
+        while len(_BUILT) >= _KEEP:
+            _BUILT.pop(next(iter(_BUILT)))
+        got = _BUILT[key] = (runner, optimizer)
+    return got
+
+
+def solve_grid_point(job: GridJob, task: _Task) -> SweepPoint:
+    """Solve one point (a pure function of its picklable arguments, on any executor)."""
+    if job.parent is not None:
+        become_worker(job.parent)
+    runner, optimizer = _built(job)
     runner.reset()
     case, spec = runner.case, runner.case.sweep
     tau0 = math.nan
@@ -312,14 +440,14 @@ def _continue(runner, spec, task: _Task) -> SweepPoint:
 
 
 class _Inline:
-    """Points solved in this process, in the order submitted (workers: 1)."""
+    """Points solved in this process, in the order submitted (workers: 1), by the grid's own
+    runner (which sees the stop request)."""
 
-    token = "inline"
-
-    def __init__(self, runner, registry, should_stop):
+    def __init__(self, job, runner, registry, should_stop):
         runner.problem.should_stop = should_stop
         optimizer = optimizer_of(registry, runner.case.level2) if runner.case.level2 else None
-        _WORKER[self.token] = (runner, optimizer)
+        self.key = (job.token, threading.get_ident())
+        _BUILT[self.key] = (runner, optimizer)
 
     def submit(self, fn, *args):
         f = Future()
@@ -332,12 +460,10 @@ class _Inline:
         return f
 
     def shutdown(self, kill=False):
-        _WORKER.pop(self.token, None)
+        _BUILT.pop(self.key, None)
 
 
 class _Pool(ProcessPoolExecutor):
-    token = "pool"
-
     def shutdown(self, wait=True, kill=False, **kw):
         """Cancel the points not started; ``kill``: end the workers now (a second Ctrl-C)
         instead of letting them finish their points."""
@@ -353,16 +479,8 @@ class _Pool(ProcessPoolExecutor):
 START_METHOD = "fork" if sys.platform.startswith("linux") else "spawn"
 
 
-def _pool(case: Case, registry: Registry, workers: int) -> _Pool:
-    method = START_METHOD
-    reg = None if registry is default_registry() else registry
-    return _Pool(max_workers=workers, mp_context=multiprocessing.get_context(method),
-                 initializer=_init_worker, initargs=(case, reg, os.getpid()))
-
-
-def _init_worker(case: Case, registry: Registry | None, parent: int) -> None:
-    become_worker(parent)
-    registry = registry or default_registry()
-    runner = make_runner(case, registry)
-    optimizer = optimizer_of(registry, case.level2) if case.level2 else None
-    _WORKER[_Pool.token] = (runner, optimizer)
+def _pool(workers: int) -> _Pool:
+    """The local pool. Its initializer only sets the processes up as workers (signals, dying
+    with the parent: an idle worker must too); the points carry everything they need."""
+    return _Pool(max_workers=workers, mp_context=multiprocessing.get_context(START_METHOD),
+                 initializer=become_worker, initargs=(os.getpid(),))

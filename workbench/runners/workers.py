@@ -22,6 +22,8 @@ def become_worker(parent: int) -> None:
     pid = os.getpid()
     if pid == parent or pid in _DONE:
         return
+    if os.getppid() != parent:  # not a child of the study's process (a Dask worker): its
+        return  # nanny and scheduler look after it, and it must outlive this study
     _DONE.add(pid)
     if threading.current_thread() is threading.main_thread():  # signals can be set there only
         signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's: it stops the study
