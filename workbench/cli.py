@@ -258,17 +258,38 @@ def _write_outputs(json_path, csv_path, result) -> tuple[list[str], bool]:
 
 
 def cmd_run(args) -> int:
+    from .batch import is_batch
+
+    if is_batch(args.cases, args.jobs):  # several cases, folders or globs: workbench/batch.py
+        return _run_batch(args)
+    args.case = args.cases[0]
     try:
         cases = _load(args.case)
     except WorkbenchError as exc:
         err.print(f"error: {exc}", markup=False)
         return 2
+    if args.scheduler:  # one case: a grid's points go to the cluster (a batch sends whole cases)
+        from .batch import on_scheduler
+
+        cases = [on_scheduler(c, args.scheduler) for c in cases]
     code = 0
     for k, case in enumerate(cases, 1):  # stacked cases of a deck run in turn, as in NBODY
         code = max(code, _run_case(case, args, _numbered(args.json, k), _numbered(args.csv, k)))
         if code == 130:
             break
     return code
+
+
+def _run_batch(args) -> int:
+    from .batch import run_batch
+
+    if args.json or args.csv:
+        err.print("error: --json and --csv are for one case; a batch writes --out-dir DIR (one JSON per case) "
+                  "and/or --jsonl FILE", markup=False)
+        return 2
+    with _StopRequest() as stop:
+        return run_batch(args.cases, jobs=args.jobs, scheduler=args.scheduler, out_dir=args.out_dir,
+                         jsonl=args.jsonl, load=_load, out=out, err=err, stop=stop)
 
 
 def _run_case(case, args, json_path, csv_path) -> int:
@@ -387,10 +408,19 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="workbench", description="Trajectory workbench (NBODY, MAESTRO)")
     ap.add_argument("--version", action="version", version=f"workbench {__version__}")
     sub = ap.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("run", help="run a case or an NBODY deck (level 1 if it has one, else one trajectory)")
-    p.add_argument("case", help="a case file (.yaml) or an NBODY deck (.nml, .deck, or &NAME groups)")
-    p.add_argument("--json", metavar="FILE", help="write the results contract (JSON)")
-    p.add_argument("--csv", metavar="FILE", help="write the points of a sweep, grid or level 2 (CSV)")
+    p = sub.add_parser("run", help="run cases or NBODY decks (level 1 if it has one, else one trajectory); "
+                       "several cases, folders or globs run as a batch")
+    p.add_argument("cases", nargs="+", metavar="CASE",
+                   help="a case file (.yaml) or an NBODY deck (.nml, .deck, or &NAME groups); several, folders "
+                   "or glob patterns: a batch (one line per case and a summary table)")
+    p.add_argument("--json", metavar="FILE", help="write the results contract (JSON) of one case")
+    p.add_argument("--csv", metavar="FILE", help="write the points of a sweep, grid or level 2 (CSV) of one case")
+    p.add_argument("--jobs", type=int, default=1, metavar="N", help="batch: run N cases at a time (processes)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler (tcp://HOST:PORT): a batch's cases, "
+                   "or the points of one grid case, run on its cluster")
+    p.add_argument("--out-dir", default="results", metavar="DIR",
+                   help="batch: one JSON results file per case in DIR (default results/)")
+    p.add_argument("--jsonl", metavar="FILE", help="batch: the results of every case as JSON lines in FILE")
     p.add_argument("--quiet", action="store_true", help="only the closing summary")
     p.add_argument("--no-full", dest="full", action="store_false",
                    help="skip the full-output blocks of the first and converged trajectories")
