@@ -37,3 +37,13 @@ def example1_grid_text(example1_path):
     def text(workers: int) -> str:
         return example1_path.read_text().split("\noutput:")[0] + GRID.format(workers=workers)
     return text
+
+
+@pytest.fixture(scope="session")
+def dask_cluster():
+    """A local Dask cluster of 2 worker processes (one thread each), shared by the tests that
+    run grids, studies and batch cases on a cluster; yields its scheduler address."""
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        yield cluster.scheduler_address

@@ -321,16 +321,26 @@ class Trajectory:
 
     def at(self, name: str, times) -> Value:
         """``name`` interpolated at ``times`` (SI seconds, or a :class:`Value`), by a cubic
-        spline through the records of the stage each time falls in."""
+        spline through the records of the piece of flight each time falls in (a stage, cut at
+        its located events); NaN outside the flight. At a record it is the record's value."""
         from scipy.interpolate import CubicSpline
+
+        from .kernels.layout import REC_EVENT
 
         t_all = np.asarray(self.flight.t, dtype=float)
         v_all = self[name].si
         ts = times.si if isinstance(times, Value) else np.asarray(times, dtype=float)
-        stage = np.asarray(self.flight.stage_of)
+        # pieces: the stages, cut at every located event (an engine switch is a kink in the
+        # mass and the thrust), the event's record ending one piece and starting the next
+        event = np.asarray(self.flight.kind) == REC_EVENT
+        piece = np.asarray(self.flight.stage_of) * (len(t_all) + 1) + np.cumsum(event)
         out = np.full(np.shape(ts), np.nan)
-        for k in np.unique(stage):
-            sel = stage == k
+        for k in np.unique(piece):
+            sel = piece == k
+            nxt = int(np.flatnonzero(sel)[-1]) + 1
+            if nxt < len(t_all) and event[nxt]:
+                sel = sel.copy()
+                sel[nxt] = True  # and ends the previous one
             t, v = t_all[sel], v_all[sel]
             t, keep = np.unique(t[::-1], return_index=True)  # a repeated time (an event): the later record
             v = v[::-1][keep]

@@ -221,7 +221,7 @@ def run_grid(case: Case, registry: Registry, observer=None, should_stop=None,
                 observer(pt)
             return idx
 
-        submit(root)
+        submit(order[0])  # the root of the tree of warm starts
         while futures:
             finished, _ = wait(list(futures), timeout=0.2, return_when=FIRST_COMPLETED)
             for f in sorted(finished, key=lambda f: order.index(futures[f])):
