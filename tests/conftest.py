@@ -39,10 +39,11 @@ def example1_grid_text(example1_path):
     return text
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def dask_cluster():
-    """A local Dask cluster of 2 worker processes (one thread each), shared by the tests that
-    run grids, studies and batch cases on a cluster; yields its scheduler address."""
+    """A local Dask cluster of 2 worker processes (one thread each) for the tests of a module
+    that run grids, studies and batch cases on a cluster; yields its scheduler address. Closed
+    with the module: other tests count the processes this one has as children."""
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster:
