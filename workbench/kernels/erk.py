@@ -199,10 +199,14 @@ def _integrate(fp, ev_kind, ev_dir, ev_enable,
         if hs >= remaining * (1.0 - 1e-12):
             hs = remaining
             kind = REC_END
+        if print_dt > 0.0 and t_print - t <= 1e-12 * max(abs(t), 1.0):
+            t_print += print_dt  # reached already (an event ended on it): a cut here would vanish
         if print_dt > 0.0 and t + hs > t_print * (1.0 + 1e-15):
             if t_print - t < hs:
                 hs = t_print - t
                 kind = REC_PRINT
+        elif print_dt > 0.0 and kind == REC_STEP and t + hs >= t_print * (1.0 - 1e-15):
+            kind = REC_PRINT  # the step lands on the print time itself (it was taken for a step)
         if not (hs > 1e-12 * max(abs(t), 1.0)) or not math.isfinite(hs):
             return FAILED
         for i in range(n):
