@@ -112,6 +112,7 @@ def test_a_dask_worker_that_dies_has_its_points_re_run(example1_grid_text, tmp_p
 
     result = run(case, observer=kill_one)
     assert killed and len(result.points) == 9  # none lost
+    assert "1 Dask worker(s) left the cluster during the grid (tcp://" in result.message  # and it is said
     assert all(p.converged or (p.status == "failed" and "Dask workers solving it died" in p.message)
                for p in result.points)
     assert sum(p.converged for p in result.points) >= 8

@@ -31,7 +31,8 @@ A point whose solver or integrator raises is a ``failed`` point and the grid goe
 of the local pool that dies (killed, out of memory) breaks the pool: the grid ends ``failed``
 with a message naming the worker, and every point solved before is kept. On a Dask cluster
 the scheduler re-runs the points of a dead worker on another one (``allowed-failures``
-times); a point it gives up on is a ``failed`` point naming the dead workers. Workers ignore
+times), and the result's message names the workers that left the cluster during the grid; a
+point the scheduler gives up on is a ``failed`` point naming the dead workers. Workers ignore
 Ctrl-C (the parent stops the grid and lets the points being solved finish; a second Ctrl-C
 kills them), end on SIGTERM or SIGHUP, and die with the parent.
 """
@@ -58,7 +59,7 @@ from .faults import NUMERICAL_FAULTS, PluginFault, fault_text
 from .level1 import IDLE_LIMIT, BudgetExhausted, Cancelled, Stalled
 from .level2 import optimizer_of
 from .points import extrapolate, points_result
-from .result import Result, SweepPoint
+from .result import Result, SweepNote, SweepPoint
 from .sweep import continuation, make_runner, solve_point, z_names
 from .workers import become_worker
 
@@ -189,6 +190,7 @@ def run_grid(case: Case, registry: Registry, observer=None, should_stop=None,
                   plugin_names(registry))
     status, message = "converged", ""
     executor, closer = _executor_of(executor, spec, len(order), job, runner, registry, should_stop)
+    workers_at_start, lost = dask_workers(executor), []
     if isinstance(executor, _Pool):
         job = GridJob(job.token, job.case, job.registry, job.plugins, os.getpid())
     try:
@@ -251,12 +253,31 @@ def run_grid(case: Case, registry: Registry, observer=None, should_stop=None,
         if isinstance(executor, _Pool):
             executor.shutdown(kill=True)
         raise
+    else:
+        lost = sorted(workers_at_start - dask_workers(executor)) if workers_at_start else []
     finally:
         closer()
     result = _result(runner, case, spec, order, done, status, message, t0, shape)
+    if lost:  # the scheduler re-ran their points elsewhere (or failed them: KilledWorker)
+        note = (f"{len(lost)} Dask worker(s) left the cluster during the grid ({', '.join(lost)}); "
+                "the scheduler re-ran the points they held")
+        result.message = f"{result.message}; {note}"
+        if observer:
+            observer(SweepNote(f"GRID: {note}"))
     if points is not None:
         result.sweep.update(scheme="points", quantities=names)
     return result
+
+
+def dask_workers(executor) -> set:
+    """The addresses of the workers of a Dask client's executor (empty for other executors)."""
+    client = getattr(executor, "_client", None)
+    if client is None or not hasattr(client, "scheduler_info"):
+        return set()
+    try:
+        return set(client.scheduler_info().get("workers", {}))
+    except Exception:  # noqa: BLE001 - a cluster that does not answer: nothing to compare
+        return set()
 
 
 def plugin_names(registry: Registry) -> tuple:
