@@ -284,18 +284,20 @@ def nbody_variables_markdown() -> str:
     return _table(("NBODY input", "COMMON", "case key", "quantity", "manual lines"), rows)
 
 
-def nbody_common_markdown() -> str:
+def _quantities_table(heads, row, keep=lambda q: True) -> str:
     from workbench import quantities as Q
 
-    rows = [(q.nbody, f"`{q.name}`", q.kind, q.unit, q.description) for q in Q.all_quantities() if q.nbody]
-    return _table(("NBODY name and COMMON location", "quantity", "kind", "unit", "description"), rows)
+    return _table(heads, [row(q) for q in Q.all_quantities() if keep(q)])
+
+
+def nbody_common_markdown() -> str:
+    return _quantities_table(("NBODY name and COMMON location", "quantity", "kind", "unit", "description"),
+                             lambda q: (q.nbody, f"`{q.name}`", q.kind, q.unit, q.description), lambda q: q.nbody)
 
 
 def quantities_markdown() -> str:
-    from workbench import quantities as Q
-
-    rows = [(f"`{q.name}`", q.kind, q.unit, q.nbody, q.description) for q in Q.all_quantities()]
-    return _table(("quantity", "kind", "unit", "NBODY", "description"), rows) + \
+    return _quantities_table(("quantity", "kind", "unit", "NBODY", "description"),
+                             lambda q: (f"`{q.name}`", q.kind, q.unit, q.nbody, q.description)) + \
         "\nStage quantities exist for every stage (`stage[2].isp`, `stage[3].duration`, ...); every float " \
         "option of a force plugin is the input `forces.<plugin>.<option>`; `target.<q>` is the level-1 " \
         "target of a matched quantity.\n"
