@@ -246,7 +246,9 @@ NBODY_CONVERTED = {
     "MA": "`initial_state.elements.mean_anomaly`", "RECTUM": "`initial_state.elements.semilatus_rectum`",
     "ALFCOE": "`vehicle.stages[i].alpha_table`", "ALPHAC": "`vehicle.stages[i].alpha_reference: circumferential`",
     "BETA": "`vehicle.stages[i].beta`", "COAST": "`vehicle.stages[i].coast`",
-    "KBODYS": "`model.adjoints` (`nbody`: NBODY's reduced adjoint equations)",
+    "KBODYS": "no key: every body of the `n-body` force is in the adjoint equations here (a deck's KBODYS "
+              "is noted); with `oblate-earth` or `aerodynamics` the importer sets `model.adjoints: nbody`, "
+              "NBODY's reduced adjoints without the Earth and air terms (l. 462)",
     "LAMDA": "`costates.lambda_v`, `costates.lambda_r`, `costates.lambda_m`",
     "PS": "`costates.psi0`", "DPS": "`costates.psi_dot0`", "KAPPA": "`costates.kappa0`",
     "DKAPPA": "`costates.kappa_dot0`", "LAM": "`costates.lambda0`", "ALF": "`vehicle.stages[i].fixed_angles`",
