@@ -146,15 +146,19 @@ def _serial(case):
     return case
 
 
-def on_scheduler(case, address: str):
-    """One case run from this process with ``--scheduler``: a grid's points on the cluster."""
+def on_scheduler(case, address: str, err=None):
+    """One case run from this process with ``--scheduler``: a grid's points on the cluster
+    (another case has nothing to spread; ``err`` is told that it runs here)."""
     from .executors import is_address
 
     if not is_address(address):
         raise WorkbenchError(f"--scheduler: expected a Dask scheduler address such as tcp://127.0.0.1:8786, "
                              f"got {address!r}")
     if case.sweep is not None and case.sweep.scheme == "grid":
-        case = replace(case, sweep=replace(case.sweep, executor=address))
+        return replace(case, sweep=replace(case.sweep, executor=address))
+    if err is not None:
+        err.print(f"note: --scheduler: {case.file or case.name} is one {case.mode} run, not a grid; it runs in "
+                  "this process (a batch of several cases runs each case on the cluster)", markup=False)
     return case
 
 

@@ -271,7 +271,7 @@ def cmd_run(args) -> int:
     if args.scheduler:  # one case: a grid's points go to the cluster (a batch sends whole cases)
         from .batch import on_scheduler
 
-        cases = [on_scheduler(c, args.scheduler) for c in cases]
+        cases = [on_scheduler(c, args.scheduler, err) for c in cases]
     code = 0
     for k, case in enumerate(cases, 1):  # stacked cases of a deck run in turn, as in NBODY
         code = max(code, _run_case(case, args, _numbered(args.json, k), _numbered(args.csv, k)))

@@ -124,3 +124,18 @@ def test_output_names_do_not_collide():
                batch.Entry("d.nml #1", case=object()), batch.Entry("d.nml #2", case=object()),
                batch.Entry("bad.yaml", status="invalid")]
     assert batch.output_names(entries) == {0: "x.json", 1: "b-x.json", 2: "d.json", 3: "d-2.json"}
+
+
+def test_one_grid_case_on_a_dask_cluster(tmp_path, capsys, dask_cluster, example1_grid_text):
+    case = tmp_path / "grid.yaml"
+    case.write_text(example1_grid_text(2))
+    assert cli.main(["run", str(case), "--quiet", "--json", str(tmp_path / "pool.json")]) == 0
+    assert cli.main(["run", str(case), "--quiet", "--scheduler", dask_cluster,
+                     "--json", str(tmp_path / "dask.json")]) == 0
+    pool, dask = (json.loads((tmp_path / f"{k}.json").read_text()) for k in ("pool", "dask"))
+    assert dask["points"] == pool["points"] and len(pool["points"]) == 16
+    # a case that is not a grid runs here, and says so
+    start = NBODY / "example1_jupiter_rendezvous_start.yaml"
+    assert cli.main(["run", str(start), "--quiet", "--scheduler", dask_cluster]) == 0
+    assert "is one level1 run, not a grid; it runs in this process" in capsys.readouterr().err
+    assert cli.main(["run", str(start), "--quiet", "--scheduler", "my-laptop"]) == 2
