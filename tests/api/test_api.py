@@ -61,6 +61,8 @@ def test_with_values_by_quantity_name_with_units(case):
     assert changed.inputs["costate.lambda_v.y"] == 4.5  # bare numbers in the quantity's unit (kg s/m)
     assert changed.inputs["forces.point-mass.mu"] == 1.3e20
     assert case.inputs["stage[1].isp"] == 5000.0  # the case itself is unchanged (frozen)
+    # the parts keep the lines of the case file (run-time messages name them)
+    assert [m.line for m in changed.level1.match] == [m.line for m in case.level1.match] == [43, 44, 45, 46]
     # an input changed in code before is kept
     kept = case.with_inputs(**{"stage[1].mass": 900.0}).with_values({"stage[1].isp": "5100 s"})
     assert kept.inputs["stage[1].mass"] == 900.0 and kept.inputs["stage[1].isp"] == 5100.0

@@ -15,6 +15,7 @@ check the loader makes.
 from __future__ import annotations
 
 import re
+from dataclasses import fields, is_dataclass, replace
 from types import MappingProxyType
 from typing import Mapping
 
@@ -61,13 +62,25 @@ def with_values(case, values: Mapping[str, object], registry=None):
             inputs[name] = parse_value(raw, Q.get(name).unit)
         except UnitError as exc:
             raise CaseError(str(exc), file=case.file, key=given) from None
-    return _replace_inputs(new, inputs)
+    return replace(_keep_lines(new, case), inputs=MappingProxyType(inputs))
 
 
-def _replace_inputs(case, inputs):
-    from dataclasses import replace
-
-    return replace(case, inputs=MappingProxyType(inputs))
+def _keep_lines(new, old):
+    """``new`` with the ``line`` of every part (events, matches, level-2 variables, the sweep)
+    taken from the same part of ``old``: the lines of the case file, not of the regenerated
+    text (messages at run time name them)."""
+    if is_dataclass(new) and type(new) is type(old):
+        changes = {}
+        for f in fields(new):
+            a, b = getattr(new, f.name), getattr(old, f.name)
+            kept = b if f.name == "line" else _keep_lines(a, b)
+            if kept is not a:
+                changes[f.name] = kept
+        return replace(new, **changes) if changes else new
+    if isinstance(new, tuple) and isinstance(old, tuple) and len(new) == len(old):
+        kept = tuple(_keep_lines(a, b) for a, b in zip(new, old))
+        return kept if any(k is not a for k, a in zip(kept, new)) else new
+    return new
 
 
 def _reload(data, case, registry, loads_case, values):
