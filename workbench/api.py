@@ -188,6 +188,7 @@ class Result:
     start: dict = field(default_factory=dict)
     epochs: dict = field(default_factory=dict)
     origin_shifts: list[dict] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
     raw: Any = field(repr=False, default=None)
 
     @classmethod
@@ -215,7 +216,8 @@ class Result:
                    criterion=_value(crit["name"], crit["value"]) if crit else None,
                    criterion_name=crit.get("name", ""), sweep=dict(r.sweep),
                    points=[Point.of(p) for p in r.points], start=dict(r.start),
-                   epochs=data.get("epochs", {}), origin_shifts=data.get("origin_shifts", []), raw=r)
+                   epochs=data.get("epochs", {}), origin_shifts=data.get("origin_shifts", []),
+                   notes=data.get("notes", []), raw=r)
 
     def to_json(self) -> dict:
         """The JSON results contract (display units, as ``workbench run --json`` writes)."""

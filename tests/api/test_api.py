@@ -102,6 +102,17 @@ def test_run_gives_the_json_contracts_fields_with_units(case, result):
     assert result.stages[0]["delta_v"].to("m/s") == pytest.approx(data["stages"][0]["delta_v"])
 
 
+def test_every_key_of_the_contract_is_a_field(result, example1_grid_text):
+    from dataclasses import fields
+
+    names = {f.name for f in fields(wb.Result)}
+    grid = wb.run(wb.load_case(example1_grid_text(1)))
+    for r in (result, grid):
+        assert set(r.to_json()) <= names, set(r.to_json()) - names
+    assert [p.grid_index for p in grid.points[:2]] == [(0, 0), (0, 1)]
+    assert grid.points[6].payload_ratio.to("1") == pytest.approx(0.6285279, abs=5e-5)  # l. 1748
+
+
 def test_run_stops_on_request(case):
     import threading
 
