@@ -10,6 +10,11 @@ to ``--out-dir`` (one JSON per case, default ``results/``) and/or one line of ``
 ``status: invalid``). One summary table closes the batch. The exit status is 0 when every
 case converged (or completed), 130 when the batch was interrupted, 1 otherwise.
 
+A worker process of the local pool that dies (killed, out of memory) takes the pool and the
+cases in it down: that is reported (``note: a worker process died ...``), the pool is started
+again and those cases run again, once; a case lost twice is ``failed`` with the reason. On a
+cluster the scheduler re-runs a dead worker's cases; one it gives up on is ``failed``.
+
 A case of a batch that runs in parallel (``--jobs`` > 1, or on a cluster) runs its own grid
 points and ``costates: auto`` starts in its one process: the batch's parallelism is across
 cases. Ctrl-C (SIGTERM, SIGHUP) stops the batch: the cases not started are not run, the
@@ -245,10 +250,9 @@ def run_batch(specs, *, jobs: int = 1, scheduler: str | None = None, out_dir: st
         lines.flush()
     stopped = False
     try:
-        if scheduler:
-            stopped = _on_executor(entries, runnable, keep, stop, scheduler=scheduler)
-        elif jobs > 1:
-            stopped = _on_executor(entries, runnable, keep, stop, jobs=jobs)
+        if scheduler or jobs > 1:
+            stopped = _on_executor(entries, runnable, keep, stop, jobs=jobs, scheduler=scheduler,
+                                   note=lambda text: out.print(f"note: {text}", markup=False))
         else:
             for i in runnable:
                 if stop is not None and stop.flag:
@@ -268,52 +272,101 @@ def run_batch(specs, *, jobs: int = 1, scheduler: str | None = None, out_dir: st
     return 0 if all(e.ok for e in entries) else 1
 
 
-def _on_executor(entries, runnable, keep, stop, jobs: int = 0, scheduler: str | None = None) -> bool:
-    """Run the cases on the local pool of ``jobs`` processes or on the Dask cluster at
-    ``scheduler``; True if the batch was stopped."""
-    from .runners.grid import START_METHOD
+class _LocalPool:
+    """The batch's local process pool, started again when a worker dies (a dead worker breaks
+    a ``ProcessPoolExecutor`` and every case in it)."""
 
+    def __init__(self, jobs: int):
+        from .runners.grid import START_METHOD
+
+        self.jobs, self.ctx = jobs, multiprocessing.get_context(START_METHOD)
+        self.event = self.ctx.Event()  # the stop request, seen by every worker
+        self.executor = self._start()
+
+    def _start(self):
+        return ProcessPoolExecutor(max_workers=self.jobs, mp_context=self.ctx, initializer=_init_worker,
+                                   initargs=(os.getpid(), self.event))
+
+    def restart(self):
+        self.executor.shutdown(wait=True, cancel_futures=True)
+        self.executor = self._start()
+
+    def kill(self):
+        for proc in list(dict(getattr(self.executor, "_processes", None) or {}).values()):
+            if proc.is_alive():
+                proc.kill()
+
+    def close(self):
+        self.executor.shutdown(wait=True, cancel_futures=True)
+
+
+TRIES = 2  # runs of a case whose worker process died before it is marked failed
+
+
+def _on_executor(entries, runnable, keep, stop, jobs: int = 0, scheduler: str | None = None, note=None) -> bool:
+    """Run the cases on the local pool of ``jobs`` processes or on the Dask cluster at
+    ``scheduler``; True if the batch was stopped. A local worker that dies takes the pool and
+    its cases with it: the pool is started again and those cases run again (once); on a
+    cluster the scheduler re-runs a dead worker's cases itself."""
+    from .runners.faults import fault_text
+
+    pool = None
     if scheduler:
         from .executors import dask_executor
 
         executor, close = dask_executor(scheduler)
-        event = None
     else:
-        ctx = multiprocessing.get_context(START_METHOD)
-        event = ctx.Event()
-        executor = ProcessPoolExecutor(max_workers=min(jobs, max(1, len(runnable))), mp_context=ctx,
-                                       initializer=_init_worker, initargs=(os.getpid(), event))
-        close = lambda: executor.shutdown(wait=True, cancel_futures=True)  # noqa: E731
-    futures = {}
+        pool = _LocalPool(min(jobs, max(1, len(runnable))))
+        close = pool.close
+    futures, tries = {}, dict.fromkeys(runnable, 0)
     stopped = False
+
+    def submit(i):
+        tries[i] += 1
+        ex = pool.executor if pool is not None else executor
+        futures[ex.submit(run_case_job, _serial(entries[i].case))] = i
+
     try:
         for i in runnable:
-            futures[executor.submit(run_case_job, _serial(entries[i].case))] = i
+            submit(i)
         while futures:
             finished, _ = wait(list(futures), timeout=0.2, return_when=FIRST_COMPLETED)
+            lost = []
             for f in sorted(finished, key=lambda f: futures[f]):
                 i = futures.pop(f)
                 try:
                     got = f.result()
                 except BrokenProcessPool:
-                    got = {"status": "failed", "message": "the worker process running this case died; "
-                           "nothing of it was kept"}
+                    lost.append(i)
+                    continue
                 except Exception as exc:  # noqa: BLE001 - this case failed; the batch goes on
-                    from .runners.faults import fault_text
-
-                    got = {"status": "failed", "message": f"the case raised {fault_text(exc)}"}
+                    got = {"status": "failed", "message": (f"the Dask workers running it died ({exc})"
+                                                           if type(exc).__name__ == "KilledWorker" else
+                                                           f"the case raised {fault_text(exc)}")}
                 keep(i, got)
+            if lost and pool is not None:  # every case still in the broken pool is lost with it
+                lost += [futures.pop(f) for f in list(futures)]
+                pool.restart()
+                again = [i for i in sorted(lost) if tries[i] < TRIES and not stopped]
+                if note is not None:
+                    note("a worker process died; the pool was started again"
+                         + (f" and runs {len(again)} case(s) again: {', '.join(entries[i].label for i in again)}"
+                            if again else ""))
+                for i in sorted(lost):
+                    if i in again:
+                        submit(i)
+                    else:
+                        keep(i, {"status": "failed", "message": f"a worker process died while this case ran or "
+                                 f"waited ({tries[i]} times); nothing of it was kept"})
             if stop is not None and stop.flag and not stopped:
                 stopped = True
-                if event is not None:
-                    event.set()  # the running cases stop after their current trajectory
+                if pool is not None:
+                    pool.event.set()  # the running cases stop after their current trajectory
                 for f in [f for f in futures if f.cancel()]:
                     futures.pop(f)
     except BaseException:
-        if event is not None:
-            for proc in list(dict(getattr(executor, "_processes", None) or {}).values()):
-                if proc.is_alive():
-                    proc.kill()
+        if pool is not None:
+            pool.kill()
         raise
     finally:
         close()

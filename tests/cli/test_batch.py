@@ -2,7 +2,9 @@
 JSON per case and JSON lines; --jobs N and a Dask cluster give the same results."""
 
 import json
+import os
 import shutil
+import signal
 import types
 from pathlib import Path
 
@@ -139,3 +141,42 @@ def test_one_grid_case_on_a_dask_cluster(tmp_path, capsys, dask_cluster, example
     assert cli.main(["run", str(start), "--quiet", "--scheduler", dask_cluster]) == 0
     assert "is one level1 run, not a grid; it runs in this process" in capsys.readouterr().err
     assert cli.main(["run", str(start), "--quiet", "--scheduler", "my-laptop"]) == 2
+
+
+REAL_JOB = batch.run_case_job
+
+
+def dies_once(case, should_stop=None):
+    """The batch's job, but the worker running Example 4 is killed (as the out-of-memory
+    killer would) the first time; the forked workers find it here by name."""
+    marker = Path(os.environ["WB_TEST_MARKER"])
+    if "nuclear" in case.name.lower() and not marker.exists():
+        marker.write_text("")
+        os.kill(os.getpid(), signal.SIGKILL)
+    return REAL_JOB(case, should_stop)
+
+
+def always_dies(case, should_stop=None):
+    if "nuclear" in case.name.lower():
+        os.kill(os.getpid(), signal.SIGKILL)
+    return REAL_JOB(case, should_stop)
+
+
+def test_a_dead_worker_is_reported_and_its_cases_run_again(folder, tmp_path, capsys, monkeypatch):
+    (folder / "broken.yaml").unlink()
+    monkeypatch.setenv("WB_TEST_MARKER", str(tmp_path / "killed"))
+    monkeypatch.setattr(batch, "run_case_job", dies_once)
+    code = cli.main(["run", str(folder), "--jobs", "2", "--out-dir", str(tmp_path / "o")])
+    out = capsys.readouterr().out
+    assert (tmp_path / "killed").exists() and "note: a worker process died; the pool was started again and runs" in out
+    assert code == 0 and len(_results(tmp_path / "o")) == 2  # every case solved, none lost
+
+
+def test_a_case_whose_worker_always_dies_is_failed(folder, tmp_path, capsys, monkeypatch):
+    (folder / "broken.yaml").unlink()
+    monkeypatch.setattr(batch, "run_case_job", always_dies)
+    assert cli.main(["run", str(folder), "--jobs", "2", "--out-dir", str(tmp_path / "o")]) == 1
+    out = capsys.readouterr().out
+    row = next(line for line in out.splitlines() if line.startswith(str(folder / "example4_nuclear_shuttle.yaml"))
+               and "failed" in line)
+    assert f"a worker process died while this case ran or waited ({batch.TRIES} times)" in row
