@@ -224,9 +224,11 @@ class Result:
         return self.raw.to_json()
 
     def json_text(self) -> str:
+        """The contract as strict JSON text (non-finite values as null, named in ``message``)."""
         return self.raw.json_text()
 
     def write_json(self, path) -> None:
+        """:meth:`json_text` written atomically."""
         self.raw.write_json(path)
 
     def write_csv(self, path) -> None:
@@ -352,6 +354,7 @@ class Trajectory:
         return _value(name, out)
 
     def table(self, names: Iterable[str] = ("r", "v", "gamma", "theta", "mass")) -> dict[str, Value]:
+        """``time`` and each quantity of ``names`` at every record."""
         return {"time": self.time, **{n: self[n] for n in names}}
 
     def csv_text(self, names: Iterable[str] = ("r", "v", "gamma", "theta", "mass"), units: Mapping | None = None) -> str:
@@ -436,9 +439,12 @@ class Study:
             yield item
 
     def cancel(self) -> None:
+        """Stop after the points being solved (those are kept)."""
         self._stop.set()
 
     def result(self) -> Result:
+        """Wait for the study and return its :class:`Result` (``points`` in grid or list order);
+        an exception of the study (bad input) is raised here."""
         self._thread.join()
         if self._error is not None:
             raise self._error
