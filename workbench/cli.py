@@ -260,6 +260,9 @@ def _write_outputs(json_path, csv_path, result) -> tuple[list[str], bool]:
 def cmd_run(args) -> int:
     from .batch import is_batch
 
+    if args.jobs < 1:
+        err.print(f"error: --jobs: expected a whole number >= 1, got {args.jobs}", markup=False)
+        return 2
     if is_batch(args.cases, args.jobs):  # several cases, folders or globs: workbench/batch.py
         return _run_batch(args)
     args.case = args.cases[0]

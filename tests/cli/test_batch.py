@@ -93,6 +93,8 @@ def test_all_converged_is_exit_0_and_json_is_for_one_case(folder, tmp_path, caps
     assert cli.main(["run", str(folder), "--out-dir", str(tmp_path / "o")]) == 0
     assert cli.main(["run", str(folder), "--json", str(tmp_path / "x.json")]) == 2
     assert "--json and --csv are for one case" in capsys.readouterr().err
+    assert cli.main(["run", str(folder), "--jobs", "0"]) == 2
+    assert "--jobs: expected a whole number >= 1, got 0" in capsys.readouterr().err
 
 
 def test_a_stop_request_keeps_what_finished(folder, tmp_path):
