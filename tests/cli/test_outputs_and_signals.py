@@ -137,12 +137,13 @@ def test_an_interrupt_during_the_write_leaves_no_temporary_file(tmp_path, monkey
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGHUP])
 def test_sigterm_and_sighup_stop_the_run_and_write_what_was_solved(tmp_path, capsys, monkeypatch, signum):
     out = tmp_path / "r.json"
+    before = signal.getsignal(signum)  # SIG_DFL, or SIG_IGN for SIGHUP under nohup
     signal_after(monkeypatch, RunRecord, signum)
     assert cli.main(["run", str(START), "--quiet", "--json", str(out)]) == 130
     assert f"{signal.Signals(signum).name}: stopping after the current trajectory" in capsys.readouterr().err
     data = json.loads(out.read_text())
     assert data["status"] == "cancelled" and data["runs"] >= 1 and data["solution"]
-    assert signal.getsignal(signum) is signal.SIG_DFL  # the handlers are put back
+    assert signal.getsignal(signum) == before  # the handlers are put back
 
 
 def test_a_second_signal_aborts_at_once_and_leaves_the_old_file(tmp_path, capsys, monkeypatch):
