@@ -24,22 +24,85 @@ from __future__ import annotations
 import math
 
 from .model import ElectricSpec
+from .schema import Key, Section
 
 SECTIONS = ("electric", "launch", "spiral", "capture")
-ELECTRIC_KEYS = ("power", "solar", "tankage", "structure", "alpha_ps", "efficiency", "jettison",
-                 "reference_mass")
-# fields of the departure and capture sections: (key, unit, low, strictly above low, high,
-# required, default); the values become inputs "<section>.<key>" (SI)
-_SPEED = ("m/s", 0.0, True, None, True, None)
-LAUNCH_FIELDS = (("speed",) + _SPEED, ("soi_ratio", "1", 1.0, True, None, True, None),
-                 ("circular_speed",) + _SPEED, ("exhaust_speed",) + _SPEED,
-                 ("k", "1", 0.0, False, None, True, None))
-SPIRAL_FIELDS = (("circular_speed",) + _SPEED,)
-CAPTURE_FIELDS = (("speed",) + _SPEED, ("soi_ratio", "1", 1.0, True, None, True, None),
-                  ("circular_speed",) + _SPEED, ("exhaust_speed",) + _SPEED,
-                  ("tankage_factor", "1", 0.0, False, None, False, 0.0),
-                  ("eccentricity", "1", 0.0, False, 1.0, False, 0.0))
 DEFAULT_B, DEFAULT_D = 0.75, 14350.0  # BE, DE (l. 1313)
+
+# --- the declarations (workbench.case.schema): the loader, the form and the reference read them
+_V = dict(unit="m/s", low=0.0, strict_low=True, required=True)
+ELECTRIC = Section("vehicle.electric", "Electric spacecraft", (
+    Key("power", unit="kW", low=0.0, strict_low=True, quantity="electric.power", nbody="POWER",
+        doc="initial power: stage 1's thrust input, eq. (7) (instead of flow_rate or thrust_to_weight)"),
+    Key("solar", "flag", default=False, nbody="SOLAR",
+        doc="solar power, the power ratio of eq. (8) (its 0.13 and 0.652 AU breaks are located events); "
+            "else constant (nuclear) power"),
+    Key("tankage", unit="1", low=0.0, high=1.0, quantity="vehicle.tankage_factor", nbody="KE",
+        doc="tankage factor k_t of eq. (9) (the same as vehicle.tankage_factor)"),
+    Key("structure", unit="1", low=0.0, high=1.0, quantity="vehicle.structure_factor", nbody="STRUCT",
+        doc="structure factor k_s of eq. (10) (the same as vehicle.structure_factor)"),
+    Key("alpha_ps", unit="kg/kW", low=0.0, default=0.0, quantity="electric.alpha_ps", nbody="ALFPOW",
+        doc="specific mass of the power system, eq. (3)"),
+    Key("efficiency", "section", section="vehicle.electric.efficiency",
+        doc="the thruster efficiency of eq. (4), eta = b c^2 / (c^2 + d^2)"),
+    Key("jettison", "flag", default=False, nbody="DISPO",
+        doc="drop the propulsion system and tankage before the retro (j = 1 of eqs. (11), (71))"),
+    Key("reference_mass", unit="kg", low=0.0, strict_low=True, quantity="electric.reference_mass",
+        nbody="BOOSTM", doc="m_ref of eq. (15): payload_ratio becomes m_n / m_ref; with power, m0 from eq. (16)"),
+), doc="NBODY's electric-spacecraft mass budget, eqs. (1)-(13); the payload ratio becomes m_n/m_ref (15).",
+    manual="l. 1294-1357", quantities=("electric.power", "electric.alpha_ps", "electric.efficiency_b",
+                                       "electric.efficiency_d", "electric.reference_mass"))
+EFFICIENCY = Section("vehicle.electric.efficiency", "Thruster efficiency", (
+    Key("b", unit="1", default=DEFAULT_B, low=0.0, strict_low=True, high=1.0, quantity="electric.efficiency_b",
+        nbody="BE", doc="the efficiency of a fast jet, eq. (4)"),
+    Key("d", unit="m/s", default=DEFAULT_D, low=0.0, quantity="electric.efficiency_d", nbody="DE",
+        doc="the exhaust speed of half that efficiency, eq. (4)"),
+), manual="l. 1313")
+
+
+def _hyperbola(name, n, what, body, radius, exhaust):
+    """The four keys launch and capture share (VB, RRAT, VC, VJET with NBODY's suffix n)."""
+    return (Key("speed", quantity=f"{name}.speed", nbody=f"VB{n}", doc=what, **_V),
+            Key("soi_ratio", unit="1", low=1.0, strict_low=True, required=True, quantity=f"{name}.soi_ratio",
+                nbody=f"RRAT{n}", doc=f"the {body} body's sphere of influence over the {radius}"),
+            Key("circular_speed", quantity=f"{name}.circular_speed", nbody=f"VC{n}",
+                doc=f"circular speed at the {radius}", **_V),
+            Key("exhaust_speed", quantity=f"{name}.exhaust_speed", nbody=f"VJET{n}", doc=exhaust, **_V))
+
+
+LAUNCH = Section("vehicle.launch", "Analytic launch", _hyperbola(
+    "launch", 1, "launch (burnout) speed v_l, eqs. (15)-(18)", "departure", "launch radius",
+    "exhaust speed c_l of the launch vehicle's last stage") + (
+    Key("k", unit="1", low=0.0, required=True, quantity="launch.k", nbody="K1",
+        doc="k_l of the launch-vehicle curve, eq. (15)"),
+), doc="The analytic high-thrust launch, eqs. (15)-(18), (58)-(59) (or vehicle.spiral).", manual="l. 1330-1336",
+    quantities=("launch.*",), template="{speed: 13375 m/s, soi_ratio: 150, "  # Example 2's
+                                      "circular_speed: 7810 m/s, exhaust_speed: 3811 m/s, k: 0.129}")
+SPIRAL = Section("vehicle.spiral", "Escape spiral", (
+    Key("circular_speed", quantity="spiral.circular_speed", nbody="VC1",
+        doc="circular speed of the orbit the spiral starts from, eqs. (19), (20), (55)", **_V),
+), doc="The analytic low-thrust escape spiral (SPIR), instead of vehicle.launch.", manual="l. 1335",
+    quantities=("spiral.circular_speed",), template="{circular_speed: 7795 m/s}")
+CAPTURE = Section("vehicle.capture", "Analytic capture", _hyperbola(
+    "capture", 2, "retro speed v_r, eqs. (11)-(14)", "arrival", "capture radius",
+    "exhaust speed c_r of the retro") + (
+    Key("tankage_factor", unit="1", low=0.0, default=0.0, quantity="capture.tankage_factor", nbody="K2",
+        doc="retro tankage factor k_rt"),
+    Key("eccentricity", unit="1", low=0.0, high=1.0, default=0.0, quantity="capture.eccentricity", nbody="ECC2",
+        doc="eccentricity e_r of the capture orbit"),
+), doc="The analytic high-thrust capture, eqs. (11)-(14), (62)-(63): v, gamma at arrival are eq. (62)'s.",
+    manual="l. 1337-1345", quantities=("capture.*",),
+    template="{speed: 43200 m/s, soi_ratio: 345, circular_speed: 30500 m/s, exhaust_speed: 2940 m/s}")
+SECTION_DECLS = (ELECTRIC, EFFICIENCY, LAUNCH, SPIRAL, CAPTURE)
+
+
+def _fields(section):
+    """(key, unit, low, strictly above low, high, required, default) rows of a declaration."""
+    return tuple((k.name, k.unit, k.low, k.strict_low, k.high, k.required, k.default) for k in section.keys)
+
+
+ELECTRIC_KEYS = ELECTRIC.names()
+LAUNCH_FIELDS, SPIRAL_FIELDS, CAPTURE_FIELDS = _fields(LAUNCH), _fields(SPIRAL), _fields(CAPTURE)
 
 #: level1.optimize keys (OPTC, OPTA, OPTVB1, OPTVB2) in NBODY's order (Example 3, l. 2311-2317)
 OPTIMIZE_ORDER = ("isp", "flow_rate", "launch_speed", "retro_speed")
@@ -66,30 +129,28 @@ def sections(ctx, vehicle, inputs) -> ElectricSpec | None:
     if not any(k in vehicle for k in SECTIONS):
         return None
     el = ctx.mapping(vehicle, "electric", "vehicle.electric")
-    ctx.known(el, ELECTRIC_KEYS, "vehicle.electric")
+    ctx.known(el, ELECTRIC.names(), "vehicle.electric")
     for key, qname in (("tankage", "tankage_factor"), ("structure", "structure_factor")):
         if key in el and qname in vehicle:
             ctx.fail(el, key, f"vehicle.electric.{key}", f"give vehicle.{qname} or vehicle.electric.{key} "
                      f"(the same {'KE' if key == 'tankage' else 'STRUCT'}), not both")
-        value = ctx.number(el, key, f"vehicle.electric.{key}", "1", low=0.0, high=1.0)
+        value = ctx.key(ELECTRIC.key(key), el, f"vehicle.electric.{key}")
         if value is not None:
             inputs[f"vehicle.{qname}"] = value
-    inputs["electric.alpha_ps"] = ctx.number(el, "alpha_ps", "vehicle.electric.alpha_ps", "kg/kW", low=0.0,
-                                             default=0.0)
+    inputs["electric.alpha_ps"] = ctx.key(ELECTRIC.key("alpha_ps"), el, "vehicle.electric.alpha_ps")
     eff = ctx.mapping(el, "efficiency", "vehicle.electric.efficiency")
-    ctx.known(eff, ("b", "d"), "vehicle.electric.efficiency")
+    ctx.known(eff, EFFICIENCY.names(), "vehicle.electric.efficiency")
     b = ctx.number(eff, "b", "vehicle.electric.efficiency.b", "1", default=DEFAULT_B)
     if not 0.0 < b <= 1.0:
         ctx.fail(eff, "b", "vehicle.electric.efficiency.b",
                  f"expected a value in (0, 1]: eq. (4), eta = b c^2/(c^2 + d^2), approaches b for a fast jet "
                  f"and an efficiency above 1 (or <= 0) is not physical, got {eff['b']!r}")
     inputs["electric.efficiency_b"] = b
-    inputs["electric.efficiency_d"] = ctx.number(eff, "d", "vehicle.electric.efficiency.d", "m/s", low=0.0,
-                                                 default=DEFAULT_D)
-    m_ref = ctx.number(el, "reference_mass", "vehicle.electric.reference_mass", "kg", low=0.0, strict_low=True)
+    inputs["electric.efficiency_d"] = ctx.key(EFFICIENCY.key("d"), eff, "vehicle.electric.efficiency.d")
+    m_ref = ctx.key(ELECTRIC.key("reference_mass"), el, "vehicle.electric.reference_mass")
     if m_ref is not None:
         inputs["electric.reference_mass"] = m_ref
-    power = ctx.number(el, "power", "vehicle.electric.power", "kW", low=0.0, strict_low=True)
+    power = ctx.key(ELECTRIC.key("power"), el, "vehicle.electric.power")
     launch = _launch(ctx, vehicle, inputs)
     spiral = _spiral(ctx, vehicle, inputs)
     capture = _capture(ctx, vehicle, inputs)
@@ -105,8 +166,8 @@ def sections(ctx, vehicle, inputs) -> ElectricSpec | None:
             ctx.fail(el, "power", "vehicle.electric.power", "the power input needs the analytic launch "
                      "(vehicle.launch) and vehicle.electric.reference_mass (BOOSTM): the initial mass comes "
                      "from the launch-vehicle curve, eq. (16) (l. 1319)")
-    return ElectricSpec(solar=ctx.flag(el, "solar", "vehicle.electric.solar", False),
-                        jettison=ctx.flag(el, "jettison", "vehicle.electric.jettison", False),
+    return ElectricSpec(solar=ctx.key(ELECTRIC.key("solar"), el, "vehicle.electric.solar"),
+                        jettison=ctx.key(ELECTRIC.key("jettison"), el, "vehicle.electric.jettison"),
                         power_input=power is not None, launch=launch, spiral=spiral, capture=capture)
 
 
@@ -119,22 +180,16 @@ def _soi(ctx, sec, path, key, v, v_c, rrat, eq):
                  f"got {sec[key]!r}")
 
 
-def _section(ctx, vehicle, name, fields, inputs):
-    """Read ``vehicle.<name>`` by its field table; (mapping, path, values) or None if absent."""
-    if name not in vehicle:
+def _section(ctx, vehicle, decl, inputs):
+    """Read ``vehicle.<name>`` by its declaration; (mapping, path, values) or None if absent."""
+    if decl.name not in vehicle:
         return None
-    path = f"vehicle.{name}"
-    sec = ctx.mapping(vehicle, name, path, required=True)
-    ctx.known(sec, tuple(f[0] for f in fields), path)
-    values = {key: ctx.number(sec, key, f"{path}.{key}", unit, low=low, strict_low=strict, high=high,
-                              required=required, default=default)
-              for key, unit, low, strict, high, required, default in fields}
-    inputs.update({f"{name}.{key}": value for key, value in values.items()})
-    return sec, path, values
+    sec, values = ctx.section(decl, vehicle, inputs, required=True)
+    return sec, decl.path, values
 
 
 def _launch(ctx, vehicle, inputs) -> bool:
-    read = _section(ctx, vehicle, "launch", LAUNCH_FIELDS, inputs)
+    read = _section(ctx, vehicle, LAUNCH, inputs)
     if read is None:
         return False
     sec, path, v = read
@@ -143,11 +198,11 @@ def _launch(ctx, vehicle, inputs) -> bool:
 
 
 def _spiral(ctx, vehicle, inputs) -> bool:
-    return _section(ctx, vehicle, "spiral", SPIRAL_FIELDS, inputs) is not None
+    return _section(ctx, vehicle, SPIRAL, inputs) is not None
 
 
 def _capture(ctx, vehicle, inputs) -> bool:
-    read = _section(ctx, vehicle, "capture", CAPTURE_FIELDS, inputs)
+    read = _section(ctx, vehicle, CAPTURE, inputs)
     if read is None:
         return False
     sec, path, v = read

@@ -17,14 +17,60 @@ from __future__ import annotations
 import math
 
 from ..units import UnitError, parse_value
+from .schema import Key, Section
 
-EARTH_FIXED_KEYS = ("latitude", "longitude", "altitude", "speed", "elevation", "azimuth",
-                    "vertical_rise")
+# --- the declarations (workbench.case.schema) ------------------------------------------
+EARTH_FIXED = Section("initial_state.earth_fixed", "Earth-fixed start", (
+    Key("latitude", unit="deg", required=True, quantity="earth_fixed.latitude", nbody="LAT",
+        doc="geodetic latitude of the site, -90 to 90 deg (0 in a 2-D case)"),
+    Key("longitude", unit="deg", required=True, quantity="earth_fixed.longitude", nbody="LONG",
+        doc="longitude of the site"),
+    Key("altitude", unit="m", default=0.0, quantity="earth_fixed.altitude", nbody="ALT0",
+        doc="altitude of the site above the reference ellipsoid, >= -5000 m (the 1962 atmosphere's floor)"),
+    Key("speed", unit="m/s", low=0.0, default=0.0, quantity="earth_fixed.speed", nbody="VEL0",
+        doc="speed relative to the rotating Earth"),
+    Key("elevation", unit="deg", required=True, quantity="earth_fixed.elevation", nbody="ELEV",
+        doc="flight-path elevation above the local horizontal, -90 to 90 deg"),
+    Key("azimuth", unit="deg", required=True, quantity="earth_fixed.azimuth", nbody="AZI",
+        doc="azimuth from north (90 or 270 deg in a 2-D case)"),
+    Key("vertical_rise", unit="s", low=0.0, default=0.0, quantity="earth_fixed.vertical_rise", nbody="TKICK",
+        doc="duration of the closed-form vertical rise of eqs. (128)-(131); the flight starts at its end"),
+), doc="MODEI = 4: a start on the rotating Earth, eqs. (126)-(127) with the latitude corrections "
+       "(132)-(133). The central body must be the Earth.", manual="l. 1385-1400",
+    quantities=("earth_fixed.*",),
+    template="{latitude: 28.5 deg, longitude: -80.6 deg, altitude: 0 m, speed: 0 m/s, elevation: 90 deg, "
+             "azimuth: 90 deg, vertical_rise: 10 s}")
+EARTH_FIXED_KEYS = EARTH_FIXED.names()
 TABLES = (("drag0", "CD0C, eq. (24): C_D0 = a1 + a2 M + a3 M^2"),
           ("drag_induced", "CDIC, eq. (25): C_DI / C_L^2 = a4 + a5 M + a6 M^2"),
           ("lift", "CLC, eq. (26): C_L / sin(alpha) = a7 + a8 M + a9 M^2"))
 MAX_INTERVALS = 12  # 49 words of COMMON per table (Table III, 1308-1356)
 _FORMAT = "M_1, a, b, c, M_2, a, b, c, ..., M_n (l. 1325)"
+AERODYNAMICS = Section("vehicle.aerodynamics", "Aerodynamic tables",
+                       tuple(Key(k, "table", doc=f"{what}; {_FORMAT}, flat or as rows [M_i, a, b, c] "
+                                 f"closed by [M_n], at most {MAX_INTERVALS} intervals", nbody=what.split(",")[0])
+                             for k, what in TABLES),
+                       doc="Mach tables of the drag and lift coefficients for the aerodynamics force.",
+                       manual="l. 1325-1327", template="{drag0: [0, 0.3, 0, 0, 10]}")
+#: keys of every stage owned here (the loader's stage declaration adds them)
+STAGE_EXTRA_KEYS = (
+    Key("mass_drop", unit="kg", low=0.0, strict_low=True, quantity="stage[i].mass_drop", nbody="VMASS < 0",
+        doc="mass dropped at the start of this stage (not for stage 1; instead of mass)"),
+    Key("reference_area", unit="m^2", low=0.0, quantity="stage[i].reference_area", nbody="REFA",
+        doc="aerodynamic reference area"),
+    Key("exit_area", unit="m^2", low=0.0, quantity="stage[i].exit_area", nbody="AEXIT",
+        doc="nozzle exit area: the back-pressure loss p A_e of eqs. (21), (22), (40)"),
+    Key("engine_specific_weight", unit="1", low=0.0, quantity="stage[i].engine_specific_weight",
+        doc="engine mass per thrust weight f/g, added to k_s (l. 2531-2535)"),
+)
+#: keys of the vehicle owned here
+VEHICLE_FACTOR_KEYS = (
+    Key("tankage_factor", unit="1", low=0.0, high=1.0, quantity="vehicle.tankage_factor", nbody="KE",
+        doc="tankage factor k_t of eq. (9)"),
+    Key("structure_factor", unit="1", low=0.0, high=1.0, quantity="vehicle.structure_factor", nbody="STRUCT",
+        doc="structure factor k_s of eq. (10)"),
+)
+VEHICLE_SECTIONS = (AERODYNAMICS,)
 
 
 def earth_fixed(ctx, init, dims, central_body, inputs) -> None:
@@ -35,15 +81,8 @@ def earth_fixed(ctx, init, dims, central_body, inputs) -> None:
     if central_body != "earth":
         ctx.fail(init, "earth_fixed", path, f"an Earth-fixed start needs the Earth as central body "
                  f"(model.forces: point-mass body: earth), got {central_body!r}")
-    units = {"latitude": "deg", "longitude": "deg", "altitude": "m", "speed": "m/s",
-             "elevation": "deg", "azimuth": "deg", "vertical_rise": "s"}
-    for key in EARTH_FIXED_KEYS:
-        low = 0.0 if key in ("speed", "vertical_rise") else None
-        default = {"latitude": None, "longitude": None, "altitude": 0.0, "speed": 0.0,
-                   "elevation": None, "azimuth": None, "vertical_rise": 0.0}[key]
-        value = ctx.number(ef, key, f"{path}.{key}", units[key], low=low, required=default is None,
-                           default=default)
-        inputs[f"earth_fixed.{key}"] = value
+    for k in EARTH_FIXED.keys:
+        inputs[k.quantity] = ctx.key(k, ef, f"{path}.{k.name}")
     lat, elev = inputs["earth_fixed.latitude"], inputs["earth_fixed.elevation"]
     for key, value, limit in (("latitude", lat, 90), ("elevation", elev, 90)):
         if abs(value) > math.radians(limit) * (1 + 1e-15):
@@ -71,7 +110,7 @@ def mach_tables(ctx, vehicle) -> tuple[tuple[float, ...], ...]:
     """
     path = "vehicle.aerodynamics"
     aero = ctx.mapping(vehicle, "aerodynamics", path)
-    ctx.known(aero, tuple(k for k, _ in TABLES), path)
+    ctx.known(aero, AERODYNAMICS.names(), path)
     out = []
     for key, what in TABLES:
         raw = aero.get(key)
@@ -114,10 +153,10 @@ def _word(ctx, row, j, raw, i, path, k):
 
 def stage_extras(ctx, st, sp, i, inputs) -> str:
     """Areas, specific weight and the mass option of stage i; returns the mass input form."""
-    for key, unit in (("reference_area", "m^2"), ("exit_area", "m^2"), ("engine_specific_weight", "1")):
-        value = ctx.number(st, key, f"{sp}.{key}", unit, low=0.0)
+    for k in STAGE_EXTRA_KEYS[1:]:
+        value = ctx.key(k, st, f"{sp}.{k.name}")
         if value is not None:
-            inputs[f"stage[{i}].{key}"] = value
+            inputs[f"stage[{i}].{k.name}"] = value
     if "mass_drop" in st:
         if i == 1:
             ctx.fail(st, "mass_drop", f"{sp}.mass_drop", "the first stage has no stage before it to drop "
@@ -125,15 +164,14 @@ def stage_extras(ctx, st, sp, i, inputs) -> str:
         if "mass" in st:
             ctx.fail(st, "mass_drop", f"{sp}.mass_drop", "give mass (VMASS > 0) or mass_drop (VMASS < 0), "
                      "not both")
-        inputs[f"stage[{i}].mass_drop"] = ctx.number(st, "mass_drop", f"{sp}.mass_drop", "kg", low=0.0,
-                                                     strict_low=True)
+        inputs[f"stage[{i}].mass_drop"] = ctx.key(STAGE_EXTRA_KEYS[0], st, f"{sp}.mass_drop")
         return "drop"
     return "set" if "mass" in st else "continuous"
 
 
 def vehicle_factors(ctx, vehicle, inputs) -> None:
     """KE and STRUCT (eqs. (9), (10)) -> ``vehicle.tankage_factor``, ``vehicle.structure_factor``."""
-    for key in ("tankage_factor", "structure_factor"):
-        value = ctx.number(vehicle, key, f"vehicle.{key}", "1", low=0.0, high=1.0)
+    for k in VEHICLE_FACTOR_KEYS:
+        value = ctx.key(k, vehicle, f"vehicle.{k.name}")
         if value is not None:
-            inputs[f"vehicle.{key}"] = value
+            inputs[k.quantity] = value

@@ -8,6 +8,7 @@ key documents (NBODY's: SI, with angles in degrees).
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from types import MappingProxyType
 
@@ -15,11 +16,16 @@ from .. import quantities as Q
 from ..errors import MAX_INPUT_BYTES, CaseError, PluginError, WorkbenchError, read_text
 from ..options import INT_LIMIT, validate as validate_options
 from ..registry import Registry, default_registry, singular
-from ..units import UnitError, parse_value
+from ..units import UnitError, parse_value, si_unit_of
 from ..yamlio import load as load_yaml
 from . import electric as electric_sections
 from . import launch
+from . import schema as case_schema
 from . import thrust_program
+from .electric import SECTION_DECLS as ELECTRIC_SECTIONS
+from .launch import AERODYNAMICS, EARTH_FIXED, STAGE_EXTRA_KEYS, VEHICLE_FACTOR_KEYS
+from .schema import ROOT as ROOT_PATH, Key, Section
+from .thrust_program import STAGE_PROGRAM_KEYS
 from .model import (DEFAULT_SOLVER, ArrivalSpec, Case, EventSpec, Level1Spec, Level2Spec, Level2Variable,
                     MatchSpec, PluginUse, StageSpec, StartSpec, SweepSpec, force_labels)
 
@@ -37,24 +43,71 @@ PRESETS = {
 SUPPORTED_PRESETS = (0, 1, 2, 3, 4, 5, 6, 7)
 # level1.optimize (OPTC, OPTA, OPTVB1, OPTVB2, l. 1507-1512)
 OPTIMIZE_KEYS = ("flow_rate", "isp", "launch_speed", "retro_speed")
-TOP_KEYS = ("schema", "name", "description", "reference", "epoch", "model", "vehicle", "initial_state",
-            "costates", "events", "level1", "level2", "sweep", "output")
-# keys of the sweep section by scheme (besides the common ones)
-_SWEEP_STEP_KEYS = ("target_error", "max_error", "first_step", "max_growth", "max_cutbacks")
+# the keys of the sweep section common to every scheme (SWEEP_KEYS, below the declarations, has the others)
 _SWEEP_COMMON = ("scheme", "criterion", "fit_order", "fit_points", "falter_runs")
-SWEEP_KEYS = {
-    "manual": ("quantity", "values", "points"),
-    "automatic": ("quantity", "values") + _SWEEP_STEP_KEYS,
-    "multidimensional": ("to", "print_at") + _SWEEP_STEP_KEYS,
-    "grid": ("grid", "workers") + _SWEEP_STEP_KEYS,
-}
+ARRIVAL_TARGETS = ("position", "velocity", "both")
+START_METHODS = ("homotopy", "multistart", "both")
 
 
 class _Ctx:
     """Locates errors: file name, line marks, and the key path being read."""
 
-    def __init__(self, file, marks):
+    def __init__(self, file, marks, plugin_sections=()):
         self.file, self.marks = file, marks
+        # sections plugins declare, by the path of the section that holds them ("" at the top)
+        self.nested: dict[str, list[Section]] = {}
+        for sec in plugin_sections:
+            self.nested.setdefault(sec.parent, []).append(sec)
+
+    def allowed(self, decl: Section, scheme=None) -> tuple[str, ...]:
+        """The keys of a declared section, with the sections plugins add inside it."""
+        base = decl.path[:-3] if decl.path.endswith("[i]") else decl.path
+        return decl.names(scheme) + tuple(s.name for s in self.nested.get(base, ()) if s.name not in decl.names())
+
+    def key(self, k: Key, mapping, path, **override):
+        """Read one declared key by its type (``override`` replaces declared fields)."""
+        if override:
+            k = replace(k, **override)
+        if k.type == "number":
+            return self.number(mapping, k.name, path, k.unit, low=k.low, strict_low=k.strict_low, high=k.high,
+                               required=k.required, default=k.default)
+        if k.type == "flag":
+            return self.flag(mapping, k.name, path, k.default)
+        if k.type == "choice":
+            return self.choice(mapping, k.name, path, k.choices, k.default)
+        if k.type == "whole":
+            return _whole(self, mapping, k.name, path, k.default, low=1 if k.low is None else int(k.low))
+        if k.type == "quantity":
+            if k.name not in mapping and k.default is None:
+                if k.required:
+                    self.fail(mapping, None, path, "missing the quantity name")
+                return None
+            return _output_quantity(self, mapping, k.name, path, k.default)
+        if k.type == "text":
+            if k.name not in mapping:
+                if k.required:
+                    self.fail(mapping, None, path, "missing required value (text)")
+                return k.default
+            if not isinstance(mapping[k.name], str):
+                self.fail(mapping, k.name, path, f"expected text, got {mapping[k.name]!r}")
+            return mapping[k.name]
+        if k.type == "vector":
+            return self.vector(mapping, k.name, path, k.unit, 3)
+        raise AssertionError(f"{path}: a {k.type} key is read by its section's own code")
+
+    def section(self, decl: Section, parent, inputs, required=False):
+        """A declared section's mapping and its plain keys' values; a key with a quantity
+        (``stage[i]`` excepted) becomes that input."""
+        path = decl.path
+        sec = self.mapping(parent, decl.name, path, required=required)
+        self.known(sec, self.allowed(decl), path)
+        values = {}
+        for k in decl.keys:
+            if k.type in ("number", "flag", "choice", "whole", "quantity", "text"):
+                values[k.name] = self.key(k, sec, f"{path}.{k.name}")
+                if k.quantity and "[i]" not in k.quantity and values[k.name] is not None:
+                    inputs[k.quantity] = values[k.name]
+        return sec, values
 
     def fail(self, container, key, path, message):
         line = self.marks.line(container, key) if container is not None else None
@@ -179,10 +232,12 @@ def loads_case(text: str, file: str | None = None, registry: Registry | None = N
 
 
 def _case(data, marks, file, registry) -> Case:
-    ctx = _Ctx(file, marks)
+    plugin_sections = case_schema.plugin_sections(registry)
+    ctx = _Ctx(file, marks, [s for s in plugin_sections if s.path not in CORE_PATHS])
+    top = case_schema.top_keys(registry)
     if not isinstance(data, dict):
-        raise CaseError("a case file is a YAML mapping with keys " + ", ".join(TOP_KEYS), file=file, line=1)
-    ctx.known(data, TOP_KEYS, "")
+        raise CaseError("a case file is a YAML mapping with keys " + ", ".join(top), file=file, line=1)
+    ctx.known(data, top, "")
     schema = data.get("schema", SCHEMA)
     if isinstance(schema, bool) or schema != SCHEMA:  # true == 1 in Python
         ctx.fail(data, "schema", "schema", f"unsupported schema {schema!r} (supported: {SCHEMA})")
@@ -191,7 +246,7 @@ def _case(data, marks, file, registry) -> Case:
 
     # --- model -------------------------------------------------------------------
     model = ctx.mapping(data, "model", "model")
-    ctx.known(model, ("dimensions", "forces", "integrator", "formulation", "adjoints", "ephemeris"), "model")
+    ctx.known(model, ctx.allowed(MODEL), "model")
     dims = model.get("dimensions", 2)
     if dims not in (2, 3):
         ctx.fail(model, "dimensions", "model.dimensions", f"expected 2 or 3, got {dims!r}")
@@ -236,8 +291,7 @@ def _case(data, marks, file, registry) -> Case:
 
     # --- vehicle -------------------------------------------------------------------
     vehicle = ctx.mapping(data, "vehicle", "vehicle", required=True)
-    ctx.known(vehicle, ("stages", "aerodynamics", "tankage_factor", "structure_factor")
-              + electric_sections.SECTIONS, "vehicle")
+    ctx.known(vehicle, ctx.allowed(VEHICLE), "vehicle")
     launch.vehicle_factors(ctx, vehicle, inputs)
     electric = electric_sections.sections(ctx, vehicle, inputs)
     mach_tables = launch.mach_tables(ctx, vehicle)
@@ -252,60 +306,48 @@ def _case(data, marks, file, registry) -> Case:
         sp = f"vehicle.stages[{i}]"
         if not isinstance(st, dict):
             ctx.fail(stages_raw, i - 1, sp, f"expected a mapping, got {st!r}")
-        ctx.known(st, ("duration", "end_time", "mass", "isp", "thrust_to_weight", "flow_rate",
-                       "steering", "coast", "alpha", "beta", "alpha_reference", "step",
-                       "mass_drop", "reference_area", "exit_area", "engine_specific_weight")
-                  + thrust_program.STAGE_KEYS, sp)
+        ctx.known(st, ctx.allowed(STAGE), sp)
         if "duration" in st and "end_time" in st:
             ctx.fail(st, "end_time", f"{sp}.end_time", "give duration or end_time, not both")
         if "end_time" in st:  # NBODY's negative TB: cumulative time of stages 1..i
-            end = ctx.number(st, "end_time", f"{sp}.end_time", "s", low=elapsed, strict_low=True)
+            end = ctx.key(STAGE.key("end_time"), st, f"{sp}.end_time", low=elapsed, strict_low=True)
             duration = end - elapsed
         else:
             if st.get("duration") is None:
                 ctx.fail(st, "duration" if "duration" in st else None, f"{sp}.duration",
                          "every stage needs a flight time: duration (TB > 0) or end_time "
                          "(TB < 0, the total time of stages 1 to i; l. 1301-1302)")
-            duration = ctx.number(st, "duration", f"{sp}.duration", "s", low=0.0, strict_low=True,
-                                  required=True)
+            duration = ctx.key(STAGE.key("duration"), st, f"{sp}.duration", required=True)
         elapsed += duration
         inputs[f"stage[{i}].duration"] = duration
         given = electric_sections.thrust_inputs(ctx, st, sp, i, electric)
-        mass = ctx.number(st, "mass", f"{sp}.mass", "kg", low=0.0, strict_low=True,
-                          required=(i == 1 and given != ["power"]))
+        mass = ctx.key(STAGE.key("mass"), st, f"{sp}.mass", required=(i == 1 and given != ["power"]))
         if mass is not None:
             inputs[f"stage[{i}].mass"] = mass
-        steering = ctx.choice(st, "steering", f"{sp}.steering", ("optimal", "specified", "none"),
-                              "optimal" if given else "none")
+        steering = ctx.key(STAGE.key("steering"), st, f"{sp}.steering", default="optimal" if given else "none")
         thrust_input = given[0] if given else "none"
         if steering != "none" and thrust_input == "none":
             ctx.fail(st, "steering", f"{sp}.steering",
                      "a thrusting stage needs thrust_to_weight or flow_rate")
         if thrust_input != "none":
-            isp = ctx.number(st, "isp", f"{sp}.isp", "s", low=0.0, strict_low=True, required=True)
+            isp = ctx.key(STAGE.key("isp"), st, f"{sp}.isp", required=True)
             inputs[f"stage[{i}].isp"] = isp
             if thrust_input != "power":  # the power is vehicle.electric.power
-                inputs[f"stage[{i}].{thrust_input}"] = ctx.number(
-                    st, thrust_input, f"{sp}.{thrust_input}", "kg/s" if thrust_input == "flow_rate" else "1",
-                    low=0.0)
+                inputs[f"stage[{i}].{thrust_input}"] = ctx.key(STAGE.key(thrust_input), st,
+                                                               f"{sp}.{thrust_input}")
         else:
-            inputs[f"stage[{i}].isp"] = ctx.number(st, "isp", f"{sp}.isp", "s", low=0.0,
-                                                   strict_low=True, default=1.0)
+            inputs[f"stage[{i}].isp"] = ctx.key(STAGE.key("isp"), st, f"{sp}.isp", default=1.0)
         mass_input = launch.stage_extras(ctx, st, sp, i, inputs)
         alpha_table, fixed_angles = thrust_program.stage_program(ctx, st, sp, steering, dims)
         stages.append(StageSpec(
             index=i, thrust_input=thrust_input, mass_input=mass_input,
-            steering=steering, coast=ctx.flag(st, "coast", f"{sp}.coast", True),
-            alpha=ctx.number(st, "alpha", f"{sp}.alpha", "deg", default=0.0),
-            beta=ctx.number(st, "beta", f"{sp}.beta", "deg", default=0.0),
-            alpha_reference=ctx.choice(st, "alpha_reference", f"{sp}.alpha_reference",
-                                       ("velocity", "circumferential"), "velocity"),
-            step=ctx.number(st, "step", f"{sp}.step", "s", low=0.0, strict_low=True),
+            steering=steering, **{k: ctx.key(STAGE.key(k), st, f"{sp}.{k}")
+                                  for k in ("coast", "alpha", "beta", "alpha_reference", "step")},
             alpha_table=alpha_table, fixed_angles=fixed_angles))
 
     # --- initial state ---------------------------------------------------------------
     init = ctx.mapping(data, "initial_state", "initial_state", required=True)
-    ctx.known(init, ("position", "velocity", "earth_fixed", "ephemeris", "elements"), "initial_state")
+    ctx.known(init, ctx.allowed(INITIAL_STATE), "initial_state")
     forms = [k for k in ("earth_fixed", "ephemeris", "elements") if k in init]
     if len(forms) > 1 or (forms and ("position" in init or "velocity" in init)):
         ctx.fail(init, forms[-1], f"initial_state.{forms[-1]}", "give one form of the initial state: position and "
@@ -314,11 +356,7 @@ def _case(data, marks, file, registry) -> Case:
         forms[0] if forms else "", "cartesian")
     departure_body = ""
     if initial_form == "elements":  # MODEI = -1 or 1 (l. 1375-1383, sketch (g))
-        el = ctx.mapping(init, "elements", "initial_state.elements")
-        ctx.known(el, tuple(k for k, _, _ in ELEMENT_KEYS), "initial_state.elements")
-        for key, unit, low in ELEMENT_KEYS:
-            inputs[f"elements.{key}"] = ctx.number(el, key, f"initial_state.elements.{key}", unit, low=low,
-                                                   strict_low=key == "semilatus_rectum", required=True)
+        el, _ = ctx.section(ELEMENTS, init, inputs)
         if dims == 2 and inputs["elements.inclination"] != 0.0:
             ctx.fail(el, "inclination", "initial_state.elements.inclination",
                      "a 2-dimensional case keeps i = 0 (model.dimensions: 2)")
@@ -329,9 +367,9 @@ def _case(data, marks, file, registry) -> Case:
         departure_body = _ephemeris_body(ctx, init, "ephemeris", "initial_state.ephemeris", ephemeris,
                                          central_body, registry, epoch)
         raw = init["ephemeris"] if isinstance(init["ephemeris"], dict) else {}
-        inputs["departure.distance"] = ctx.number(raw, "distance", "initial_state.ephemeris.distance", "m",
-                                                  default=0.0)
-        inputs["departure.speed"] = ctx.number(raw, "speed", "initial_state.ephemeris.speed", "m/s", default=0.0)
+        for key in ("distance", "speed"):
+            k = EPHEMERIS_START.key(key)
+            inputs[k.quantity] = ctx.key(k, raw, f"initial_state.ephemeris.{key}")
     elif initial_form == "earth-fixed":
         if "position" in init or "velocity" in init:
             ctx.fail(init, "earth_fixed", "initial_state.earth_fixed",
@@ -369,7 +407,7 @@ def _case(data, marks, file, registry) -> Case:
             ctx.fail(data, "costates", "costates", f"expected a mapping (lambda_v, lambda_r, lambda_m, or "
                      f"psi0, psi_dot0, kappa0, kappa_dot0, lambda0) or auto, got {data['costates']!r}")
         cost = ctx.mapping(data, "costates", "costates")
-        ctx.known(cost, direct_keys + alt_keys, "costates")
+        ctx.known(cost, ctx.allowed(COSTATES), "costates")
         form = "alternative" if any(k in cost for k in alt_keys) else "direct"
     if any(k in cost for k in alt_keys) and any(k in cost for k in direct_keys):
         ctx.fail(cost, None, "costates", "give either lambda_v/lambda_r/lambda_m (LAMDA) or the "
@@ -405,19 +443,22 @@ def _case(data, marks, file, registry) -> Case:
         ep = f"events[{i}]"
         if not isinstance(ev, dict):
             ctx.fail(ev_raw, i - 1, ep, "expected a mapping")
-        ctx.known(ev, ("quantity", "equals", "action", "once", "armed_when"), ep)
+        ctx.known(ev, ctx.allowed(EVENT), ep)
         qn = _state_quantity(ctx, ev, "quantity", f"{ep}.quantity")
         q = Q.get(qn)
         target = ctx.number(ev, "equals", f"{ep}.equals", q.unit, required=True)
-        action = ctx.choice(ev, "action", f"{ep}.action", ("continue", "end-stage", "end-flight"), "continue")
+        action = ctx.key(EVENT.key("action"), ev, f"{ep}.action")
         armed_q, armed_v = None, 0.0
         if "armed_when" in ev:
             arm = ctx.mapping(ev, "armed_when", f"{ep}.armed_when")
-            ctx.known(arm, ("quantity", "above"), f"{ep}.armed_when")
+            ctx.known(arm, ctx.allowed(ARMED), f"{ep}.armed_when")
             armed_q = _state_quantity(ctx, arm, "quantity", f"{ep}.armed_when.quantity")
             armed_v = ctx.number(arm, "above", f"{ep}.armed_when.above", Q.get(armed_q).unit, required=True)
-        events.append(EventSpec(qn, target, action, ctx.flag(ev, "once", f"{ep}.once", False),
+        events.append(EventSpec(qn, target, action, ctx.key(EVENT.key("once"), ev, f"{ep}.once"),
                                 armed_q, armed_v, marks.line(ev_raw, i - 1)))
+
+    # --- sections declared by plugins (their inputs before the levels that may set them) ---
+    extra = _plugin_sections(ctx, data, inputs, registry)
 
     # --- level 1 --------------------------------------------------------------------
     level1 = None
@@ -431,15 +472,15 @@ def _case(data, marks, file, registry) -> Case:
 
     # --- output ---------------------------------------------------------------------
     out = ctx.mapping(data, "output", "output")
-    ctx.known(out, ("steps", "interval"), "output")
+    ctx.known(out, ctx.allowed(OUTPUT), "output")
     if "steps" in out and "interval" in out:
         ctx.fail(out, "interval", "output.interval", "enter only one of steps, interval (NBODY l. 1465)")
     steps = out.get("steps", 0)
     if isinstance(steps, bool) or not isinstance(steps, int) or not 0 <= steps <= INT_LIMIT:
         ctx.fail(out, "steps", "output.steps", f"expected a whole number >= 0{_at_most(steps)}, got {steps!r}")
-    interval = ctx.number(out, "interval", "output.interval", "s", low=0.0, default=0.0)
+    interval = ctx.key(OUTPUT.key("interval"), out, "output.interval")
 
-    return Case(name=name, description=str(data.get("description", "")).strip(), file=file,
+    case = Case(name=name, description=str(data.get("description", "")).strip(), file=file,
                 dimensions=dims, central_body=central_body, forces=forces, integrator=integrator,
                 formulation=formulation, adjoints=adjoints,
                 stages=tuple(stages), inputs=MappingProxyType(inputs), costate_form=form,
@@ -447,7 +488,70 @@ def _case(data, marks, file, registry) -> Case:
                 output_steps=steps, output_interval=interval,
                 reference=str(data.get("reference", "")), raw=MappingProxyType(data),
                 initial_form=initial_form, mach_tables=mach_tables, electric=electric,
-                ephemeris=ephemeris, departure_body=departure_body)
+                ephemeris=ephemeris, departure_body=departure_body,
+                sections=MappingProxyType({k: MappingProxyType(v) for k, v in extra.items()}))
+    return _with_mode(ctx, data, case, registry)
+
+
+# the built-in modes by the structure of the case, outermost first (Case.structure)
+BUILTIN_MODES = ("sweep", "level2", "level1", "trajectory")
+
+
+def _with_mode(ctx, data, case, registry) -> Case:
+    """The analysis mode: ``mode:`` names it (it must apply to the case), or the first mode
+    plugin besides the built-in ones whose ``applies(case)`` holds, or the built-in mode
+    of the case's structure. A plugin that fails to load or raises in ``applies`` is
+    passed over here; ``workbench plugins`` reports it."""
+    name = data.get("mode")
+    if name is None:
+        for other in registry.names("modes"):
+            if other in BUILTIN_MODES:
+                continue
+            try:
+                applies = registry.get("modes", other)().applies(case)
+            except Exception:  # noqa: BLE001 - a broken plugin never stops a case from loading
+                continue
+            if applies:
+                return replace(case, mode_name=other)
+        return case
+    if not isinstance(name, str) or name not in registry.names("modes"):
+        ctx.fail(data, "mode", "mode", f"expected an installed analysis mode ({', '.join(registry.names('modes'))}), "
+                 f"got {name!r}")
+    try:
+        mode = registry.get("modes", name)()
+        applies = mode.applies(case)
+    except WorkbenchError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - the plugin's own fault, named
+        ctx.fail(data, "mode", "mode", f"the {name} mode plugin cannot check this case: {type(exc).__name__}: {exc}")
+    if not applies:
+        needs = getattr(mode, "section", None)
+        hint = f" (it needs the {needs.path} section)" if isinstance(needs, Section) else \
+            f" (this case's structure is {case.structure})"
+        ctx.fail(data, "mode", "mode", f"the {name} mode does not apply to this case{hint}")
+    return replace(case, mode_name=name)
+
+
+def _plugin_sections(ctx, data, inputs, registry) -> dict:
+    """The values of the sections plugins declare (``Case.sections`` by path), read from
+    their declarations; a section inside a list (``vehicle.stages[i]``) is not supported."""
+    out = {}
+    for parent, secs in ctx.nested.items():
+        holder = data
+        for part in parent.split(".") if parent else ():
+            holder = holder.get(part) if isinstance(holder, dict) else None
+        if not isinstance(holder, dict):
+            continue
+        for sec in secs:
+            if sec.name not in holder:
+                continue
+            mapping = ctx.mapping(holder, sec.name, sec.path)
+            out[sec.path] = case_schema.read_generic(ctx, sec, mapping, sec.path, inputs, registry)
+            for k in sec.keys:
+                if k.quantity and k.quantity in inputs:
+                    Q.register(Q.Quantity(k.quantity, "input", si_unit_of(k.unit or "1"), k.unit or "1",
+                                          k.doc or f"{sec.path}.{k.name} ({sec.owner})"))
+    return out
 
 
 def _solar_system(ctx, data, model, forces, registry, inputs):
@@ -491,7 +595,7 @@ def _ephemeris_body(ctx, mapping, key, path, ephemeris, central, registry, epoch
     """A body of the case's ephemeris (EPHEM's departure or arrival planet), not the centre."""
     name = mapping.get(key)
     if isinstance(name, dict):
-        ctx.known(name, ("body", "distance", "speed"), path)
+        ctx.known(name, ctx.allowed(EPHEMERIS_START), path)
         mapping, key, path, name = name, "body", f"{path}.body", name.get("body")
     cls = registry.get("ephemerides", ephemeris.name)
     if not isinstance(name, str) or name not in cls.bodies:
@@ -517,9 +621,6 @@ def _state_quantity(ctx, mapping, key, path):
     return q.name
 
 
-# initial_state.elements (NBODY's E, OMEGA, NODE, INCL, MA, RECTUM): key, unit, lower bound
-ELEMENT_KEYS = (("eccentricity", "1", 0.0), ("argument_of_pericenter", "deg", None), ("node", "deg", None),
-                ("inclination", "deg", 0.0), ("mean_anomaly", "deg", None), ("semilatus_rectum", "m", 0.0))
 
 # the flyby condition (Lambda/lambda_m)_a = 0 of eq. (69) is the default target (l. 667)
 PRESET_DEFAULT_TARGETS = {"primer_over_lambda_m.x": 0.0, "primer_over_lambda_m.y": 0.0,
@@ -573,8 +674,6 @@ def _auto_costates(ctx, data, stages, alt_keys) -> tuple[dict, str]:
     return {"lambda_v": [1.0, 0.0, 0.0]}, "direct"
 
 
-START_METHODS = ("homotopy", "multistart", "both")
-
 
 def _start(ctx, l1, auto, stages, registry) -> "StartSpec | None":
     """``level1.start`` (with ``costates: auto``): method, samples, seed, workers, smoothing, epsilon."""
@@ -586,19 +685,13 @@ def _start(ctx, l1, auto, stages, registry) -> "StartSpec | None":
     if not auto:
         ctx.fail(l1, "start", "level1.start", "needs costates: auto (the starts replace given costates)")
     st = ctx.mapping(l1, "start", "level1.start")
-    ctx.known(st, ("method", "samples", "seed", "workers", "smoothing", "epsilon", "epsilon_start", "criterion",
-                   "maximize", "solver"), "level1.start")
-    method = ctx.choice(st, "method", "level1.start.method", START_METHODS, "both")
-    samples = _whole(ctx, st, "samples", "level1.start.samples", 8)
-    seed = _whole(ctx, st, "seed", "level1.start.seed", 0, low=0)
-    workers = _whole(ctx, st, "workers", "level1.start.workers", None)
-    smoothing = ctx.choice(st, "smoothing", "level1.start.smoothing", ("log", "quadratic"), "log")
-    epsilon = ctx.number(st, "epsilon", "level1.start.epsilon", "1", low=0.0, strict_low=True, high=0.5,
-                         default=1e-6)
-    epsilon_start = ctx.number(st, "epsilon_start", "level1.start.epsilon_start", "1", low=epsilon, strict_low=True,
-                               default=max(1.0, 10.0 * epsilon))
-    criterion = _output_quantity(ctx, st, "criterion", "level1.start.criterion", "payload_ratio")
-    maximize = ctx.flag(st, "maximize", "level1.start.maximize", True)
+    ctx.known(st, ctx.allowed(START), "level1.start")
+    method, samples, seed, workers, smoothing, epsilon = (ctx.key(START.key(k), st, f"level1.start.{k}") for k in (
+        "method", "samples", "seed", "workers", "smoothing", "epsilon"))
+    epsilon_start = ctx.key(START.key("epsilon_start"), st, "level1.start.epsilon_start", low=epsilon,
+                            strict_low=True, default=max(1.0, 10.0 * epsilon))
+    criterion = ctx.key(START.key("criterion"), st, "level1.start.criterion")
+    maximize = ctx.key(START.key("maximize"), st, "level1.start.maximize")
     solver = ctx.use(st, "solver", "level1.start.solver", "solvers", registry, default={"use": DEFAULT_SOLVER})
     if method != "multistart" and not any(s.steering == "optimal" and s.coast for s in stages):
         ctx.fail(st, "method", "level1.start.method", f"{method} smooths the engine switches, and no optimally "
@@ -610,8 +703,7 @@ def _start(ctx, l1, auto, stages, registry) -> "StartSpec | None":
 def _level1(ctx, data, dims, stages, form, registry, electric=None, solar=(None, "sun", None),
             auto=False) -> Level1Spec:
     l1 = ctx.mapping(data, "level1", "level1")
-    ctx.known(l1, ("preset", "nopt", "vary", "match", "tolerance", "erstar", "maxnum", "partials",
-                   "perturbation", "search_step", "solver", "nbvp", "optimize", "arrival", "start"), "level1")
+    ctx.known(l1, ctx.allowed(LEVEL1), "level1")
     if "preset" in l1 and "nopt" in l1:
         ctx.fail(l1, "nopt", "level1.nopt", "give preset or nopt, not both")
     if "nopt" in l1:
@@ -709,33 +801,30 @@ def _level1(ctx, data, dims, stages, form, registry, electric=None, solar=(None,
         ctx.fail(l1, "vary", "level1.vary", f"at most 10 variables (NBODY l. 649), got {len(vary)}")
     # NBODY had integrated partials for NOPT 1-5 only (l. 710); here the transversality
     # conditions of level1.optimize get them too (through the vehicle model's end values)
-    partials = ctx.choice(l1, "partials", "level1.partials", ("auto", "integrated", "finite-difference"),
-                          "finite-difference" if forced_fd else "auto")
+    partials = ctx.key(LEVEL1.key("partials"), l1, "level1.partials",
+                       default="finite-difference" if forced_fd else "auto")
     solver = ctx.use(l1, "solver", "level1.solver", "solvers", registry, default={"use": DEFAULT_SOLVER})
     maxnum = l1.get("maxnum", 500)
     if isinstance(maxnum, bool) or not isinstance(maxnum, int) or not 1 <= maxnum <= INT_LIMIT:
         ctx.fail(l1, "maxnum", "level1.maxnum", f"expected a whole number >= 1{_at_most(maxnum)}, got {maxnum!r}")
     return Level1Spec(
         preset=nopt, vary=tuple(vary), match=tuple(matches),
-        tolerance=ctx.number(l1, "tolerance", "level1.tolerance", "1", low=0.0, strict_low=True, default=1e-4),
-        erstar=ctx.number(l1, "erstar", "level1.erstar", "1", low=0.0, strict_low=True, default=1.0),
+        **{k: ctx.key(LEVEL1.key(k), l1, f"level1.{k}") for k in ("tolerance", "erstar", "perturbation",
+                                                                   "search_step")},
         maxnum=maxnum, partials=partials,
-        perturbation=ctx.number(l1, "perturbation", "level1.perturbation", "1", default=-1e-4),
-        search_step=ctx.number(l1, "search_step", "level1.search_step", "1", default=-1e-2),
         solver=solver, nbvp=nbvp, optimize=optimize, arrival=arrival,
         start=_start(ctx, l1, auto, stages, registry))
 
 
-ARRIVAL_TARGETS = ("position", "velocity", "both")
 
 
 def _arrival(ctx, l1, dims, match_raw, ephemeris, central, epoch, registry) -> ArrivalSpec:
     """``level1.arrival: {body, targets}`` (EPHEM = T, l. 1402-1408, 1503): the arrival body's
     position (x, y, z), velocity (vx, vy, vz) or both as the level-1 targets."""
     a = ctx.mapping(l1, "arrival", "level1.arrival")
-    ctx.known(a, ("body", "targets", "distance", "speed"), "level1.arrival")
+    ctx.known(a, ctx.allowed(ARRIVAL), "level1.arrival")
     body = _ephemeris_body(ctx, a, "body", "level1.arrival.body", ephemeris, central, registry, epoch)
-    which = ctx.choice(a, "targets", "level1.arrival.targets", ARRIVAL_TARGETS, "both")
+    which = ctx.key(ARRIVAL.key("targets"), a, "level1.arrival.targets")
     axes = "xy" if dims == 2 else "xyz"
     names = ([f"v{x}" for x in axes] if which in ("velocity", "both") else []) + \
         (list(axes) if which in ("position", "both") else [])
@@ -744,8 +833,7 @@ def _arrival(ctx, l1, dims, match_raw, ephemeris, central, epoch, registry) -> A
             ctx.fail(match_raw, n, f"level1.match.{n}", f"the target of {n} comes from the ephemeris "
                      f"(level1.arrival: {body}); remove it here")
     return ArrivalSpec(body, tuple(names), ctx.marks.line(l1, "arrival"),
-                       ctx.number(a, "distance", "level1.arrival.distance", "m", default=0.0),
-                       ctx.number(a, "speed", "level1.arrival.speed", "m/s", default=0.0))
+                       *(ctx.key(ARRIVAL.key(k), a, f"level1.arrival.{k}") for k in ("distance", "speed")))
 
 
 def _optimize(ctx, l1, stages, electric, vary, matches) -> tuple[str, ...]:
@@ -844,8 +932,7 @@ def _output_quantity(ctx, mapping, key, path, default):
 def _level2(ctx, data, inputs, level1, registry) -> Level2Spec:
     """``level2:`` (l. 1514-1522): vary (IAA, PERT2, bounds), objective (IBB), tolerance (TOL2)."""
     l2 = ctx.mapping(data, "level2", "level2")
-    ctx.known(l2, ("vary", "objective", "tolerance", "maxnum", "max_error", "max_cutbacks",
-                   "falter_runs", "optimizer"), "level2")
+    ctx.known(l2, ctx.allowed(LEVEL2), "level2")
     raw = l2.get("vary")
     if not isinstance(raw, list) or not raw:
         ctx.fail(l2, "vary" if "vary" in l2 else None, "level2.vary",
@@ -857,12 +944,11 @@ def _level2(ctx, data, inputs, level1, registry) -> Level2Spec:
         p = f"level2.vary[{i + 1}]"
         pert, low, high = 1e-3, None, None
         if isinstance(item, dict):
-            ctx.known(item, ("quantity", "perturbation", "low", "high"), p)
+            ctx.known(item, ctx.allowed(LEVEL2_VARY), p)
             name = _settable(ctx, item, "quantity", f"{p}.quantity", inputs, level1, "level 2")
             unit = Q.get(name).unit
-            pert = ctx.number(item, "perturbation", f"{p}.perturbation", "1", default=1e-3)
-            low = ctx.number(item, "low", f"{p}.low", unit)
-            high = ctx.number(item, "high", f"{p}.high", unit)
+            pert = ctx.key(LEVEL2_VARY.key("perturbation"), item, f"{p}.perturbation")
+            low, high = (ctx.key(LEVEL2_VARY.key(k), item, f"{p}.{k}", unit=unit) for k in ("low", "high"))
             if pert == 0.0:
                 ctx.fail(item, "perturbation", f"{p}.perturbation", "expected a non-zero fraction (PERT2), got 0")
             if low is not None and high is not None and low >= high:
@@ -873,15 +959,13 @@ def _level2(ctx, data, inputs, level1, registry) -> Level2Spec:
         if name in [v.quantity for v in vary]:
             ctx.fail(raw, i, p, f"{name!r} is varied twice")
         vary.append(Level2Variable(name, pert, low, high, ctx.marks.line(raw, i)))
-    tol = ctx.number(l2, "tolerance", "level2.tolerance", "1", default=1e-3)
+    tol = ctx.key(LEVEL2.key("tolerance"), l2, "level2.tolerance")
     if tol == 0.0:
         ctx.fail(l2, "tolerance", "level2.tolerance", "TOL2 must not be 0 (> 0 maximises, < 0 minimises)")
     return Level2Spec(
         vary=tuple(vary), objective=_output_quantity(ctx, l2, "objective", "level2.objective", "payload_ratio"),
-        tolerance=tol, maxnum=_whole(ctx, l2, "maxnum", "level2.maxnum", None),
-        max_error=ctx.number(l2, "max_error", "level2.max_error", "1", low=0.0, strict_low=True, default=0.3),
-        max_cutbacks=_whole(ctx, l2, "max_cutbacks", "level2.max_cutbacks", 6, low=0),
-        falter_runs=_whole(ctx, l2, "falter_runs", "level2.falter_runs", None),
+        tolerance=tol, **{k: ctx.key(LEVEL2.key(k), l2, f"level2.{k}") for k in ("maxnum", "max_error",
+                                                                                  "max_cutbacks", "falter_runs")},
         optimizer=ctx.use(l2, "optimizer", "level2.optimizer", "optimizers", registry,
                           default={"use": "nbody-univariate"}))
 
@@ -902,7 +986,7 @@ def _sweep(ctx, data, inputs, level1, level2) -> SweepSpec:
     if not isinstance(scheme, str) or scheme not in SWEEP_KEYS:
         ctx.fail(sw, "scheme" if "scheme" in sw else None, "sweep.scheme",
                  f"expected one of {', '.join(SWEEP_KEYS)}, got {scheme!r}")
-    ctx.known(sw, _SWEEP_COMMON + SWEEP_KEYS[scheme], "sweep")
+    ctx.known(sw, ctx.allowed(SWEEP, scheme), "sweep")
     if level2 is not None and scheme in ("automatic", "multidimensional"):
         ctx.fail(sw, "scheme", "sweep.scheme", f"an {scheme} sweep is for level 1 only (l. 1210, 1541); "
                  "with level 2 use scheme: manual or grid")
@@ -951,22 +1035,18 @@ def _sweep(ctx, data, inputs, level1, level2) -> SweepSpec:
         ctx.fail(sw, None, "sweep", f"a quantity is swept twice: {', '.join(quantities)}")
     if level2 is not None and set(quantities) & {v.quantity for v in level2.vary}:
         ctx.fail(sw, None, "sweep", "a swept quantity is also a level-2 variable (level2.vary)")
-    max_error = ctx.number(sw, "max_error", "sweep.max_error", "1", low=0.0, strict_low=True, default=0.3)
+    max_error = ctx.key(SWEEP.key("max_error"), sw, "sweep.max_error")
     return SweepSpec(
         scheme=scheme, quantities=quantities, values=values, parameter=parameter, print_at=print_at,
         criterion=_output_quantity(ctx, sw, "criterion", "sweep.criterion",
                                    level2.objective if level2 else "payload_ratio"),
-        target_error=ctx.number(sw, "target_error", "sweep.target_error", "1", low=0.0, strict_low=True,
-                                high=max_error, default=min(0.1, max_error)),
+        target_error=ctx.key(SWEEP.key("target_error"), sw, "sweep.target_error", high=max_error,
+                             default=min(0.1, max_error)),
         max_error=max_error,
-        first_step=ctx.number(sw, "first_step", "sweep.first_step", "1", low=0.0, strict_low=True, high=1.0,
-                              default=0.01),
-        max_growth=ctx.number(sw, "max_growth", "sweep.max_growth", "1", low=1.0, default=3.0),
-        max_cutbacks=_whole(ctx, sw, "max_cutbacks", "sweep.max_cutbacks", 8, low=0),
-        fit_order=_whole(ctx, sw, "fit_order", "sweep.fit_order", 1, low=0),
-        fit_points=_whole(ctx, sw, "fit_points", "sweep.fit_points", 2),
-        falter_runs=_whole(ctx, sw, "falter_runs", "sweep.falter_runs", None),
-        workers=_whole(ctx, sw, "workers", "sweep.workers", None), line=ctx.marks.line(data, "sweep"))
+        **{k: ctx.key(SWEEP.key(k), sw, f"sweep.{k}") for k in ("first_step", "max_growth", "max_cutbacks",
+                                                                "fit_order", "fit_points", "falter_runs",
+                                                                "workers")},
+        line=ctx.marks.line(data, "sweep"))
 
 
 def _manual_points(ctx, sw, settable, inputs, level1):
@@ -994,3 +1074,233 @@ def _manual_points(ctx, sw, settable, inputs, level1):
         current.update(row)
         values.append(tuple(current[q] for q in names))
     return tuple(names), tuple(values)
+
+
+# --- the case schema (workbench.case.schema): each section declared once, next to its reader ------
+_SCHEMES = ("manual", "automatic", "multidimensional", "grid")
+_STEP = ("automatic", "multidimensional", "grid")
+ROOT = Section(ROOT_PATH, "Case", (
+    Key("schema", "whole", default=SCHEMA, low=SCHEMA, high=SCHEMA, doc="the version of the case format"),
+    Key("name", "text", doc="the case's name (default: the file's stem)"),
+    Key("description", "text", doc="what the case is"),
+    Key("reference", "text", doc="where its numbers come from (a manual's lines, a paper)"),
+    Key("mode", "text", plugin_kind="modes",
+        doc="the analysis mode that runs the case (an installed `workbench.modes` plugin); default: the mode "
+            "whose applies(case) holds, a plugin's before the built-in sweep, level2, level1, trajectory"),
+    Key("epoch", "epoch", quantity="epoch", nbody="DTOFFJ, TOFFT",
+        doc="the departure epoch: an ISO date with a time scale (`2033-04-01T00:00:00 TDB`; TDB, TT, UTC), "
+            "`{date, scale}` or NBODY's `{julian_day, fraction, scale}`; the input quantity `epoch` is TDB s "
+            "past J2000"),
+), doc="The keys of the case itself; every other top-level key is a section.")
+MODEL = Section("model", "Model", (
+    Key("dimensions", "choice", default=2, choices=(2, 3), doc="2: planar (z = 0), 3: spatial"),
+    Key("forces", "uses", plugin_kind="forces", default="point-mass",
+        doc="the force terms; exactly one central body (point-mass); each float option is the input "
+            "`forces.<plugin>.<option>`"),
+    Key("integrator", "use", plugin_kind="integrators", default="dp87",
+        doc="the trajectory integrator (dp87: RK8(7)13M; nbody-rk4: NBODY's RK4)"),
+    Key("formulation", "use", plugin_kind="formulations", default="cowell",
+        doc="the equations of motion (cowell, or orbit-elements: Gauss's equations (109)-(114))"),
+    Key("adjoints", "choice", default="full", choices=("full", "nbody"),
+        doc="full: the adjoints of every force term; nbody: NBODY's reduced set without the Earth and air "
+            "terms (l. 462)"),
+    Key("ephemeris", "use", plugin_kind="ephemerides",
+        doc="the ephemeris of EPHEM starts, moving targets and the n-body force (default jpl-de where the case "
+            "needs one)"),
+), doc="The physical model: force terms, integrator, formulation, adjoints, ephemeris.",
+    quantities=("forces.<plugin>.<option>",))
+VEHICLE = Section("vehicle", "Vehicle", (
+    Key("stages", "sections", section="vehicle.stages[i]", required=True,
+        doc="the trajectory phases, 1 to 10 (NBODY's stages)"),
+    Key("aerodynamics", "section", section="vehicle.aerodynamics", doc="Mach tables of drag and lift"),
+) + VEHICLE_FACTOR_KEYS + tuple(
+    Key(name, "section", section=f"vehicle.{name}", doc=doc) for name, doc in (
+        ("electric", "the electric spacecraft's mass budget (eqs. (1)-(13))"),
+        ("launch", "the analytic high-thrust launch"), ("spiral", "the analytic escape spiral"),
+        ("capture", "the analytic high-thrust capture"))),
+    doc="The vehicle and its stages.", manual="l. 1294-1357", quantities=("vehicle.*",))
+STAGE = Section("vehicle.stages[i]", "Stage", (
+    Key("duration", unit="s", low=0.0, strict_low=True, quantity="stage[i].duration", nbody="TB > 0",
+        doc="flight time of the stage (or end_time)"),
+    Key("end_time", unit="s", quantity="stage[i].duration", nbody="TB < 0",
+        doc="cumulative time at the end of this stage (instead of duration)"),
+    Key("mass", unit="kg", low=0.0, strict_low=True, quantity="stage[i].mass", nbody="VMASS > 0",
+        doc="mass at the start of the stage (required for stage 1; absent: continuous)"),
+    Key("isp", unit="s", low=0.0, strict_low=True, quantity="stage[i].isp", nbody="ISP",
+        doc="specific impulse (required for a thrusting stage)"),
+    Key("thrust_to_weight", unit="1", low=0.0, quantity="stage[i].thrust_to_weight", nbody="TW",
+        doc="initial thrust over weight at the reference gravity (or flow_rate)"),
+    Key("flow_rate", unit="kg/s", low=0.0, quantity="stage[i].flow_rate", nbody="A",
+        doc="propellant flow rate (or thrust_to_weight)"),
+    Key("steering", "choice", choices=("optimal", "specified", "none"),
+        doc="optimal: primer steering (eq. (48)); specified: alpha, beta; none: ballistic (default: optimal "
+            "for a thrusting stage)"),
+    Key("coast", "flag", default=True, nbody="COAST", doc="coast arcs allowed (optimal steering, eq. (49))"),
+    Key("alpha", unit="deg", default=0.0, nbody="ALPHA", doc="specified thrust angle in the plane"),
+    Key("beta", unit="deg", default=0.0, nbody="BETA", doc="specified thrust angle out of the plane"),
+    Key("alpha_reference", "choice", default="velocity", choices=("velocity", "circumferential"),
+        nbody="ALPHAC", doc="what alpha is measured from (eq. (44))"),
+    Key("step", unit="s", low=0.0, strict_low=True, nbody="STEP", doc="initial step (default t_f/100)"),
+) + STAGE_EXTRA_KEYS + STAGE_PROGRAM_KEYS, doc="One trajectory phase.", repeated=True, manual="l. 1294-1329",
+    quantities=("stage[i].*",), template="{duration: 100 d, mass: 1000 kg, isp: 3000 s, thrust_to_weight: 1.0e-4}")
+INITIAL_STATE = Section("initial_state", "Initial state", (
+    Key("position", "vector", unit="m", quantity="initial.x, initial.y, initial.z",
+        doc="Cartesian position about the central body (l. 1372-1373)"),
+    Key("velocity", "vector", unit="m/s", quantity="initial.vx, initial.vy, initial.vz",
+        doc="Cartesian velocity"),
+    Key("earth_fixed", "section", section="initial_state.earth_fixed", nbody="MODEI = 4",
+        doc="a start on the rotating Earth"),
+    Key("ephemeris", "section", section="initial_state.ephemeris", nbody="EPHEM = T",
+        doc="a departure body's state from the ephemeris (a body name or a mapping)"),
+    Key("elements", "section", section="initial_state.elements", nbody="MODEI = -1, 1",
+        doc="orbit elements"),
+), doc="One form of the initial state: position and velocity, elements, earth_fixed or ephemeris.",
+    manual="l. 1366-1408")
+ELEMENTS = Section("initial_state.elements", "Orbit elements", (
+    Key("eccentricity", unit="1", low=0.0, required=True, quantity="elements.eccentricity", nbody="E"),
+    Key("argument_of_pericenter", unit="deg", required=True, quantity="elements.argument_of_pericenter",
+        nbody="OMEGA"),
+    Key("node", unit="deg", required=True, quantity="elements.node", nbody="NODE"),
+    Key("inclination", unit="deg", low=0.0, required=True, quantity="elements.inclination", nbody="INCL",
+        doc="0 in a 2-D case"),
+    Key("mean_anomaly", unit="deg", required=True, quantity="elements.mean_anomaly", nbody="MA"),
+    Key("semilatus_rectum", unit="m", low=0.0, strict_low=True, required=True,
+        quantity="elements.semilatus_rectum", nbody="RECTUM"),
+), doc="The initial state as orbit elements (sketch (g)).", manual="l. 1375-1383", quantities=("elements.*",),
+    template="{eccentricity: 0, argument_of_pericenter: 0 deg, node: 0 deg, inclination: 0 deg, "
+             "mean_anomaly: 0 deg, semilatus_rectum: 1 AU}")
+EPHEMERIS_START = Section("initial_state.ephemeris", "Ephemeris start", (
+    Key("body", "text", required=True, doc="the departure body (a body of model.ephemeris)"),
+    Key("distance", unit="m", default=0.0, quantity="departure.distance",
+        doc="the start this far ahead of the body along its heliocentric velocity"),
+    Key("speed", unit="m/s", default=0.0, quantity="departure.speed", doc="excess speed along its velocity"),
+), doc="EPHEM = T: R, V of the departure body at the epoch.", manual="l. 1402-1408",
+    quantities=("departure.distance", "departure.speed"), template="{body: earth}")
+COSTATES = Section("costates", "Costates", (
+    Key("lambda_v", "vector", unit="kg s/m", quantity="costate.lambda_v.*", nbody="LAMDA(1-3)",
+        doc="the primer vector Lambda (LAMDA)"),
+    Key("lambda_r", "vector", unit="kg/m", quantity="costate.lambda_r.*", nbody="LAMDA(4-6)",
+        doc="Lambda_r (LAMDA)"),
+    Key("lambda_m", unit="1", default=0.0, quantity="costate.lambda_m", nbody="LAMDA(7)", doc="lambda_m"),
+    Key("psi0", unit="deg", default=0.0, quantity="psi0", nbody="PS", doc="the alternative set, eqs. (74)-(79)"),
+    Key("psi_dot0", unit="deg/s", default=0.0, quantity="psi_dot0", nbody="DPS"),
+    Key("kappa0", unit="1", default=0.0, quantity="kappa0", nbody="KAPPA"),
+    Key("kappa_dot0", unit="1/s", default=0.0, quantity="kappa_dot0", nbody="DKAPPA"),
+    Key("lambda0", unit="kg s/m", default=1.0, low=0.0, strict_low=True, quantity="lambda0", nbody="LAM"),
+), doc="The initial costates of the first optimal stage: LAMDA (lambda_v, lambda_r, lambda_m) or the "
+       "alternative set (2-D); or the value `auto`: level 1 finds them (level1.start).", manual="l. 1425-1441",
+    quantities=("costate.*", "psi0", "psi_dot0", "kappa0", "kappa_dot0", "lambda0"))
+EVENT = Section("events[i]", "Event", (
+    Key("quantity", "quantity", required=True, doc="a trajectory quantity", nbody="LOOKX"),
+    Key("equals", unit="(the quantity's)", required=True, doc="the value where the event fires", nbody="XLOOK"),
+    Key("action", "choice", default="continue", choices=("continue", "end-stage", "end-flight"), nbody="ENDX"),
+    Key("once", "flag", default=False, doc="stop looking after the first (a minus sign on LOOKX)"),
+    Key("armed_when", "section", section="events[i].armed_when", nbody="LOOKSW, SWLOOK",
+        doc="armed only once a quantity is above a value"),
+), doc="User events on any trajectory quantity.", repeated=True, manual="l. 1472-1487",
+    template="{quantity: r, equals: 1 AU, action: continue}")
+ARMED = Section("events[i].armed_when", "Event arming", (
+    Key("quantity", "quantity", required=True, doc="a trajectory quantity"),
+    Key("above", unit="(the quantity's)", required=True, doc="armed when the quantity is above this"),
+), template="{quantity: t, above: 0 s}")
+LEVEL1 = Section("level1", "Level 1", (
+    Key("preset", "choice", default="free", choices=tuple(PRESETS), nbody="NOPT",
+        doc="the end conditions and variables implied (Table IV)"),
+    Key("nopt", "whole", low=-7, high=7, nbody="NOPT", doc="NBODY's NOPT (instead of preset; < 0: finite differences)"),
+    Key("vary", "quantities", doc="input quantities varied besides the preset's"),
+    Key("match", "mapping", doc="targets: quantity: value, or quantity: {target, weight} (DESIRE, WEIGHT; "
+                                "weights default to eq. (94))", nbody="DESIRE, WEIGHT"),
+    Key("tolerance", unit="1", low=0.0, strict_low=True, default=1e-4, nbody="TOLER",
+        doc="converged when tau < tolerance"),
+    Key("erstar", unit="1", low=0.0, strict_low=True, default=1.0, nbody="ERSTAR", doc="tau*"),
+    Key("maxnum", "whole", default=500, low=1, nbody="MAXNUM", doc="trajectories allowed"),
+    Key("partials", "choice", default="auto", choices=("auto", "integrated", "finite-difference"),
+        doc="integrated (sensitivity equations) or finite differences"),
+    Key("perturbation", unit="1", default=-1e-4, nbody="PERTNR", doc="relative step of finite-difference partials"),
+    Key("search_step", unit="1", default=-1e-2, nbody="PERTEN", doc="relative initial step of the univariate search"),
+    Key("solver", "use", plugin_kind="solvers", default=DEFAULT_SOLVER, doc="the level-1 solver"),
+    Key("nbvp", "whole", low=1, nbody="NBVP", doc="the stage where the costates start (default: the first "
+                                                   "optimally steered)"),
+    Key("optimize", "list", choices=OPTIMIZE_KEYS, nbody="OPTC, OPTA, OPTVB1, OPTVB2",
+        doc="optimum vehicle parameters by the transversality conditions (70a)-(70d)"),
+    Key("arrival", "section", section="level1.arrival", nbody="EPHEM = T", doc="targets from the ephemeris"),
+    Key("start", "section", section="level1.start", doc="how costates: auto finds the costates"),
+), doc="The boundary-value problem: vary inputs to match end conditions.", manual="l. 1489-1512",
+    template="{preset: free, tolerance: 1.0e-4}")
+ARRIVAL = Section("level1.arrival", "Arrival (ephemeris)", (
+    Key("body", "text", required=True, doc="the arrival body (a body of model.ephemeris)"),
+    Key("targets", "choice", default="both", choices=ARRIVAL_TARGETS,
+        doc="the body's position (x, y, z), velocity (vx, vy, vz) or both as targets"),
+    Key("distance", unit="m", default=0.0, doc="the target point this far ahead of the body along its velocity"),
+    Key("speed", unit="m/s", default=0.0, doc="excess speed along the body's velocity"),
+), manual="l. 1402-1408, 1503", template="{body: mars, targets: both}")
+START = Section("level1.start", "Costate search", (
+    Key("method", "choice", default="both", choices=START_METHODS,
+        doc="homotopy (smoothed throttle, continued), multistart (exact problem) or both"),
+    Key("samples", "whole", default=8, low=1, doc="random starts"),
+    Key("seed", "whole", default=0, low=0, doc="the starts' generator"),
+    Key("workers", "whole", low=1, doc="processes (default one per CPU; 1: in this process)"),
+    Key("smoothing", "choice", default="log", choices=("log", "quadratic"), doc="the smoothed throttle's penalty"),
+    Key("epsilon", unit="1", default=1e-6, low=0.0, strict_low=True, high=0.5,
+        doc="where the continuation ends"),
+    Key("epsilon_start", unit="1", doc="where it starts (default max(1, 10 epsilon))"),
+    Key("criterion", "quantity", default="payload_ratio", doc="ranks the solutions (an output quantity)"),
+    Key("maximize", "flag", default=True, doc="the best has the largest criterion (false: the smallest)"),
+    Key("solver", "use", plugin_kind="solvers", default=DEFAULT_SOLVER, doc="solves the starts' problems"),
+), doc="costates: auto: starts on the unit sphere of the costates in canonical units.",
+    template="{method: both, samples: 8}")
+LEVEL2 = Section("level2", "Level 2", (
+    Key("vary", "sections", section="level2.vary[i]", required=True, nbody="IAA",
+        doc="quantities to optimize: names or mappings {quantity, perturbation, low, high}"),
+    Key("objective", "quantity", default="payload_ratio", nbody="IBB", doc="the criterion Gamma (an output)"),
+    Key("tolerance", unit="1", default=1e-3, nbody="TOL2", doc="eq. (134): > 0 maximizes, < 0 minimizes"),
+    Key("maxnum", "whole", low=1, nbody="MAXNUM", doc="runs for levels 1 and 2 together (default level1.maxnum)"),
+    Key("max_error", unit="1", default=0.3, low=0.0, strict_low=True,
+        doc="a change of Z is cut back while the starting level-1 error exceeds it (l. 1153)"),
+    Key("max_cutbacks", "whole", default=6, low=0, doc="halvings of a change before it counts as a failure"),
+    Key("falter_runs", "whole", low=1, doc="runs per level-1 re-solve (default automatic)"),
+    Key("optimizer", "use", plugin_kind="optimizers", default="nbody-univariate", doc="the level-2 optimizer"),
+), doc="Optimize a criterion over inputs or level-1 targets, re-solving level 1 at each change.",
+    manual="l. 1139-1181, 1514-1522", template="{vary: [\"stage[1].isp\"], objective: payload_ratio}")
+LEVEL2_VARY = Section("level2.vary[i]", "Level-2 variable", (
+    Key("quantity", "quantity", required=True, nbody="IAA", doc="an input or a level-1 target target.<q>"),
+    Key("perturbation", unit="1", default=1e-3, nbody="PERT2", doc="initial step, a fraction of the value"),
+    Key("low", unit="(the quantity's)", doc="lower bound"),
+    Key("high", unit="(the quantity's)", doc="upper bound"),
+), repeated=True, template="{quantity: \"stage[1].isp\"}")
+SWEEP = Section("sweep", "Sweep", (
+    Key("scheme", "choice", choices=_SCHEMES, required=True,
+        doc="manual (a list of points), automatic (steps chosen), multidimensional (eq. (135)), grid"),
+    Key("criterion", "quantity", doc="the C(IBB) of the YIELDS lines (default the level-2 objective or "
+                                     "payload_ratio)"),
+    Key("fit_order", "whole", default=1, low=0, nbody="MORDER", doc="order of the extrapolation"),
+    Key("fit_points", "whole", default=2, low=1, nbody="MAXPTS", doc="points of the extrapolation"),
+    Key("falter_runs", "whole", low=1, doc="runs per point before the iteration falters"),
+    Key("quantity", "quantity", nbody="NSWEEP", schemes=("manual", "automatic"), doc="the swept quantity"),
+    Key("values", "list", nbody="SVALUE", schemes=("manual", "automatic"), doc="its values"),
+    Key("points", "list", schemes=("manual",), doc="a list of mappings {quantity: value}"),
+    Key("to", "mapping", schemes=("multidimensional",), doc="quantity: sought value S2, eq. (135)"),
+    Key("print_at", "list", schemes=("multidimensional",), doc="l_s values in (0, 1] with a printout"),
+    Key("grid", "mapping", schemes=("grid",), doc="quantity: [values]: every combination"),
+    Key("workers", "whole", low=1, schemes=("grid",), doc="processes (default one per CPU; 1: in this process)"),
+    Key("target_error", unit="1", low=0.0, strict_low=True, default=0.1, nbody="ERRBAR", schemes=_STEP,
+        doc="the starting level-1 error a step aims at"),
+    Key("max_error", unit="1", low=0.0, strict_low=True, default=0.3, schemes=_STEP,
+        doc="a step is cut back above it"),
+    Key("first_step", unit="1", low=0.0, strict_low=True, high=1.0, default=0.01, schemes=_STEP,
+        doc="relative first step (l. 1198)"),
+    Key("max_growth", unit="1", low=1.0, default=3.0, schemes=_STEP, doc="largest ratio of two steps"),
+    Key("max_cutbacks", "whole", default=8, low=0, schemes=_STEP, doc="step reductions in a row before giving up"),
+), doc="Sweeps of level-1 or level-2 solutions, or a grid of independent points.", manual="l. 1183-1220, 1524-1544",
+    template="{scheme: manual, quantity: \"stage[1].isp\", values: [3000 s, 3500 s]}")
+OUTPUT = Section("output", "Output", (
+    Key("steps", "whole", default=0, low=0, nbody="STEPS", doc="a full-output block every STEPS steps (0: only "
+                                                                "at interrupts)"),
+    Key("interval", unit="s", low=0.0, default=0.0, nbody="DELMAX", doc="a full-output block every interval "
+                                                                        "(instead of steps)"),
+), manual="l. 1465")
+SWEEP_KEYS = {s: SWEEP.names(s)[len(_SWEEP_COMMON):] for s in _SCHEMES}
+CORE_SECTIONS = (ROOT, MODEL, VEHICLE, STAGE, AERODYNAMICS) + ELECTRIC_SECTIONS + (
+    INITIAL_STATE, EARTH_FIXED, ELEMENTS, EPHEMERIS_START, COSTATES, EVENT, ARMED, LEVEL1, ARRIVAL, START, LEVEL2,
+    LEVEL2_VARY, SWEEP, OUTPUT)
+CORE_PATHS = frozenset(s.path for s in CORE_SECTIONS)

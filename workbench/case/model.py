@@ -17,12 +17,26 @@ class _Picklable:
 
     _PROXIES: tuple[str, ...] = ()
 
+    _NESTED: tuple[str, ...] = ()  # of those, the ones holding read-only mappings in turn
+
     def __getstate__(self):
-        return {k: dict(v) if k in self._PROXIES and v is not None else v for k, v in self.__dict__.items()}
+        return {k: (_plain(v) if k in self._NESTED else dict(v)) if k in self._PROXIES and v is not None else v
+                for k, v in self.__dict__.items()}
 
     def __setstate__(self, state):
         for k, v in state.items():
-            object.__setattr__(self, k, MappingProxyType(v) if k in self._PROXIES and v is not None else v)
+            if k in self._PROXIES and v is not None:
+                v = _proxy(v) if k in self._NESTED else MappingProxyType(v)
+            object.__setattr__(self, k, v)
+
+
+def _plain(v):
+    """A read-only mapping (nested ones too) as plain dicts, for pickle."""
+    return {k: _plain(x) if isinstance(x, MappingProxyType) else x for k, x in v.items()}
+
+
+def _proxy(v):
+    return MappingProxyType({k: _proxy(x) if isinstance(x, dict) else x for k, x in v.items()})
 
 
 @dataclass(frozen=True)
@@ -242,7 +256,8 @@ class SweepSpec:
 
 @dataclass(frozen=True)
 class Case(_Picklable):
-    _PROXIES = ("inputs", "raw")
+    _PROXIES = ("inputs", "raw", "sections")
+    _NESTED = ("sections",)
     name: str
     description: str
     file: str | None
@@ -271,10 +286,20 @@ class Case(_Picklable):
     # n-body force; the departure epoch is the input ``epoch`` (TDB s past J2000)
     ephemeris: PluginUse | None = None
     departure_body: str = ""  # initial_form "ephemeris" (EPHEM = T): R, V of this body at the epoch
+    # the values of the sections plugins declare (workbench.case.schema), by path, SI
+    sections: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
+    mode_name: str = ""  # the analysis mode (``mode:``, or a plugin mode that applies); "": by structure
 
     @property
     def mode(self) -> str:
-        """The runner: ``sweep``, ``level2``, ``level1`` or ``trajectory`` (outermost level first)."""
+        """The analysis mode that runs the case: a ``workbench.modes`` plugin's name. The
+        case's ``mode:``, or a plugin mode whose ``applies(case)`` holds (both chosen by the
+        loader), else the built-in mode of its :attr:`structure`."""
+        return self.mode_name or self.structure
+
+    @property
+    def structure(self) -> str:
+        """``sweep``, ``level2``, ``level1`` or ``trajectory``: the outermost level the case has."""
         if self.sweep is not None:
             return "sweep"
         if self.level2 is not None:

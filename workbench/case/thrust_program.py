@@ -13,11 +13,21 @@
 from __future__ import annotations
 
 from ..units import UnitError, parse_value
+from .schema import Key
 
-STAGE_KEYS = ("alpha_table", "fixed_angles")
 MAX_INTERVALS = 12  # 49 words of COMMON (1458-1506): t_1, (a10, a11, a12)_1, ..., t_13
 MAX_FIXED_ANGLES = 5  # ALF(1..5), l. 1418
 _FORMAT = "t_1, a10, a11, a12, t_2, ..., t_n (s, deg, deg/s, deg/s^2; l. 1416)"
+#: keys of every stage owned here (the loader's stage declaration adds them)
+STAGE_PROGRAM_KEYS = (
+    Key("alpha_table", "table", nbody="ALFCOE",
+        doc=f"specified angle alpha(t) = a10 + a11 t + a12 t^2, eq. (41), piecewise: {_FORMAT} (steering: specified)"),
+    Key("fixed_angles", "list", unit="deg", nbody="ALF",
+        doc=f"up to {MAX_FIXED_ANGLES} fixed thrust angles chosen by the primer, eqs. (50)-(52) "
+            "(steering: optimal, 2-D)"),
+)
+STAGE_KEYS = tuple(k.name for k in STAGE_PROGRAM_KEYS)
+SECTIONS = ()  # no sections of its own: keys of vehicle.stages[i]
 _UNITS = ("s", "deg", "deg/s", "deg/s^2")  # t_i, a10, a11, a12: bare numbers are in these
 
 
