@@ -74,7 +74,12 @@ def test_scalar_cannot_break_the_document(typed, written):
 def test_form_sections_of_example1():
     case = loads_case(TEXT)
     sections = {s.title: s for s in formspec.build(TEXT, default_registry(), case)}
-    assert list(sections)[:3] == ["Model", "Stage 1", "Initial state"]
+    # every section of the schema, in a case file's order; the ones the case lacks offer "Add"
+    assert list(sections)[:3] == ["Model", "Vehicle", "Stage 1"] and list(sections)[-1] == "Case"
+    assert {"Level 2", "Sweep", "Electric spacecraft", "Analytic launch", "Analytic capture", "Escape spiral",
+            "Event", "Costate search", "Output"} <= set(sections)
+    assert "Earth-fixed start" not in sections  # position and velocity given: the other forms are hidden
+    assert sections["Level 2"].actions[0].label == "Add level2"
     fields = {f.key: f for s in sections.values() for f in s.fields}
     isp = fields["vehicle.stages[1].isp"]
     assert (isp.value, isp.unit) == ("5000 s", "s") and "specific impulse" in isp.help

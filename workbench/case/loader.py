@@ -1142,11 +1142,12 @@ STAGE = Section("vehicle.stages[i]", "Stage", (
         nbody="ALPHAC", doc="what alpha is measured from (eq. (44))"),
     Key("step", unit="s", low=0.0, strict_low=True, nbody="STEP", doc="initial step (default t_f/100)"),
 ) + STAGE_EXTRA_KEYS + STAGE_PROGRAM_KEYS, doc="One trajectory phase.", repeated=True, manual="l. 1294-1329",
-    quantities=("stage[i].*",), template="{duration: 100 d, mass: 1000 kg, isp: 3000 s, thrust_to_weight: 1.0e-4}")
+    quantities=("stage[i].*",), template="{duration: 100 d, mass: 1000 kg, isp: 3000 s, thrust_to_weight: 1.0e-4}",
+    alternatives=((("duration",), ("end_time",)), (("thrust_to_weight",), ("flow_rate",)), (("mass",), ("mass_drop",))))
 INITIAL_STATE = Section("initial_state", "Initial state", (
-    Key("position", "vector", unit="m", quantity="initial.x, initial.y, initial.z",
+    Key("position", "vector", unit="m", quantity="initial.{x}",
         doc="Cartesian position about the central body (l. 1372-1373)"),
-    Key("velocity", "vector", unit="m/s", quantity="initial.vx, initial.vy, initial.vz",
+    Key("velocity", "vector", unit="m/s", quantity="initial.v{x}",
         doc="Cartesian velocity"),
     Key("earth_fixed", "section", section="initial_state.earth_fixed", nbody="MODEI = 4",
         doc="a start on the rotating Earth"),
@@ -1155,7 +1156,7 @@ INITIAL_STATE = Section("initial_state", "Initial state", (
     Key("elements", "section", section="initial_state.elements", nbody="MODEI = -1, 1",
         doc="orbit elements"),
 ), doc="One form of the initial state: position and velocity, elements, earth_fixed or ephemeris.",
-    manual="l. 1366-1408")
+    manual="l. 1366-1408", alternatives=((("position", "velocity"), ("earth_fixed",), ("ephemeris",), ("elements",)),))
 ELEMENTS = Section("initial_state.elements", "Orbit elements", (
     Key("eccentricity", unit="1", low=0.0, required=True, quantity="elements.eccentricity", nbody="E"),
     Key("argument_of_pericenter", unit="deg", required=True, quantity="elements.argument_of_pericenter",
@@ -1177,9 +1178,9 @@ EPHEMERIS_START = Section("initial_state.ephemeris", "Ephemeris start", (
 ), doc="EPHEM = T: R, V of the departure body at the epoch.", manual="l. 1402-1408",
     quantities=("departure.distance", "departure.speed"), template="{body: earth}")
 COSTATES = Section("costates", "Costates", (
-    Key("lambda_v", "vector", unit="kg s/m", quantity="costate.lambda_v.*", nbody="LAMDA(1-3)",
+    Key("lambda_v", "vector", unit="kg s/m", quantity="costate.lambda_v.{x}", nbody="LAMDA(1-3)",
         doc="the primer vector Lambda (LAMDA)"),
-    Key("lambda_r", "vector", unit="kg/m", quantity="costate.lambda_r.*", nbody="LAMDA(4-6)",
+    Key("lambda_r", "vector", unit="kg/m", quantity="costate.lambda_r.{x}", nbody="LAMDA(4-6)",
         doc="Lambda_r (LAMDA)"),
     Key("lambda_m", unit="1", default=0.0, quantity="costate.lambda_m", nbody="LAMDA(7)", doc="lambda_m"),
     Key("psi0", unit="deg", default=0.0, quantity="psi0", nbody="PS", doc="the alternative set, eqs. (74)-(79)"),
@@ -1189,7 +1190,8 @@ COSTATES = Section("costates", "Costates", (
     Key("lambda0", unit="kg s/m", default=1.0, low=0.0, strict_low=True, quantity="lambda0", nbody="LAM"),
 ), doc="The initial costates of the first optimal stage: LAMDA (lambda_v, lambda_r, lambda_m) or the "
        "alternative set (2-D); or the value `auto`: level 1 finds them (level1.start).", manual="l. 1425-1441",
-    quantities=("costate.*", "psi0", "psi_dot0", "kappa0", "kappa_dot0", "lambda0"))
+    quantities=("costate.*", "psi0", "psi_dot0", "kappa0", "kappa_dot0", "lambda0"),
+    alternatives=((("lambda_v", "lambda_r", "lambda_m"), ("psi0", "psi_dot0", "kappa0", "kappa_dot0", "lambda0")),))
 EVENT = Section("events[i]", "Event", (
     Key("quantity", "quantity", required=True, doc="a trajectory quantity", nbody="LOOKX"),
     Key("equals", unit="(the quantity's)", required=True, doc="the value where the event fires", nbody="XLOOK"),
@@ -1207,9 +1209,9 @@ LEVEL1 = Section("level1", "Level 1", (
     Key("preset", "choice", default="free", choices=tuple(PRESETS), nbody="NOPT",
         doc="the end conditions and variables implied (Table IV)"),
     Key("nopt", "whole", low=-7, high=7, nbody="NOPT", doc="NBODY's NOPT (instead of preset; < 0: finite differences)"),
-    Key("vary", "quantities", doc="input quantities varied besides the preset's"),
     Key("match", "mapping", doc="targets: quantity: value, or quantity: {target, weight} (DESIRE, WEIGHT; "
                                 "weights default to eq. (94))", nbody="DESIRE, WEIGHT"),
+    Key("vary", "quantities", doc="input quantities varied besides the preset's"),
     Key("tolerance", unit="1", low=0.0, strict_low=True, default=1e-4, nbody="TOLER",
         doc="converged when tau < tolerance"),
     Key("erstar", unit="1", low=0.0, strict_low=True, default=1.0, nbody="ERSTAR", doc="tau*"),

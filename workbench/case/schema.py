@@ -106,7 +106,8 @@ class Section:
     ``workbench quantities`` lists them); ``owner`` is ``core`` or the plugin that declares
     it; ``repeated`` marks a list item (``vehicle.stages[i]``); ``template`` is the flow
     YAML the form's *Add* action writes; ``check(values, fail)`` is a plugin section's own
-    test of its values (``fail(key, message)`` raises the located error)."""
+    test of its values (``fail(key, message)`` raises the located error); ``alternatives``
+    are groups of keys of which a case gives one group (the form shows the group given)."""
 
     path: str
     title: str
@@ -118,6 +119,7 @@ class Section:
     manual: str = ""
     template: str = "{}"
     check: Callable | None = None
+    alternatives: tuple[tuple[str, ...], ...] = ()
 
     def __post_init__(self):
         names = [k.name for k in self.keys]
@@ -274,6 +276,8 @@ def reference_markdown(registry=None) -> str:
             lines += ["; ".join(meta).capitalize() + ".", ""]
         if sec.quantities:
             lines += ["Inputs: " + ", ".join(f"`{q}`" for q in sec.quantities) + ".", ""]
+        for group in sec.alternatives:
+            lines += ["One of: " + "; ".join(", ".join(f"`{k}`" for k in g) for g in group) + ".", ""]
         lines += ["| key | type | unit | default | bounds | input | description |",
                   "|---|---|---|---|---|---|---|"]
         for k in sec.keys:

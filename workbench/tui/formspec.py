@@ -1,9 +1,11 @@
-"""The case form as data: sections of fields, built from the case text, the plugins'
-declared options and the quantity catalogue.
+"""The case form as data: sections of fields, generated from the case schema
+(:mod:`workbench.case.schema`), the plugins' declared options and the quantity catalogue.
 
-Nothing here names a plugin option: a force model, integrator or solver from a
-third-party package gets its fields from its ``options`` declaration, and every
-quantity field takes its unit and help from :mod:`workbench.quantities`. The widgets in
+Nothing here names a case key or a plugin option but the few with a form of their own
+(``_SPECIAL``: level 1's targets and variables): every section comes from its
+declaration, a plugin's too (an analysis mode's ``section``), a force model, integrator
+or solver from a third-party package gets its fields from its ``options`` declaration,
+and every quantity field takes its unit and help from :mod:`workbench.quantities`. The widgets in
 :mod:`workbench.tui.panes.editor` only render these specs. Headless: no Textual here.
 """
 
@@ -14,9 +16,10 @@ from dataclasses import dataclass, field
 import yaml
 
 from .. import quantities as Q
+from ..case import schema as case_schema
 from ..case.loader import PRESETS
-from ..case.model import DEFAULT_SOLVER
 from ..errors import WorkbenchError
+from ..registry import singular
 from . import yamledit
 
 
@@ -46,7 +49,7 @@ class Field:
 @dataclass(frozen=True)
 class Action:
     label: str
-    op: str  # delete | duplicate | add (a chosen name) | set
+    op: str  # delete | duplicate | add (a chosen name) | set | use, append-use (a chosen plugin)
     path: tuple
     arg: object = None
     choices: tuple = ()
@@ -135,103 +138,190 @@ def input_names(n_stages: int) -> list[str]:
 
 
 def build(text: str, registry, case=None) -> list[Section]:
-    """Sections of the form for the case text (which may be invalid)."""
-    b = _Builder(text, registry)
-    data = b.data
-    out = []
+    """Sections of the form for the case text (which may be invalid), generated from the
+    case schema (:mod:`workbench.case.schema`): every installed section, a plugin's
+    included. A section the case has shows a field per declared key (and the options of
+    the plugins it names); a section it lacks shows an *Add* action."""
+    return _Form(_Builder(text, registry), case).sections()
 
-    model = Section("Model")
-    dims = _get(data, "model", "dimensions", default=2)
-    model.fields.append(b.choice(("model", "dimensions"), "dimensions", (2, 3), default="2",
-                                 help="2: planar (z = 0), 3: spatial"))
-    forces = _get(data, "model", "forces")
-    for i in range(len(forces) if isinstance(forces, list) else 0):
-        b.plugin(model, ("model", "forces", i), "forces", f"force {i + 1}", "point-mass")
-    b.plugin(model, ("model", "integrator"), "integrators", "integrator", "nbody-rk4")
-    out.append(model)
 
-    stages = _get(data, "vehicle", "stages", default=[])
-    stages = stages if isinstance(stages, list) else []
-    for i, st in enumerate(stages):
-        st = st if isinstance(st, dict) else {}
-        sec = Section(f"Stage {i + 1}")
-        p = ("vehicle", "stages", i)
-        n = i + 1
-        if "end_time" in st:
-            sec.fields.append(Field(p + ("end_time",), "end_time", "s", "cumulative time at the end "
-                                    "of this stage (NBODY's negative TB)", value=b.value(p + ("end_time",))))
-        else:
-            sec.fields.append(b.quantity_field(p + ("duration",), "duration", f"stage[{n}].duration", True))
-        sec.fields.append(b.quantity_field(p + ("mass",), "mass", f"stage[{n}].mass", n == 1))
-        sec.fields.append(b.quantity_field(p + ("isp",), "isp", f"stage[{n}].isp"))
-        thrust = [k for k in ("thrust_to_weight", "flow_rate") if k in st] or ["thrust_to_weight", "flow_rate"]
-        for k in thrust:
-            sec.fields.append(b.quantity_field(p + (k,), k, f"stage[{n}].{k}"))
-        sec.fields.append(b.choice(p + ("steering",), "steering", ("optimal", "specified", "none"),
-                                   "optimal: primer steering (eq. 48); specified: alpha, beta; none: ballistic"))
-        coast = st.get("coast", True)
-        sec.fields.append(Field(p + ("coast",), "coast", help="coast arcs allowed (COAST), eq. (49)",
-                                kind="bool", value=str(coast).lower() if isinstance(coast, bool) else "true"))
-        if len(stages) > 1:
-            sec.actions.append(Action(f"Remove stage {n}", "delete", p))
-        if n == len(stages):
-            sec.actions.append(Action(f"Add stage (copy of stage {n})", "duplicate", ("vehicle", "stages"), i))
-        out.append(sec)
+def _text(value) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return str(value).lower()
+    if isinstance(value, float):
+        return f"{value:g}"
+    return str(value)
 
-    init = Section("Initial state")
-    axes = "xyz" if dims == 3 else "xy"
-    for j, ax in enumerate(axes):
-        init.fields.append(b.quantity_field(("initial_state", "position", j), f"position {ax}", f"initial.{ax}"))
-    for j, ax in enumerate(axes):
-        init.fields.append(b.quantity_field(("initial_state", "velocity", j), f"velocity {ax}", f"initial.v{ax}"))
-    out.append(init)
 
-    cost = _get(data, "costates", default={}) or {}
-    sec = Section("Costates")
-    if cost == "auto":
-        pass  # level1.start finds them: nothing to enter (the YAML editor sets the start)
-    elif isinstance(cost, dict) and any(k in cost for k in ("psi0", "psi_dot0", "kappa0", "kappa_dot0", "lambda0")):
-        for k in ("psi0", "psi_dot0", "kappa0", "kappa_dot0", "lambda0"):
-            sec.fields.append(b.quantity_field(("costates", k), k, k))
-    else:
-        for vec, q in (("lambda_v", "costate.lambda_v"), ("lambda_r", "costate.lambda_r")):
+class _Form:
+    """Walks the declarations over the case's data (headless)."""
+
+    def __init__(self, b: _Builder, case):
+        self.b, self.case, self.data = b, case, b.data
+        self.decls = case_schema.by_path(b.registry)
+        self.dims = _get(self.data, "model", "dimensions", default=2)
+        stages = _get(self.data, "vehicle", "stages", default=[])
+        self.n_stages = len(stages) if isinstance(stages, list) else 0
+        self.out: list[Section] = []
+
+    def sections(self) -> list[Section]:
+        self.section(self.decls[case_schema.ROOT], ())  # its children: every top-level section
+        return self.out
+
+    def children(self, decl) -> dict[str, object]:
+        """Sections declared (by plugins too) inside ``decl``, by key name."""
+        base = decl.path[:-3] if decl.path.endswith("[i]") else decl.path
+        return {d.name: d for d in self.decls.values() if d.path and d.parent == base and d is not decl}
+
+    def section(self, decl, prefix: tuple, index: int | None = None) -> None:
+        path = prefix if decl.path == case_schema.ROOT else prefix + ((decl.name,) if index is None else (index,))
+        node = self.data if decl.path == case_schema.ROOT else _get(self.data, *path)
+        title = decl.title if index is None else f"{decl.title} {index + 1}"
+        if decl.path != case_schema.ROOT and node is None:
+            holder = _get(self.data, *prefix) if prefix else self.data
+            if isinstance(holder, dict) or not prefix:
+                value = f"[{decl.template}]" if decl.repeated else decl.template
+                self.out.append(Section(title, note=f"{decl.path}: not in this case. {decl.doc}".strip(),
+                                        actions=[Action(f"Add {Field(path, '').key}", "set", path, value)]))
+            return
+        sec = Section(title, note=self.note(decl, node))
+        root = decl.path == case_schema.ROOT
+        if not root:  # the case's own keys (name, mode, ...) close the form: the model comes first
+            self.out.append(sec)
+        if not isinstance(node, dict):
+            return  # costates: auto, an ephemeris start by name: nothing to enter here
+        hidden = self.hidden(decl, node)
+        nested = []
+        keys = list(decl.keys) + [case_schema.Key(name, "sections" if d.repeated else "section", section=d.path,
+                                                  doc=d.doc)
+                                  for name, d in self.children(decl).items() if name not in decl.names()]
+        scheme = node.get("scheme") if decl.path == "sweep" else None
+        for k in keys:
+            if k.name in hidden or (scheme and k.schemes and scheme not in k.schemes):
+                continue
+            p = path + (k.name,)
+            if k.type in ("section", "sections"):
+                nested.append(k)
+            elif (decl.path, k.name) in _SPECIAL:
+                _SPECIAL[decl.path, k.name](self, sec, node)
+            else:
+                self.key(sec, decl, k, p, index)
+        if index is not None and decl.repeated:
+            n = len(_get(self.data, *prefix) or [])
+            if n > 1:
+                sec.actions.append(Action(f"Remove {decl.title.lower()} {index + 1}", "delete", path))
+            if index == n - 1:
+                sec.actions.append(Action(f"Add {decl.title.lower()} (copy of {decl.title.lower()} {index + 1})",
+                                          "duplicate", prefix, index))
+        for k in nested:
+            sub = self.decls.get(k.section)
+            if sub is None:
+                continue
+            if k.type == "sections":
+                items = node.get(k.name)
+                if not isinstance(items, list) or not items:
+                    self.section(sub, path)  # the Add action
+                    continue
+                for i, item in enumerate(items if isinstance(items, list) else []):
+                    if isinstance(item, dict):
+                        self.section(sub, path + (k.name,), i)
+                    else:  # a name where a mapping may stand (level2.vary: [stage[1].isp])
+                        self.named_item(sub, path + (k.name,), i, item)
+            else:
+                self.section(sub, path)
+        if root:
+            self.out.append(sec)
+
+    def hidden(self, decl, node) -> set[str]:
+        """The keys of the alternatives the case does not give."""
+        out: set[str] = set()
+        for groups in decl.alternatives:
+            given = next((g for g in groups if any(k in node for k in g)), groups[0])
+            out |= {k for g in groups if g is not given for k in g}
+        return out
+
+    def note(self, decl, node) -> str:
+        lists = [k.name for k in decl.keys if k.type in ("table", "list", "quantities", "mapping", "epoch")
+                 and (decl.path, k.name) not in _SPECIAL and isinstance(node, dict) and k.name in node
+                 and not isinstance(node.get(k.name), (str, int, float))]
+        parts = [f"{decl.owner} plugin" if decl.owner != "core" else ""]
+        if not isinstance(node, dict) and node is not None:
+            parts.append(f"{decl.path}: {node}")
+        if decl.path == "level1" and self.case is not None and self.case.level1 is not None:
+            parts.append("solves for " + ", ".join(self.case.level1.vary) + "  to match  "
+                         + ", ".join(m.quantity for m in self.case.level1.match))
+        if lists:
+            parts.append("edit in the YAML editor (Ctrl+T): " + ", ".join(lists))
+        return "; ".join(p for p in parts if p)
+
+    def qname(self, k, index, axis=""):
+        q = k.quantity.replace("[i]", f"[{(index or 0) + 1}]")
+        return q.replace("{x}", axis) if axis else q
+
+    def key(self, sec, decl, k, p, index) -> None:
+        b = self.b
+        if k.type == "use":
+            if _get(self.data, *p) is not None or k.default:
+                b.plugin(sec, p, k.plugin_kind, k.name, k.default)
+            else:
+                sec.actions.append(Action(f"Add {k.name}", "use", p, choices=tuple(b.registry.names(k.plugin_kind))))
+            return
+        if k.type == "uses":
+            items = _get(self.data, *p)
+            items = items if isinstance(items, list) else []
+            for i in range(len(items)):
+                b.plugin(sec, p + (i,), k.plugin_kind, f"{singular(k.plugin_kind)} {i + 1}", k.default)
+                if len(items) > 1:
+                    sec.actions.append(Action(f"Remove {singular(k.plugin_kind)} {i + 1}", "delete", p + (i,)))
+            sec.actions.append(Action(f"Add {singular(k.plugin_kind)}", "append-use", p,
+                                      choices=tuple(b.registry.names(k.plugin_kind))))
+            return
+        if k.type == "vector":
+            axes = "xyz" if self.dims == 3 else "xy"
             for j, ax in enumerate(axes):
-                sec.fields.append(b.quantity_field(("costates", vec, j), f"{vec} {ax}", f"{q}.{ax}"))
-        sec.fields.append(b.quantity_field(("costates", "lambda_m"), "lambda_m", "costate.lambda_m"))
-    out.append(sec)
+                q = self.qname(k, index, ax)
+                unit, text = _quantity(q)
+                sec.fields.append(Field(p + (j,), f"{k.name} {ax}", unit or k.unit, text, value=b.value(p + (j,))))
+            return
+        if k.type in ("table", "list", "quantities", "mapping", "sections", "section"):
+            return  # in the note: edited in the YAML editor
+        unit, text = _quantity(self.qname(k, index)) if k.quantity and "{" not in k.quantity else ("", "")
+        if not unit and not text.strip() or text.startswith("unknown quantity"):
+            unit, text = k.unit, k.describe()
+        elif k.nbody and k.nbody not in text:
+            text += f"; NBODY {k.nbody}"
+        if unit == "(the quantity's)":
+            unit = ""
+        required = k.required
+        if k.type == "flag":
+            value = _get(self.data, *p)
+            sec.fields.append(Field(p, k.name, help=text, kind="bool", default=_text(k.default),
+                                    value=_text(value) if isinstance(value, bool) else _text(k.default)))
+        elif k.type == "choice" or (k.type == "text" and k.plugin_kind):
+            choices = k.choices or tuple(b.registry.names(k.plugin_kind))
+            sec.fields.append(Field(p, k.name, help=text, kind="choice", choices=tuple(map(str, choices)),
+                                    value=b.value(p), default=_text(k.default), required=required))
+        else:
+            sec.fields.append(Field(p, k.name, "" if unit == "1" else unit, text, value=b.value(p),
+                                    default=_text(k.default), required=required))
 
-    if isinstance(data.get("level1"), dict):
-        out.extend(_level1(b, data["level1"], len(stages), case))
-    else:
-        out.append(Section("Level 1", actions=[Action("Add a level-1 problem", "set", ("level1",),
-                                                      "{preset: free, tolerance: 1.0e-4}")],
-                           note="No level-1 problem: the case flies one trajectory."))
-
-    outsec = Section("Output")
-    outsec.fields.append(Field(("output", "steps"), "steps", help="a full-output block every STEPS "
-                               "steps (0: only at interrupts)", value=b.value(("output", "steps")), default="0"))
-    out.append(outsec)
-    return out
+    def named_item(self, decl, prefix, i, name) -> None:
+        """A list item given by name (``level2.vary: [stage[1].isp]``): one field."""
+        names = input_names(self.n_stages)
+        unit, text = _quantity(str(name))
+        sec = Section(f"{decl.title} {i + 1}")
+        sec.fields.append(Field(prefix + (i,), "quantity", unit, text, "choice",
+                                tuple(names if name in names else [str(name), *names]), value=str(name),
+                                required=True))
+        sec.actions.append(Action(f"Remove {name}", "delete", prefix + (i,)))
+        self.out.append(sec)
 
 
-def _level1(b, l1, n_stages, case) -> list[Section]:
-    sec = Section("Level 1")
-    if "nopt" in l1:
-        sec.fields.append(Field(("level1", "nopt"), "nopt", help="NBODY NOPT, Table IV",
-                                value=b.value(("level1", "nopt"))))
-    else:
-        sec.fields.append(b.choice(("level1", "preset"), "preset", PRESETS, default="free",
-                                   help="end conditions and variables implied (NBODY NOPT)"))
-    sec.fields.append(Field(("level1", "tolerance"), "tolerance", help="TOLER: converged when tau < tolerance",
-                            value=b.value(("level1", "tolerance")), default="1e-4"))
-    sec.fields.append(Field(("level1", "maxnum"), "maxnum", help="MAXNUM: trajectories allowed",
-                            value=b.value(("level1", "maxnum")), default="500"))
-    sec.fields.append(b.choice(("level1", "partials"), "partials", ("auto", "integrated", "finite-difference"),
-                               default="auto", help="integrated (sensitivity equations) or finite differences"))
-    if case is not None and case.level1 is not None:
-        sec.note = ("solves for " + ", ".join(case.level1.vary) + "  to match  "
-                    + ", ".join(m.quantity for m in case.level1.match))
-
+def _targets(form, sec, l1) -> None:
+    """``level1.match``: a target and a weight field per quantity."""
+    b = form.b
     targets = Section("Targets (match)")
     match = l1.get("match") if isinstance(l1.get("match"), dict) else {}
     for key, spec in match.items():
@@ -245,10 +335,14 @@ def _level1(b, l1, n_stages, case) -> list[Section]:
         targets.actions.append(Action(f"Remove {key}", "delete", p))
     outputs = [n for n in Q.names("state") + Q.names("vehicle") if n not in match]
     targets.actions.append(Action("Add target", "add", ("level1", "match"), choices=tuple(outputs)))
+    form.out.append(targets)
 
+
+def _vary(form, sec, l1) -> None:
+    """``level1.vary``: the quantities varied besides the preset's."""
     vary = Section("Varied (vary)", note="besides those the preset implies")
     extra = l1.get("vary") if isinstance(l1.get("vary"), list) else []
-    names = input_names(n_stages)
+    names = input_names(form.n_stages)
     for i, name in enumerate(extra):
         choices = tuple(names if name in names else [str(name), *names])
         unit, text = _quantity(str(name))
@@ -257,10 +351,22 @@ def _level1(b, l1, n_stages, case) -> list[Section]:
         vary.actions.append(Action(f"Remove {name}", "delete", ("level1", "vary", i)))
     vary.actions.append(Action("Add variable", "add", ("level1", "vary"),
                                choices=tuple(n for n in names if n not in extra)))
+    form.out.append(vary)
 
-    solver = Section("Solver")
-    b.plugin(solver, ("level1", "solver"), "solvers", "solver", DEFAULT_SOLVER)
-    return [sec, targets, vary, solver]
+
+def _nopt(form, sec, l1) -> None:
+    """``preset`` or ``nopt``, whichever the case gives (preset by default)."""
+    b = form.b
+    if "nopt" in l1:
+        sec.fields.append(Field(("level1", "nopt"), "nopt", help="NBODY NOPT, Table IV", value=b.value(("level1", "nopt"))))
+    else:
+        sec.fields.append(b.choice(("level1", "preset"), "preset", PRESETS, default="free",
+                                   help="end conditions and variables implied (NBODY NOPT)"))
+
+
+# keys with a form of their own: (section, key) -> renderer(form, the section's data)
+_SPECIAL = {("level1", "match"): _targets, ("level1", "vary"): _vary, ("level1", "preset"): _nopt,
+            ("level1", "nopt"): lambda form, sec, l1: None}
 
 
 def signature(sections) -> tuple:
@@ -277,6 +383,12 @@ def apply_action(text: str, action: Action, chosen: str | None = None) -> tuple[
         return yamledit.duplicate_item(text, action.path, action.arg)
     if action.op == "set":
         return yamledit.set_value(text, action.path, action.arg)
+    if action.op == "use" and chosen:  # a plugin block the case lacks
+        return yamledit.set_value(text, action.path, f"{{use: {yamledit.scalar(chosen)}}}")
+    if action.op == "append-use" and chosen:  # one more plugin in a list of blocks (model.forces)
+        if isinstance(yamledit.get(text, action.path), list):
+            return yamledit.append_item(text, action.path, f"{{use: {yamledit.scalar(chosen)}}}")
+        return yamledit.set_value(text, action.path, f"[{{use: {yamledit.scalar(chosen)}}}]")
     if action.op == "add" and chosen:
         if action.path[-1] == "vary":
             current = yamledit.get(text, action.path)
