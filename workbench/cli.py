@@ -57,6 +57,17 @@ def _numbered(path, k: int):
 
 
 def cmd_validate(args) -> int:
+    """Check case files (every message ``file:line: key: message``); ``--reference`` prints
+    the case reference generated from the schema (the installed plugins' sections too)."""
+    if args.reference:
+        from .case.schema import reference_markdown
+
+        out.print(reference_markdown(), markup=False, highlight=False)
+        if not args.cases:
+            return 0
+    if not args.cases:
+        err.print("error: give case files to check (or --reference)", markup=False)
+        return 2
     bad = 0
     for path in args.cases:
         try:
@@ -111,6 +122,8 @@ def cmd_export_nbody(args) -> int:
 
 
 def cmd_plugins(args) -> int:
+    from .case.schema import Section
+
     reg = default_registry()
     for kind, text in KINDS.items():
         out.print(f"[bold]{kind}[/bold]: {text}", markup=True)
@@ -120,8 +133,19 @@ def cmd_plugins(args) -> int:
             except WorkbenchError as exc:
                 out.print(f"  {name}: [red]broken[/red] ({exc})", markup=True)
                 continue
-            out.print(f"  {name}: {getattr(cls, 'description', '')}")
-            if args.describe:
+            decls = cls if isinstance(cls, (tuple, list)) else (cls if isinstance(cls, Section) else
+                                                                getattr(cls, "section", None),)
+            decls = [d for d in decls if isinstance(d, Section)]
+            description = getattr(cls, "description", "") if not isinstance(cls, (tuple, list, Section)) else \
+                "; ".join(d.title for d in decls)
+            out.print(f"  {name}: {description}", markup=False)
+            for d in decls:
+                out.print(f"      case section {d.path}: {', '.join(d.names())}", markup=False)
+                if args.describe:
+                    for k in d.keys:
+                        out.print(f"        {k.name} ({k.type}{', ' + k.unit if k.unit else ''}): {k.describe()}",
+                                  markup=False)
+            if args.describe and not isinstance(cls, (tuple, list, Section)):
                 for opt in getattr(cls, "options", ()):
                     out.print(f"      {opt.describe()}")
                 doc = (cls.__doc__ or "").strip()
@@ -396,7 +420,9 @@ def main(argv=None) -> int:
                    help="skip the full-output blocks of the first and converged trajectories")
     p.set_defaults(fn=cmd_run)
     p = sub.add_parser("validate", help="check case files and NBODY decks")
-    p.add_argument("cases", nargs="+")
+    p.add_argument("cases", nargs="*")
+    p.add_argument("--reference", action="store_true",
+                   help="print the case reference (Markdown) generated from the installed sections")
     p.set_defaults(fn=cmd_validate)
     p = sub.add_parser("plugins", help="list installed plugins")
     p.add_argument("--describe", action="store_true", help="with options and documentation")

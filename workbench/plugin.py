@@ -1,4 +1,28 @@
-"""The one import path for plugin authors: options, kernel declarations, layout constants.
+"""The one import path for plugin authors: options, protocols, outcomes, kernel and event
+declarations, case-section declarations, layout constants and helpers.
+
+Everything a plugin needs is importable from here (``from workbench.plugin import ...``);
+the names in ``__all__`` are the stable plugin API of version :data:`API_VERSION`. A
+plugin states the version it was written for as ``plugin_api = "1.0"`` (class data, or a
+module-level name beside the class); the registry refuses one built for another major
+version, or a newer minor one, naming both versions. Kinds and what each implements
+(:mod:`workbench.protocols`, checked by the registry when a plugin is loaded):
+
+==============  ===============================================================
+forces          :class:`ForceTerm` subclass (kernels, options, ``parameters``)
+controls,       :class:`DynamicsPlugin`: ``contribute(ctx, label)`` -> :class:`Contribution`
+propulsion
+formulations    :class:`Formulation`: ``emit_rates(emit, indent, ref=None)``
+integrators     :class:`Integrator`: ``integrate(segment)``
+solvers         :class:`Solver`: ``solve(problem, x0)`` -> :class:`SolverOutcome`
+optimizers      :class:`Optimizer`: ``optimize(l2)`` -> :class:`OptimizerOutcome`
+modes           :class:`Mode`: ``applies(case)``, ``run(case, registry, observer, should_stop)``
+                -> :class:`Result`; optional ``section`` (a :class:`Section`: its case block)
+atmospheres     :class:`Atmosphere`; ephemerides :class:`Ephemeris`
+exporters       :class:`Exporter`: ``export(result, case, path)``
+sections        a :class:`Section` (or a tuple): a case block without a mode of its own
+quantities      a tuple of :class:`QuantityDecl`
+==============  ===============================================================
 
 A physics plugin contributes *numba kernels* (module-level ``@njit`` functions) and
 declarations of the data they need. The engine composes the kernels of a case's
@@ -63,8 +87,45 @@ from numba import njit
 from .kernels.layout import (C_F, C_MDOT, C_SURFACE, C_THRUST, C_U, N_C, D_HEADER, D_REVS, EV_COUNTER, EV_RECORD, EV_STOP, EV_SWITCH, IC, ILC, ILM,
                              ILR, ILV, IM, IMD, IR, IV, NQ, NY, NZ, P_HEADER, P_MU, P_OMEGA, P_RADIUS, Z_U)
 from .options import Option
+from .protocols import (Atmosphere, DynamicsPlugin, Ephemeris, Exporter, Formulation, Integrator, Mode, Optimizer,
+                        Solver, contract_problems)
+from .registry import API_VERSION
+from .units import from_si, parse_value, to_si
+
+# loaded on first use (they import the engine or the case loader, which import this module)
+_LAZY = {
+    "Key": "workbench.case.schema", "Section": "workbench.case.schema",
+    "SolverOutcome": "workbench.runners.level1", "OptimizerOutcome": "workbench.runners.level2",
+    "Result": "workbench.runners.result", "RunRecord": "workbench.runners.result",
+    "SweepPoint": "workbench.runners.result", "SweepNote": "workbench.runners.result",
+    "PluginError": "workbench.errors", "CaseError": "workbench.errors", "WorkbenchError": "workbench.errors",
+}
+
+
+def __getattr__(name):
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'workbench.plugin' has no attribute {name!r}")
+    import importlib
+
+    return getattr(importlib.import_module(module), name)
+
+
+def run_structure(case, registry=None, observer=None, should_stop=None):
+    """Run the case's own problem (its sweep, level 2, level 1 or one trajectory: the
+    built-in mode of :attr:`Case.structure`): an analysis mode's first step when it
+    analyses the solution of the case it is given."""
+    from .registry import default_registry
+
+    registry = registry or default_registry()
+    return registry.get("modes", case.structure)().run(case, registry, observer, should_stop)
+
 
 __all__ = [
+    "API_VERSION", "Key", "Section", "Atmosphere", "DynamicsPlugin", "Ephemeris", "Exporter", "Formulation",
+    "Integrator", "Mode", "Optimizer", "Solver", "contract_problems", "SolverOutcome", "OptimizerOutcome", "Result",
+    "RunRecord", "SweepPoint", "SweepNote", "PluginError", "CaseError", "WorkbenchError", "run_structure",
+    "parse_value", "to_si", "from_si",
     "kernel", "Option", "ForceKernels", "ControlKernels", "PropulsionKernels", "ServiceKernels", "EventDecl",
     "QuantityDecl", "Contribution", "ForceTerm", "StageContext",
     "IR", "IV", "IM", "ILV", "ILR", "ILM", "IC", "IMD", "ILC", "NY", "NZ", "Z_U", "NQ",

@@ -16,7 +16,7 @@ from .options import Option
 
 @runtime_checkable
 class DynamicsPlugin(Protocol):
-    """A force term, control law, propulsion model, formulation or service (atmosphere):
+    """A force term, control law, propulsion model or service (atmosphere):
     its part of a stage's dynamics as compiled kernels and data.
 
     ``contribute(ctx, label)`` returns a :class:`workbench.plugin.Contribution`: the
@@ -110,3 +110,99 @@ class Mode(Protocol):
 
     def run(self, case, registry, observer: Callable | None = None,
             should_stop: Callable[[], bool] | None = None): ...
+
+
+@runtime_checkable
+class Formulation(Protocol):
+    """The equations of motion: ``emit_rates(emit, indent, ref=None)`` writes the state rates
+    into the generated right-hand side from the composed acceleration ``ax, ay, az`` and
+    ``eps * mdot`` (``emit(code, indent)`` adds lines). ``cartesian`` says whether the state
+    block is Cartesian (else the engine hands the force kernels a Cartesian copy, and
+    ``ref`` names it); ``error_groups`` are the (start, length) vectors of the state block
+    whose relative errors the step control measures."""
+
+    description: ClassVar[str]
+    options: ClassVar[tuple[Option, ...]]
+    cartesian: ClassVar[bool]
+    error_groups: ClassVar[tuple]
+
+    def emit_rates(self, emit, indent: int, ref=None) -> None: ...
+
+
+@runtime_checkable
+class Ephemeris(Protocol):
+    """Positions of solar-system bodies for EPHEM starts, moving targets and the n-body force:
+    ``bodies`` (the names it knows) and ``body_data(body, t_start, t_end)``, the packed data
+    its compiled evaluator reads for the flight's window (see :mod:`workbench.ephemerides`)."""
+
+    description: ClassVar[str]
+    options: ClassVar[tuple[Option, ...]]
+    bodies: ClassVar[tuple[str, ...]]
+
+    def body_data(self, body: str, t_start: float, t_end: float): ...
+
+
+@runtime_checkable
+class Exporter(Protocol):
+    """Writes a run's result to a file in some format (a case names it in ``output.export``).
+
+    ``suffix`` is the file's usual ending; ``export(result, case, path)`` writes ``path``
+    from the :class:`workbench.runners.result.Result` (its ``final_flight`` holds the
+    records of the trajectory) and the case it ran."""
+
+    description: ClassVar[str]
+    options: ClassVar[tuple[Option, ...]]
+    suffix: ClassVar[str]
+
+    def export(self, result, case, path) -> None: ...
+
+
+#: the protocol of each registry kind (``sections`` holds declarations, not classes)
+BY_KIND = {"forces": DynamicsPlugin, "controls": DynamicsPlugin, "propulsion": DynamicsPlugin,
+           "formulations": Formulation, "integrators": Integrator, "solvers": Solver, "optimizers": Optimizer,
+           "modes": Mode, "atmospheres": Atmosphere, "ephemerides": Ephemeris, "exporters": Exporter}
+
+
+def contract_problems(kind: str, obj) -> list[str]:
+    """What keeps ``obj`` from being a plugin of ``kind``: missing class data, missing methods,
+    methods that cannot take the protocol's arguments (empty when it conforms)."""
+    import inspect
+
+    if kind == "sections":
+        from .case.schema import Section
+
+        items = obj if isinstance(obj, (tuple, list)) else (obj,)
+        return [f"expected a workbench.plugin.Section (or a tuple of them), got {type(x).__name__}"
+                for x in items if not isinstance(x, Section)]
+    proto = BY_KIND.get(kind)
+    if proto is None:
+        return []
+    if not isinstance(obj, type):
+        return [f"expected a class, got {type(obj).__name__}"]
+    out = []
+    for name in {n for base in proto.__mro__ for n in getattr(base, "__annotations__", {})}:
+        if not hasattr(obj, name):
+            out.append(f"missing class attribute {name!r}")
+    options = getattr(obj, "options", ())
+    if not isinstance(options, (tuple, list)) or not all(isinstance(o, Option) for o in options):
+        out.append("options must be a tuple of workbench.plugin.Option")
+    for base in reversed(proto.__mro__):
+        for name, member in vars(base).items():
+            if name.startswith("_") or not callable(member) or base in (Protocol, object):
+                continue
+            if name in ("description", "options"):
+                continue
+            impl = getattr(obj, name, None)
+            if impl is None or not callable(impl):
+                out.append(f"missing method {name}{inspect.signature(member)}")
+                continue
+            wanted = [p for p in inspect.signature(member).parameters.values()
+                      if p.name != "self" and p.default is inspect.Parameter.empty]
+            try:
+                inspect.signature(impl).bind(*([None] * (len(wanted) + 1)))  # self and the protocol's arguments
+            except TypeError:
+                out.append(f"{name}{inspect.signature(impl)} cannot take the protocol's arguments "
+                           f"{name}{inspect.signature(member)}")
+            except ValueError:  # a compiled callable without a signature: taken as it is
+                pass
+    return out

@@ -8,16 +8,30 @@ Built-in plugins are registered exactly as a third-party package registers its o
     my-rk = "my_package.integrators:MyRK"
 
 Listing names reads only the entry-point metadata; a plugin is imported when it is used
-or described. A plugin that fails to import (whatever it raises, ``SystemExit`` included)
-is reported as broken, and skipped where plugins are listed.
+or described. A plugin that breaks is refused with its name and the reason, never a
+traceback, and skipped where plugins are listed (:meth:`Registry.problems` lists them):
+
+* it fails to import (whatever it raises, ``SystemExit`` included);
+* it is built for another plugin API: a plugin declares the version of
+  :mod:`workbench.plugin` it was written for as ``plugin_api = "MAJOR.MINOR"`` (class data,
+  or a module-level name beside it); a different major version, or a newer minor one, is
+  refused, both versions named;
+* it does not implement its kind's protocol (:func:`workbench.protocols.contract_problems`:
+  a missing method or class attribute, a method that cannot take the protocol's arguments);
+* two packages register the same name of one kind for different objects.
 """
 
 from __future__ import annotations
 
+import sys
 import warnings
 from importlib.metadata import entry_points
 
 from .errors import PluginError
+
+#: the version of the plugin interface (:mod:`workbench.plugin`): a new minor version only adds,
+#: a new major version changes or removes something a plugin may use
+API_VERSION = "1.0"
 
 KINDS = {
     "forces": "force terms with their compiled kernels (gravity, perturbations, aerodynamics)",
@@ -30,7 +44,26 @@ KINDS = {
     "modes": "analysis modes (runners: trajectory, level 1, ...)",
     "atmospheres": "atmosphere models: a compiled service for the aerodynamics force, and a Python state",
     "ephemerides": "ephemerides of the solar-system bodies, evaluated in compiled code (NBODY's mean elements, JPL DE)",
+    "exporters": "writers of results in other formats (output.export in a case)",
+    "sections": "case sections declared by plugins (workbench.plugin.Section), beside an analysis mode's own",
 }
+
+
+def api_problem(obj, module=None) -> str:
+    """Why ``obj`` (built for ``plugin_api``) cannot run on this workbench's API, or ""."""
+    wanted = getattr(obj, "plugin_api", None)
+    if wanted is None and module is not None:
+        wanted = getattr(module, "plugin_api", None)
+    if wanted is None:
+        return ""  # undeclared: taken as written for this version
+    try:
+        major, minor = (int(x) for x in str(wanted).split(".")[:2])
+    except ValueError:
+        return f"its plugin_api {wanted!r} is not a version MAJOR.MINOR (this workbench: {API_VERSION})"
+    ours = tuple(int(x) for x in API_VERSION.split("."))
+    if major != ours[0] or minor > ours[1]:
+        return f"it is built for plugin API {wanted}, and this workbench has plugin API {API_VERSION}"
+    return ""
 
 
 def singular(kind: str) -> str:
@@ -43,9 +76,12 @@ class Registry:
 
     def __init__(self, extra: dict[str, dict[str, type]] | None = None):
         self._eps = {kind: {} for kind in KINDS}
+        self._twice: dict[tuple[str, str], list[str]] = {}  # names registered for different objects
         for kind in KINDS:
             for ep in entry_points(group=f"workbench.{kind}"):
-                self._eps[kind].setdefault(ep.name, ep)
+                first = self._eps[kind].setdefault(ep.name, ep)
+                if first.value != ep.value:  # the same distribution seen twice is no conflict
+                    self._twice.setdefault((kind, ep.name), [_origin(first)]).append(_origin(ep))
         self._loaded: dict[tuple[str, str], type] = {}
         for kind, plugins in (extra or {}).items():
             for name, cls in plugins.items():
@@ -69,6 +105,9 @@ class Registry:
         if ep is None:
             installed = ", ".join(self.names(kind)) or "none"
             raise PluginError(f"unknown {singular(kind)} plugin {name!r} (installed: {installed})")
+        if key in self._twice:
+            raise PluginError(f"{singular(kind)} plugin {name!r} is registered twice, for different objects: "
+                              f"{'; '.join(self._twice[key])} (uninstall one of the packages)")
         try:
             cls = ep.load()
         except KeyboardInterrupt:
@@ -77,8 +116,33 @@ class Registry:
             # program, not even one that calls sys.exit() at import (SystemExit is no Exception)
             raise PluginError(f"{singular(kind)} plugin {name!r} ({ep.value}) failed to load: "
                               f"{type(exc).__name__}: {exc}") from None
+        self._check(kind, name, cls, ep.value, sys.modules.get(ep.module))
         self._loaded[key] = cls
         return cls
+
+    @staticmethod
+    def _check(kind, name, obj, where, module=None) -> None:
+        """Refuse a plugin built for another API or one that breaks its kind's protocol."""
+        from .protocols import contract_problems
+
+        reason = api_problem(obj, module)
+        if reason:
+            raise PluginError(f"{singular(kind)} plugin {name!r} ({where}) is refused: {reason}")
+        problems = contract_problems(kind, obj)
+        if problems:
+            raise PluginError(f"{singular(kind)} plugin {name!r} ({where}) does not implement the {kind} "
+                              f"protocol: {'; '.join(problems)}")
+
+    def problems(self) -> list[tuple[str, str, str]]:
+        """(kind, name, reason) of every registered plugin that cannot be used (imports each)."""
+        out = []
+        for kind in KINDS:
+            for name in self.names(kind):
+                try:
+                    self.get(kind, name)
+                except PluginError as exc:
+                    out.append((kind, name, str(exc)))
+        return out
 
     def available(self, kind: str) -> dict[str, type]:
         """Every loadable plugin of a kind; broken ones warn and are skipped."""
@@ -89,6 +153,11 @@ class Registry:
             except PluginError as exc:
                 warnings.warn(str(exc), stacklevel=2)
         return out
+
+
+def _origin(ep) -> str:
+    dist = getattr(ep, "dist", None)
+    return f"{ep.value} (from {dist.name})" if dist is not None else ep.value
 
 
 _default: Registry | None = None

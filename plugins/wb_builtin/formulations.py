@@ -120,7 +120,7 @@ class OrbitElements:
     def parameters(self):
         return self.values
 
-    def emit_rates(self, emit, indent: int, ref) -> None:
+    def emit_rates(self, emit, indent: int, ref=None) -> None:  # ref: always given (cartesian = False)
         """Element rates in element mode (``ye`` is the integration state), Cowell's otherwise."""
         emit(f"if d[{D_MODE}] == 1:", indent)
         emit(f"{ref(element_rates)}(ye, y, ax, ay, az, p[{P_MU}], dy)", indent + 1)

@@ -13,7 +13,7 @@ class TrajectoryMode:
     options = ()
 
     def applies(self, case):
-        return case.mode == "trajectory"
+        return case.structure == "trajectory"
 
     def run(self, case, registry, observer=None, should_stop=None):
         return run_trajectory(case, registry, observer, should_stop)
@@ -24,7 +24,7 @@ class Level1Mode:
     options = ()
 
     def applies(self, case):
-        return case.mode == "level1"
+        return case.structure == "level1"
 
     def run(self, case, registry, observer=None, should_stop=None):
         return run_level1(case, registry, observer, should_stop)
@@ -35,7 +35,7 @@ class Level2Mode:
     options = ()
 
     def applies(self, case):
-        return case.mode == "level2"
+        return case.structure == "level2"
 
     def run(self, case, registry, observer=None, should_stop=None):
         return run_level2(case, registry, observer, should_stop)
@@ -46,7 +46,7 @@ class SweepMode:
     options = ()
 
     def applies(self, case):
-        return case.mode == "sweep"
+        return case.structure == "sweep"
 
     def run(self, case, registry, observer=None, should_stop=None):
         return run_sweep(case, registry, observer, should_stop)

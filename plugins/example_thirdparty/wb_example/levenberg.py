@@ -13,8 +13,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from workbench.options import Option
-from workbench.runners.level1 import SolverOutcome
+from workbench.plugin import Option, SolverOutcome
+
+plugin_api = "1.0"  # the workbench.plugin version this is written for (the registry checks it)
 
 
 class LevenbergMarquardt:

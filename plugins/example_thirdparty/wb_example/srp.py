@@ -30,6 +30,7 @@ import math
 from workbench.plugin import (EV_SWITCH, EventDecl, ForceKernels, ForceTerm, Option, P_RADIUS, QuantityDecl,
                               kernel)
 
+plugin_api = "1.0"  # the workbench.plugin version this is written for (the registry checks it)
 AU = 1.495978707e11  # m (IAU 2012)
 P0 = 4.56e-6  # N/m^2, solar radiation pressure at 1 AU
 
