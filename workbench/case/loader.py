@@ -26,7 +26,7 @@ from .electric import SECTION_DECLS as ELECTRIC_SECTIONS
 from .launch import AERODYNAMICS, EARTH_FIXED, STAGE_EXTRA_KEYS, VEHICLE_FACTOR_KEYS
 from .schema import ROOT as ROOT_PATH, Key, Section
 from .thrust_program import STAGE_PROGRAM_KEYS
-from .model import (DEFAULT_SOLVER, ArrivalSpec, Case, EventSpec, Level1Spec, Level2Spec, Level2Variable,
+from .model import (DEFAULT_SOLVER, ArrivalSpec, Case, EventSpec, ExportSpec, Level1Spec, Level2Spec, Level2Variable,
                     MatchSpec, PluginUse, StageSpec, StartSpec, SweepSpec, force_labels)
 
 SCHEMA = 1
@@ -177,7 +177,7 @@ class _Ctx:
             self.fail(mapping, key, path, "a 2-dimensional case keeps z = 0 (model.dimensions: 2)")
         return out
 
-    def use(self, mapping, key, path, kind, registry, default=None):
+    def use(self, mapping, key, path, kind, registry, default=None, extra=()):
         if isinstance(mapping, list):
             block = mapping[key]
         else:
@@ -200,7 +200,9 @@ class _Ctx:
         def where(opt, message):
             self.fail(block, opt, f"{path}.{opt}", message)
 
-        opts = validate_options(getattr(cls, "options", ()), block, where)
+        # ``extra``: keys of the block the core reads itself (an exporter's file), not plugin options
+        opts = validate_options(getattr(cls, "options", ()), {k: v for k, v in block.items() if k not in extra},
+                                where)
         return PluginUse(block["use"], MappingProxyType(opts))
 
 
@@ -479,6 +481,7 @@ def _case(data, marks, file, registry) -> Case:
     if isinstance(steps, bool) or not isinstance(steps, int) or not 0 <= steps <= INT_LIMIT:
         ctx.fail(out, "steps", "output.steps", f"expected a whole number >= 0{_at_most(steps)}, got {steps!r}")
     interval = ctx.key(OUTPUT.key("interval"), out, "output.interval")
+    exports = _exports(ctx, out, registry)
 
     case = Case(name=name, description=str(data.get("description", "")).strip(), file=file,
                 dimensions=dims, central_body=central_body, forces=forces, integrator=integrator,
@@ -489,7 +492,7 @@ def _case(data, marks, file, registry) -> Case:
                 reference=str(data.get("reference", "")), raw=MappingProxyType(data),
                 initial_form=initial_form, mach_tables=mach_tables, electric=electric,
                 ephemeris=ephemeris, departure_body=departure_body,
-                sections=MappingProxyType({k: MappingProxyType(v) for k, v in extra.items()}))
+                sections=MappingProxyType({k: MappingProxyType(v) for k, v in extra.items()}), exports=exports)
     return _with_mode(ctx, data, case, registry)
 
 
@@ -530,6 +533,26 @@ def _with_mode(ctx, data, case, registry) -> Case:
             f" (this case's structure is {case.structure})"
         ctx.fail(data, "mode", "mode", f"the {name} mode does not apply to this case{hint}")
     return replace(case, mode_name=name)
+
+
+def _exports(ctx, out, registry) -> tuple:
+    """``output.export``: ``{use: <exporter>, file: PATH, ...options}`` blocks, the file
+    relative to the case's folder (an exporters plugin writes it after the run)."""
+    raw = out.get("export", [])
+    if not isinstance(raw, list):
+        ctx.fail(out, "export", "output.export", f"expected a list of {{use: <exporter>, file: PATH}} blocks, "
+                 f"got {raw!r}")
+    specs = []
+    for i, block in enumerate(raw):
+        p = f"output.export[{i + 1}]"
+        use = ctx.use(raw, i, p, "exporters", registry, extra=("file",))
+        file = block.get("file") if isinstance(block, dict) else None
+        if not isinstance(file, str) or not file.strip():
+            ctx.fail(block if isinstance(block, dict) else raw, "file" if isinstance(block, dict) and "file" in block
+                     else None, f"{p}.file", f"expected the path of the file to write (relative to the case's "
+                     f"folder), got {file!r}")
+        specs.append(ExportSpec(use, file, ctx.marks.line(raw, i)))
+    return tuple(specs)
 
 
 def _plugin_sections(ctx, data, inputs, registry) -> dict:
@@ -1300,6 +1323,8 @@ OUTPUT = Section("output", "Output", (
                                                                 "at interrupts)"),
     Key("interval", unit="s", low=0.0, default=0.0, nbody="DELMAX", doc="a full-output block every interval "
                                                                         "(instead of steps)"),
+    Key("export", "uses", plugin_kind="exporters",
+        doc="files written after the run: {use: <exporter>, file: PATH relative to the case's folder, ...options}"),
 ), manual="l. 1465")
 SWEEP_KEYS = {s: SWEEP.names(s)[len(_SWEEP_COMMON):] for s in _SCHEMES}
 CORE_SECTIONS = (ROOT, MODEL, VEHICLE, STAGE, AERODYNAMICS) + ELECTRIC_SECTIONS + (

@@ -101,6 +101,15 @@ class ElectricSpec:
 
 
 @dataclass(frozen=True)
+class ExportSpec:
+    """``output.export``: an exporter plugin and the file it writes (relative to the case's folder)."""
+
+    use: PluginUse
+    file: str
+    line: int | None = None
+
+
+@dataclass(frozen=True)
 class EventSpec:
     """A user event (LOOKX/XLOOK/ENDX/LOOKSW/SWLOOK, l. 1472-1487)."""
 
@@ -289,6 +298,7 @@ class Case(_Picklable):
     # the values of the sections plugins declare (workbench.case.schema), by path, SI
     sections: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
     mode_name: str = ""  # the analysis mode (``mode:``, or a plugin mode that applies); "": by structure
+    exports: tuple[ExportSpec, ...] = ()  # output.export: files written after the run
 
     @property
     def mode(self) -> str:

@@ -169,6 +169,9 @@ class Result:
     sweep: dict = field(default_factory=dict)  # scheme, quantities, criterion
     criterion: dict = field(default_factory=dict)  # {name, value} (SI) of the final solution
     start: dict = field(default_factory=dict)  # costates: auto: the method, the starts, which won, the optima
+    # an analysis mode's own block of the JSON (under the mode's name), and the files exporters wrote
+    block: dict = field(default_factory=dict)
+    exports: list = field(default_factory=list)
 
     @property
     def converged(self) -> bool:
@@ -230,6 +233,10 @@ class Result:
                 out["notes"] = [note]
         if self.start:
             out["start"] = dict(self.start)
+        if self.block:
+            out[self.mode] = dict(self.block)
+        if self.exports:
+            out["exports"] = list(self.exports)
         if self.points or self.mode in ("sweep", "level2"):
             out["points"] = [p.to_json() for p in self.points]
         out["timing"] = {"wall_s": self.wall_s, "trajectories": self.trajectories,

@@ -44,6 +44,7 @@ def run(case: Case, registry: Registry | None = None, observer=None, should_stop
         result = mode.run(case, registry, observer, should_stop)
         if start is not None:
             result.start = start.start
+        write_exports(case, result, registry)
         return result
     except WorkbenchError:
         raise
@@ -51,3 +52,21 @@ def run(case: Case, registry: Registry | None = None, observer=None, should_stop
         reason = str(exc) if isinstance(exc, PluginFault) else f"mode plugin {case.mode!r} raised {fault_text(exc)}"
         return Result(status="failed", message=reason, case_name=case.name, case_file=case.file,
                       mode=case.mode, wall_s=time.perf_counter() - t0)
+
+
+def write_exports(case: Case, result: Result, registry: Registry) -> None:
+    """Write the files of ``output.export`` (each by its exporter plugin). A failed export
+    is named in the result's message; the result itself is kept as it is."""
+    from pathlib import Path
+
+    base = Path(case.file).parent if case.file else Path.cwd()
+    for spec in case.exports:
+        path = base / spec.file
+        try:
+            exporter = registry.get("exporters", spec.use.name)(**spec.use.options)
+            exporter.export(result, case, path)
+        except Exception as exc:  # noqa: BLE001 - the run's results stand; the message says what failed
+            result.message = (result.message + "; " if result.message else "") + \
+                f"export {spec.use.name} to {path} failed: {fault_text(exc)}"
+            continue
+        result.exports.append({"exporter": spec.use.name, "file": str(path)})
