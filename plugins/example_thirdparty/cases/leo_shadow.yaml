@@ -6,7 +6,7 @@
 # With the Sun in the orbit plane (beta = 0) the cylindrical umbra covers the arc where
 # |R x s| < R_b on the night side: 2 asin(R_b / r) of the orbit, passed at the orbit's rate
 # n less the Sun's apparent rate w (the plugin's Sun circles in 365.25 d), so each passage
-# lasts 2 asin(R_b / r) / (n - w) = 2 asin(6378.137 / 6778.137) / (1.131367e-3 - 1.99e-7) s
+# lasts 2 asin(R_b / r) / (n - w) = 2 asin(6378.137 / 6778.137) / (1.1313673e-3 - 1.991e-7) s
 # = 2166.85 s (36.11 min).
 name: LEO shadow passages (example third-party plugin)
 description: three revolutions at 400 km altitude; umbra passages against a 40-minute limit
@@ -27,7 +27,7 @@ vehicle:
       mass: 1000 kg
 initial_state:
   position: [6778137 m, 0 m, 0 m]
-  velocity: [0 m/s, 7668.558 m/s, 0 m/s]   # circular: sqrt(mu / r)
+  velocity: [0 m/s, 7668.5635 m/s, 0 m/s]  # circular: sqrt(mu / r), mu of NBODY's Table I Earth
 shadow:
   limit: 40 min
 output:
