@@ -80,7 +80,7 @@ quantity (:class:`QuantityDecl`)
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Callable, ClassVar, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Callable, ClassVar, Mapping, Sequence
 
 from numba import njit
 
@@ -100,6 +100,14 @@ _LAZY = {
     "SweepPoint": "workbench.runners.result", "SweepNote": "workbench.runners.result",
     "PluginError": "workbench.errors", "CaseError": "workbench.errors", "WorkbenchError": "workbench.errors",
 }
+
+
+if TYPE_CHECKING:  # the names loaded on first use, for linters and type checkers
+    from .case.schema import Key, Section
+    from .errors import CaseError, PluginError, WorkbenchError
+    from .runners.level1 import SolverOutcome
+    from .runners.level2 import OptimizerOutcome
+    from .runners.result import Result, RunRecord, SweepNote, SweepPoint
 
 
 def __getattr__(name):

@@ -172,3 +172,18 @@ def test_templates_are_valid_and_plot_data():
     assert mass.series[0].y[0] == pytest.approx(1000.0)
     assert plotdata.target_radius(loads_case(TEXT)) == pytest.approx(7.0528e11)
     assert math.isclose(plane.series[1].x[0], plane.series[0].x[0], rel_tol=1e-9)
+
+
+def test_form_adds_the_sections_and_plugins_a_case_lacks():
+    """Every section the schema declares is in the form; Add writes its template (or a
+    chosen plugin's block) and the case still loads."""
+    sections = formspec.build(TEXT, default_registry())
+    actions = {a.label: a for s in sections for a in s.actions}
+    for label, chosen, check in (("Add level2", None, lambda c: c.mode == "level2"),
+                                 ("Add sweep", None, lambda c: c.sweep.scheme == "manual"),
+                                 ("Add vehicle.electric", None, lambda c: c.electric is not None),
+                                 ("Add events", None, lambda c: c.events[0].quantity == "r"),
+                                 ("Add ephemeris", "nbody-table1", lambda c: c.ephemeris.name == "nbody-table1"),
+                                 ("Add force", "third-body", lambda c: c.forces[-1].name == "third-body")):
+        new, _ = formspec.apply_action(TEXT, actions[label], chosen)
+        assert check(loads_case(new)), label

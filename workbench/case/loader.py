@@ -26,8 +26,9 @@ from .electric import SECTION_DECLS as ELECTRIC_SECTIONS
 from .launch import AERODYNAMICS, EARTH_FIXED, STAGE_EXTRA_KEYS, VEHICLE_FACTOR_KEYS
 from .schema import ROOT as ROOT_PATH, Key, Section
 from .thrust_program import STAGE_PROGRAM_KEYS
-from .model import (DEFAULT_SOLVER, ArrivalSpec, Case, EventSpec, ExportSpec, Level1Spec, Level2Spec, Level2Variable,
-                    MatchSpec, PluginUse, StageSpec, StartSpec, SweepSpec, force_labels)
+from .model import (DEFAULT_SOLVER, ArrivalSpec, Case, CostatesSpec, EventSpec, ExportSpec, InitialSpec,
+                    Level1Spec, Level2Spec, Level2Variable, MatchSpec, OutputSpec, PluginUse, StageSpec, StartSpec,
+                    SweepSpec, VehicleSpec, force_labels)
 
 SCHEMA = 1
 PRESETS = {
@@ -486,13 +487,13 @@ def _case(data, marks, file, registry) -> Case:
     case = Case(name=name, description=str(data.get("description", "")).strip(), file=file,
                 dimensions=dims, central_body=central_body, forces=forces, integrator=integrator,
                 formulation=formulation, adjoints=adjoints,
-                stages=tuple(stages), inputs=MappingProxyType(inputs), costate_form=form,
+                stages=tuple(stages), inputs=MappingProxyType(inputs), costates=CostatesSpec(form),
                 events=tuple(events), level1=level1, level2=level2, sweep=sweep,
-                output_steps=steps, output_interval=interval,
+                output=OutputSpec(steps, interval, exports),
                 reference=str(data.get("reference", "")), raw=MappingProxyType(data),
-                initial_form=initial_form, mach_tables=mach_tables, electric=electric,
-                ephemeris=ephemeris, departure_body=departure_body,
-                sections=MappingProxyType({k: MappingProxyType(v) for k, v in extra.items()}), exports=exports)
+                initial=InitialSpec(initial_form, departure_body),
+                vehicle=VehicleSpec(electric, mach_tables), ephemeris=ephemeris,
+                sections=MappingProxyType({k: MappingProxyType(v) for k, v in extra.items()}))
     return _with_mode(ctx, data, case, registry)
 
 

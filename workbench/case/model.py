@@ -264,6 +264,45 @@ class SweepSpec:
 
 
 @dataclass(frozen=True)
+class VehicleSpec:
+    """The ``vehicle`` section's structure besides the stages (its numbers are inputs):
+    NBODY's electric-spacecraft model (``vehicle.electric``, ``launch``, ``spiral``,
+    ``capture``) and the Mach tables CD0C, CDIC, CLC of eqs. (24)-(26) (``vehicle.aerodynamics``,
+    NBODY word order M1, a, b, c, M2, ...)."""
+
+    electric: ElectricSpec | None = None
+    mach_tables: tuple[tuple[float, ...], ...] = ((), (), ())
+
+
+@dataclass(frozen=True)
+class InitialSpec:
+    """The ``initial_state`` section's form (its numbers are inputs): ``cartesian``,
+    ``earth-fixed`` (MODEI = 4: inputs earth_fixed.*), ``elements`` (MODEI = -1, 1) or
+    ``ephemeris`` (EPHEM = T: R, V of ``departure_body`` at the epoch)."""
+
+    form: str = "cartesian"
+    departure_body: str = ""
+
+
+@dataclass(frozen=True)
+class CostatesSpec:
+    """The ``costates`` section's form: ``direct`` (LAMDA) or ``alternative`` (PS, DPS,
+    KAPPA, DKAPPA, LAM of eqs. (74)-(79)); the values are inputs."""
+
+    form: str = "direct"
+
+
+@dataclass(frozen=True)
+class OutputSpec:
+    """The ``output`` section: NBODY's full-output printouts every ``steps`` steps (STEPS)
+    or every ``interval`` s (DELMAX), and the files exporters write after the run."""
+
+    steps: int = 0
+    interval: float = 0.0
+    exports: tuple[ExportSpec, ...] = ()
+
+
+@dataclass(frozen=True)
 class Case(_Picklable):
     _PROXIES = ("inputs", "raw", "sections")
     _NESTED = ("sections",)
@@ -276,29 +315,59 @@ class Case(_Picklable):
     integrator: PluginUse
     stages: tuple[StageSpec, ...]
     inputs: MappingProxyType  # quantity name -> SI value
-    costate_form: str  # "direct" (LAMDA) or "alternative" (PS, DPS, KAPPA, DKAPPA, LAM)
     events: tuple[EventSpec, ...] = ()
     level1: Level1Spec | None = None
     level2: Level2Spec | None = None
     sweep: SweepSpec | None = None
-    output_steps: int = 0  # STEPS
-    output_interval: float = 0.0  # DELMAX, s
     reference: str = ""
     raw: MappingProxyType | None = None  # the parsed YAML, for round trips
-    initial_form: str = "cartesian"  # or "earth-fixed" (MODEI = 4: inputs earth_fixed.*), "ephemeris"
-    # Mach tables CD0C, CDIC, CLC of eqs. (24)-(26), NBODY word order M1, a, b, c, M2, ...
-    mach_tables: tuple[tuple[float, ...], ...] = ((), (), ())
-    electric: ElectricSpec | None = None  # the electric-spacecraft model, if any
     formulation: PluginUse = field(default_factory=lambda: PluginUse("cowell"))
     adjoints: str = "full"  # or "nbody": NBODY's reduced adjoint equations (l. 462)
     # the solar system: the ephemeris (model.ephemeris) of EPHEM starts and targets and of the
     # n-body force; the departure epoch is the input ``epoch`` (TDB s past J2000)
     ephemeris: PluginUse | None = None
-    departure_body: str = ""  # initial_form "ephemeris" (EPHEM = T): R, V of this body at the epoch
+    # the structure of the sections (their numbers are inputs), each owned by its section
+    vehicle: VehicleSpec = VehicleSpec()
+    initial: InitialSpec = InitialSpec()
+    costates: CostatesSpec = CostatesSpec()
+    output: OutputSpec = OutputSpec()
     # the values of the sections plugins declare (workbench.case.schema), by path, SI
     sections: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
     mode_name: str = ""  # the analysis mode (``mode:``, or a plugin mode that applies); "": by structure
-    exports: tuple[ExportSpec, ...] = ()  # output.export: files written after the run
+
+    # --- the sections' fields by their former names (read-only) ------------------------------
+    @property
+    def electric(self) -> ElectricSpec | None:
+        """``vehicle.electric``'s model (:attr:`vehicle`), None without one."""
+        return self.vehicle.electric
+
+    @property
+    def mach_tables(self) -> tuple[tuple[float, ...], ...]:
+        return self.vehicle.mach_tables
+
+    @property
+    def initial_form(self) -> str:
+        return self.initial.form
+
+    @property
+    def departure_body(self) -> str:
+        return self.initial.departure_body
+
+    @property
+    def costate_form(self) -> str:
+        return self.costates.form
+
+    @property
+    def output_steps(self) -> int:
+        return self.output.steps
+
+    @property
+    def output_interval(self) -> float:
+        return self.output.interval
+
+    @property
+    def exports(self) -> tuple[ExportSpec, ...]:
+        return self.output.exports
 
     @property
     def mode(self) -> str:

@@ -36,7 +36,7 @@ from types import MappingProxyType
 import numpy as np
 
 from ..case.electric import optimize_pair
-from ..case.model import Case, MatchSpec, PluginUse
+from ..case.model import Case, CostatesSpec, MatchSpec, PluginUse
 from ..kernels.layout import IC, ILM, ILR, ILV, IM
 from ..engine.canonical import CanonicalUnits, costate_norm
 from .scaling import ALTERNATIVE_COSTATES, DIRECT_COSTATES, is_costate
@@ -154,8 +154,8 @@ class CostateStarts:
             # Y(X) must not depend on whether partials are flown (NBODY's rule lets the
             # sensitivity columns of a wild start shrink the steps to nothing)
             integrator = PluginUse(integrator.name, MappingProxyType({**integrator.options, "error_test": "state"}))
-        return replace(case, level1=l1, stages=stages, inputs=MappingProxyType(inputs), costate_form="direct",
-                       integrator=integrator)
+        return replace(case, level1=l1, stages=stages, inputs=MappingProxyType(inputs),
+                       costates=CostatesSpec("direct"), integrator=integrator)
 
     def own_case(self, solver=None) -> Case:
         """The case's own level-1 problem (its costate parameterization), to be started from
