@@ -163,3 +163,21 @@ def test_a_case_naming_a_broken_plugin_gets_its_reason():
         loads_case(text, "x.yaml", reg)
     assert ": level1.solver.use: solver plugin 'gone' (no_such_module_abc:Solver) failed to load: " \
            "ModuleNotFoundError" in str(exc.value)
+
+
+def test_a_section_of_a_broken_mode_plugin_names_the_plugin(tmp_path, monkeypatch):
+    from pathlib import Path
+
+    from workbench.case import loads_case
+    from workbench.errors import CaseError
+
+    _module(tmp_path, monkeypatch, "broken_mode", '''
+        import no_such_dependency_xyz
+    ''')
+    reg = _registry_with("modes", "midcourse", "broken_mode:Midcourse")
+    example1 = Path(__file__).resolve().parents[2] / "cases" / "nbody" / "example1_jupiter_rendezvous_start.yaml"
+    with pytest.raises(CaseError) as exc:
+        loads_case(example1.read_text() + "midcourse: {}\n", "x.yaml", reg)
+    assert "x.yaml:" in str(exc.value) and ": midcourse: unknown key 'midcourse' (allowed: " in str(exc.value)
+    assert str(exc.value).endswith("; not loaded: mode plugin 'midcourse' (broken_mode:Midcourse) failed to load: "
+                                   "ModuleNotFoundError: No module named 'no_such_dependency_xyz'")

@@ -53,8 +53,9 @@ START_METHODS = ("homotopy", "multistart", "both")
 class _Ctx:
     """Locates errors: file name, line marks, and the key path being read."""
 
-    def __init__(self, file, marks, plugin_sections=()):
+    def __init__(self, file, marks, plugin_sections=(), broken=()):
         self.file, self.marks = file, marks
+        self.broken = tuple(broken)  # plugins that could declare sections but failed to load
         # sections plugins declare, by the path of the section that holds them ("" at the top)
         self.nested: dict[str, list[Section]] = {}
         for sec in plugin_sections:
@@ -127,8 +128,10 @@ class _Ctx:
     def known(self, mapping, allowed, path):
         for key in mapping:
             if key not in allowed:
+                # a section of a plugin that failed to load is unknown: say which one failed and why
+                why = f"; not loaded: {'; '.join(self.broken)}" if self.broken else ""
                 self.fail(mapping, key, f"{path}.{key}" if path else key,
-                          f"unknown key {key!r} (allowed: {', '.join(allowed)})")
+                          f"unknown key {key!r} (allowed: {', '.join(allowed)}){why}")
 
     def number(self, mapping, key, path, unit, low=None, strict_low=False, high=None,
                required=False, default=None):
@@ -235,8 +238,9 @@ def loads_case(text: str, file: str | None = None, registry: Registry | None = N
 
 
 def _case(data, marks, file, registry) -> Case:
-    plugin_sections = case_schema.plugin_sections(registry)
-    ctx = _Ctx(file, marks, [s for s in plugin_sections if s.path not in CORE_PATHS])
+    broken: list[str] = []
+    plugin_sections = case_schema.plugin_sections(registry, broken)
+    ctx = _Ctx(file, marks, [s for s in plugin_sections if s.path not in CORE_PATHS], broken)
     top = case_schema.top_keys(registry)
     if not isinstance(data, dict):
         raise CaseError("a case file is a YAML mapping with keys " + ", ".join(top), file=file, line=1)

@@ -159,10 +159,10 @@ def core_sections() -> tuple[Section, ...]:
     return loader.CORE_SECTIONS
 
 
-def plugin_sections(registry=None) -> tuple[Section, ...]:
+def plugin_sections(registry=None, problems: list | None = None) -> tuple[Section, ...]:
     """Sections declared by plugins: an analysis mode's ``section`` and the entry points of
-    ``workbench.sections``. A plugin that fails to load is left out here (``workbench
-    plugins`` reports it)."""
+    ``workbench.sections``. A plugin that fails to load is left out here, its reason
+    appended to ``problems`` (the loader names it where a key is unknown)."""
     from ..errors import WorkbenchError
     from ..registry import default_registry
 
@@ -172,7 +172,9 @@ def plugin_sections(registry=None) -> tuple[Section, ...]:
         for name in registry.names(kind):
             try:
                 obj = registry.get(kind, name)
-            except WorkbenchError:
+            except WorkbenchError as exc:
+                if problems is not None:
+                    problems.append(str(exc))
                 continue
             decl = getattr(obj, "section", None) if kind == "modes" else obj
             for sec in (decl if isinstance(decl, (tuple, list)) else (decl,)):
