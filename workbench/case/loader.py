@@ -383,8 +383,8 @@ def _case(data, marks, file, registry) -> Case:
                      "give position and velocity or earth_fixed, not both")
         launch.earth_fixed(ctx, init, dims, central_body, inputs)
     else:
-        pos = ctx.vector(init, "position", "initial_state.position", "m", dims)
-        vel = ctx.vector(init, "velocity", "initial_state.velocity", "m/s", dims)
+        pos, vel = (ctx.vector(init, k, f"initial_state.{k}", INITIAL_STATE.key(k).unit, dims)
+                    for k in ("position", "velocity"))
         if pos is None or vel is None:
             ctx.fail(init, None, "initial_state", "needs position and velocity (Cartesian, l. 1372-1373) "
                      "or earth_fixed (l. 1385-1400)")
@@ -403,8 +403,7 @@ def _case(data, marks, file, registry) -> Case:
                      f"({inputs['stage[1].duration']:g} s), got {init['earth_fixed']['vertical_rise']!r}")
 
     # --- costates ------------------------------------------------------------------
-    direct_keys = ("lambda_v", "lambda_r", "lambda_m")
-    alt_keys = ("psi0", "psi_dot0", "kappa0", "kappa_dot0", "lambda0")
+    direct_keys, alt_keys = COSTATES.alternatives[0]
     optimal = any(s.steering == "optimal" for s in stages)
     auto = data.get("costates") == "auto"
     if auto:
@@ -423,23 +422,19 @@ def _case(data, marks, file, registry) -> Case:
         ctx.fail(data, None, "costates", "optimal steering needs initial costates: lambda_v, lambda_r, "
                  "lambda_m, or psi0, psi_dot0, kappa0, kappa_dot0, lambda0")
     if form == "direct":
-        for key, qname, unit in (("lambda_v", "costate.lambda_v", "kg s/m"),
-                                 ("lambda_r", "costate.lambda_r", "kg/m")):
-            vec = ctx.vector(cost, key, f"costates.{key}", unit, dims) or [0.0, 0.0, 0.0]
+        for key in ("lambda_v", "lambda_r"):
+            k = COSTATES.key(key)
+            vec = ctx.vector(cost, key, f"costates.{key}", k.unit, dims) or [0.0, 0.0, 0.0]
             for ax, x in zip("xyz", vec):
-                inputs[f"{qname}.{ax}"] = x
-        inputs["costate.lambda_m"] = ctx.number(cost, "lambda_m", "costates.lambda_m", "1", default=0.0)
+                inputs[k.quantity.format(x=ax)] = x
+        inputs["costate.lambda_m"] = ctx.key(COSTATES.key("lambda_m"), cost, "costates.lambda_m")
         if optimal and all(inputs[f"costate.lambda_v.{a}"] == 0.0 for a in "xyz") and not auto:
             ctx.fail(cost, "lambda_v", "costates.lambda_v", "the primer vector must not be zero")
     else:
         if dims != 2:
             ctx.fail(cost, None, "costates", "the alternative set psi0... is for 2-dimensional cases (l. 1431)")
-        for key, unit in (("psi0", "deg"), ("psi_dot0", "deg/s"), ("kappa0", "1"), ("kappa_dot0", "1/s"),
-                          ("lambda0", "kg s/m")):
-            inputs[key] = ctx.number(cost, key, f"costates.{key}", unit,
-                                     default=1.0 if key == "lambda0" else 0.0)
-        if inputs["lambda0"] <= 0.0:
-            ctx.fail(cost, "lambda0", "costates.lambda0", f"expected a value > 0, got {cost['lambda0']!r}")
+        for key in alt_keys:  # lambda0 > 0: the scale of the primer, eq. (79)
+            inputs[key] = ctx.key(COSTATES.key(key), cost, f"costates.{key}")
 
     # --- events ---------------------------------------------------------------------
     events = []
