@@ -111,7 +111,7 @@ def test_a_plugin_section_inside_a_core_section_needs_no_core_code():
     fields = {f.key: f for s in formspec.build(text, reg) for f in s.fields}
     assert fields["vehicle.sail.area"].unit == "m^2" and fields["vehicle.sail.reflective"].kind == "bool"
     titles = {s.title: s for s in formspec.build(EXAMPLE1, reg)}
-    assert titles["Solar sail"].actions[0].label == "Add vehicle.sail"
+    assert "vehicle.sail" in titles["More sections"].actions[0].choices
     assert "## Solar sail: `vehicle.sail`" in S.reference_markdown(reg)
 
 

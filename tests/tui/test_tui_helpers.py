@@ -74,12 +74,13 @@ def test_scalar_cannot_break_the_document(typed, written):
 def test_form_sections_of_example1():
     case = loads_case(TEXT)
     sections = {s.title: s for s in formspec.build(TEXT, default_registry(), case)}
-    # every section of the schema, in a case file's order; the ones the case lacks offer "Add"
-    assert list(sections)[:3] == ["Model", "Vehicle", "Stage 1"] and list(sections)[-1] == "Case"
-    assert {"Level 2", "Sweep", "Electric spacecraft", "Analytic launch", "Analytic capture", "Escape spiral",
-            "Event", "Costate search", "Output"} <= set(sections)
-    assert "Earth-fixed start" not in sections  # position and velocity given: the other forms are hidden
-    assert sections["Level 2"].actions[0].label == "Add level2"
+    # every section of the schema, in a case file's order; the ones the case lacks are added by one action
+    assert list(sections)[:3] == ["Model", "Vehicle", "Stage 1"] and list(sections)[-2:] == ["Case", "More sections"]
+    add = sections["More sections"].actions[0]
+    assert (add.label, add.choices[:3]) == ("Add section", ("vehicle.aerodynamics", "vehicle.electric",
+                                                             "vehicle.launch"))
+    assert {"level2", "sweep", "vehicle.spiral", "vehicle.capture", "events", "level1.start"} <= set(add.choices)
+    assert "initial_state.earth_fixed" not in add.choices  # position and velocity given: the other forms hidden
     fields = {f.key: f for s in sections.values() for f in s.fields}
     isp = fields["vehicle.stages[1].isp"]
     assert (isp.value, isp.unit) == ("5000 s", "s") and "specific impulse" in isp.help
@@ -179,10 +180,10 @@ def test_form_adds_the_sections_and_plugins_a_case_lacks():
     chosen plugin's block) and the case still loads."""
     sections = formspec.build(TEXT, default_registry())
     actions = {a.label: a for s in sections for a in s.actions}
-    for label, chosen, check in (("Add level2", None, lambda c: c.mode == "level2"),
-                                 ("Add sweep", None, lambda c: c.sweep.scheme == "manual"),
-                                 ("Add vehicle.electric", None, lambda c: c.electric is not None),
-                                 ("Add events", None, lambda c: c.events[0].quantity == "r"),
+    for label, chosen, check in (("Add section", "level2", lambda c: c.mode == "level2"),
+                                 ("Add section", "sweep", lambda c: c.sweep.scheme == "manual"),
+                                 ("Add section", "vehicle.electric", lambda c: c.electric is not None),
+                                 ("Add section", "events", lambda c: c.events[0].quantity == "r"),
                                  ("Add ephemeris", "nbody-table1", lambda c: c.ephemeris.name == "nbody-table1"),
                                  ("Add force", "third-body", lambda c: c.forces[-1].name == "third-body")):
         new, _ = formspec.apply_action(TEXT, actions[label], chosen)

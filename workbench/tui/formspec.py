@@ -49,7 +49,7 @@ class Field:
 @dataclass(frozen=True)
 class Action:
     label: str
-    op: str  # delete | duplicate | add (a chosen name) | set | use, append-use (a chosen plugin)
+    op: str  # delete | duplicate | add (a chosen name) | set | use, append-use (a chosen plugin) | add-section
     path: tuple
     arg: object = None
     choices: tuple = ()
@@ -141,7 +141,8 @@ def build(text: str, registry, case=None) -> list[Section]:
     """Sections of the form for the case text (which may be invalid), generated from the
     case schema (:mod:`workbench.case.schema`): every installed section, a plugin's
     included. A section the case has shows a field per declared key (and the options of
-    the plugins it names); a section it lacks shows an *Add* action."""
+    the plugins it names); the sections it lacks are the choices of the closing *Add
+    section* action."""
     return _Form(_Builder(text, registry), case).sections()
 
 
@@ -165,9 +166,15 @@ class _Form:
         stages = _get(self.data, "vehicle", "stages", default=[])
         self.n_stages = len(stages) if isinstance(stages, list) else 0
         self.out: list[Section] = []
+        self.absent: dict[str, tuple] = {}  # key path -> (path, template, title) of the sections the case lacks
 
     def sections(self) -> list[Section]:
         self.section(self.decls[case_schema.ROOT], ())  # its children: every top-level section
+        if self.absent:  # one control for every section the case lacks (few widgets to mount)
+            names = tuple(self.absent)
+            self.out.append(Section("More sections", note="not in this case: " + ", ".join(
+                f"{k} ({self.absent[k][2]})" for k in names), actions=[Action(
+                    "Add section", "add-section", (), {k: v[:2] for k, v in self.absent.items()}, names)]))
         return self.out
 
     def children(self, decl) -> dict[str, object]:
@@ -181,10 +188,9 @@ class _Form:
         title = decl.title if index is None else f"{decl.title} {index + 1}"
         if decl.path != case_schema.ROOT and node is None:
             holder = _get(self.data, *prefix) if prefix else self.data
-            if isinstance(holder, dict) or not prefix:
-                value = f"[{decl.template}]" if decl.repeated else decl.template
-                self.out.append(Section(title, note=f"{decl.path}: not in this case. {decl.doc}".strip(),
-                                        actions=[Action(f"Add {Field(path, '').key}", "set", path, value)]))
+            if isinstance(holder, dict) or not prefix:  # offered by the closing "Add section" action
+                self.absent[Field(path, "").key] = (path, f"[{decl.template}]" if decl.repeated else decl.template,
+                                                    decl.title)
             return
         sec = Section(title, note=self.note(decl, node))
         root = decl.path == case_schema.ROOT
@@ -383,6 +389,9 @@ def apply_action(text: str, action: Action, chosen: str | None = None) -> tuple[
         return yamledit.duplicate_item(text, action.path, action.arg)
     if action.op == "set":
         return yamledit.set_value(text, action.path, action.arg)
+    if action.op == "add-section" and chosen in (action.arg or {}):  # a section the case lacks, its template
+        path, template = action.arg[chosen]
+        return yamledit.set_value(text, path, template)
     if action.op == "use" and chosen:  # a plugin block the case lacks
         return yamledit.set_value(text, action.path, f"{{use: {yamledit.scalar(chosen)}}}")
     if action.op == "append-use" and chosen:  # one more plugin in a list of blocks (model.forces)
