@@ -165,3 +165,23 @@ def test_a_plugin_mode_is_chosen_by_applies_and_runs():
     assert case.mode == "twice" and case.structure == "level1"
     result = run(case, reg)
     assert result.status == "converged" and result.to_json()["twice"] == {"first": "converged", "note": "hello"}
+
+
+def test_a_plugin_section_inside_every_stage():
+    sail = S.Section("vehicle.stages[i].sail", "Stage sail", (
+        S.Key("area", unit="m^2", low=0.0, required=True, quantity="stage[i].sail_area", doc="sail area"),),
+        owner="sail-plugin")
+    reg = Registry(extra={"sections": {"stage-sail": sail}})
+    text = (ROOT / "cases" / "nbody" / "example4_nuclear_shuttle.yaml").read_text()
+    lines = text.splitlines()
+    second = [i for i, line in enumerate(lines) if line.startswith("    - duration:")][1]  # stage 2's first line
+    lines.insert(second + 1, "      sail: {area: 3 m^2}")
+    case = loads_case("\n".join(lines) + "\n", "x.yaml", reg)
+    assert dict(case.sections["vehicle.stages[2].sail"]) == {"area": 3.0}
+    assert case.inputs["stage[2].sail_area"] == 3.0 and "stage[1].sail_area" not in case.inputs
+    bad = "\n".join(lines).replace("{area: 3 m^2}", "{area: -3 m^2}")
+    with pytest.raises(CaseError) as exc:
+        loads_case(bad, "x.yaml", reg)
+    assert str(exc.value) == f"x.yaml:{second + 2}: vehicle.stages[2].sail.area: expected a value >= 0 m^2, got '-3 m^2'"
+    fields = {f.key: f for s in formspec.build("\n".join(lines), reg) for f in s.fields}
+    assert fields["vehicle.stages[2].sail.area"].unit == "m^2" and "vehicle.stages[1].sail.area" not in fields

@@ -63,8 +63,7 @@ class _Ctx:
 
     def allowed(self, decl: Section, scheme=None) -> tuple[str, ...]:
         """The keys of a declared section, with the sections plugins add inside it."""
-        base = decl.path[:-3] if decl.path.endswith("[i]") else decl.path
-        return decl.names(scheme) + tuple(s.name for s in self.nested.get(base, ()) if s.name not in decl.names())
+        return decl.names(scheme) + tuple(s.name for s in self.nested.get(decl.path, ()) if s.name not in decl.names())
 
     def key(self, k: Key, mapping, path, **override):
         """Read one declared key by its type (``override`` replaces declared fields)."""
@@ -555,25 +554,44 @@ def _exports(ctx, out, registry) -> tuple:
     return tuple(specs)
 
 
+def _holders(data, parent: str) -> list[tuple[dict, str, int | None]]:
+    """The mappings at a section path (``vehicle``, ``vehicle.stages[i]``: one per stage),
+    each with its key path as messages print it and the item number of the last list."""
+    out: list[tuple[dict, str, int | None]] = [(data, "", None)]
+    for part in parent.split(".") if parent else ():
+        name, many = (part[:-3], True) if part.endswith("[i]") else (part, False)
+        found = []
+        for holder, where, index in out:
+            value = holder.get(name)
+            key = f"{where}.{name}" if where else name
+            if many and isinstance(value, list):
+                found += [(v, f"{key}[{i}]", i) for i, v in enumerate(value, start=1) if isinstance(v, dict)]
+            elif not many and isinstance(value, dict):
+                found.append((value, key, index))
+        out = found
+    return out
+
+
 def _plugin_sections(ctx, data, inputs, registry) -> dict:
-    """The values of the sections plugins declare (``Case.sections`` by path), read from
-    their declarations; a section inside a list (``vehicle.stages[i]``) is not supported."""
+    """The values of the sections plugins declare (``Case.sections`` by key path, e.g.
+    ``shadow`` or ``vehicle.stages[2].sail``), read from their declarations; a key's
+    quantity ``stage[i].x`` is the stage's own."""
     out = {}
     for parent, secs in ctx.nested.items():
-        holder = data
-        for part in parent.split(".") if parent else ():
-            holder = holder.get(part) if isinstance(holder, dict) else None
-        if not isinstance(holder, dict):
-            continue
-        for sec in secs:
-            if sec.name not in holder:
-                continue
-            mapping = ctx.mapping(holder, sec.name, sec.path)
-            out[sec.path] = case_schema.read_generic(ctx, sec, mapping, sec.path, inputs, registry)
-            for k in sec.keys:
-                if k.quantity and k.quantity in inputs:
-                    Q.register(Q.Quantity(k.quantity, "input", si_unit_of(k.unit or "1"), k.unit or "1",
-                                          k.doc or f"{sec.path}.{k.name} ({sec.owner})"))
+        for holder, where, index in _holders(data, parent):
+            for sec in secs:
+                if sec.name not in holder:
+                    continue
+                path = f"{where}.{sec.name}" if where else sec.name
+                if index is not None:
+                    sec = replace(sec, keys=tuple(replace(k, quantity=k.quantity.replace("[i]", f"[{index}]"))
+                                                  for k in sec.keys))
+                mapping = ctx.mapping(holder, sec.name, path)
+                out[path] = case_schema.read_generic(ctx, sec, mapping, path, inputs, registry)
+                for k in sec.keys:
+                    if k.quantity and k.quantity in inputs:
+                        Q.register(Q.Quantity(k.quantity, "input", si_unit_of(k.unit or "1"), k.unit or "1",
+                                              k.doc or f"{path}.{k.name} ({sec.owner})"))
     return out
 
 

@@ -138,7 +138,8 @@ class Section:
 
     @property
     def parent(self) -> str:
-        """The path of the enclosing section ("" for a top-level one)."""
+        """The path of the enclosing section ("" for a top-level one; ``vehicle.stages[i]``
+        for a section inside every stage)."""
         base = self.path[:-3] if self.path.endswith("[i]") else self.path
         return base.rpartition(".")[0]
 

@@ -179,8 +179,7 @@ class _Form:
 
     def children(self, decl) -> dict[str, object]:
         """Sections declared (by plugins too) inside ``decl``, by key name."""
-        base = decl.path[:-3] if decl.path.endswith("[i]") else decl.path
-        return {d.name: d for d in self.decls.values() if d.path and d.parent == base and d is not decl}
+        return {d.name: d for d in self.decls.values() if d.path and d.parent == decl.path and d is not decl}
 
     def section(self, decl, prefix: tuple, index: int | None = None) -> None:
         path = prefix if decl.path == case_schema.ROOT else prefix + ((decl.name,) if index is None else (index,))
