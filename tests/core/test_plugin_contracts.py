@@ -181,3 +181,66 @@ def test_a_section_of_a_broken_mode_plugin_names_the_plugin(tmp_path, monkeypatc
     assert "x.yaml:" in str(exc.value) and ": midcourse: unknown key 'midcourse' (allowed: " in str(exc.value)
     assert str(exc.value).endswith("; not loaded: mode plugin 'midcourse' (broken_mode:Midcourse) failed to load: "
                                    "ModuleNotFoundError: No module named 'no_such_dependency_xyz'")
+
+
+CIRCLE = """
+name: one circular revolution
+model: {forces: [{use: point-mass, body: earth}], integrator: {use: dp87, rtol: 1.0e-10, atol: 1.0e-6}}
+epoch: 2030-01-01T00:00:00 TDB
+vehicle: {stages: [{duration: 5553.6 s, mass: 100 kg}]}
+initial_state: {position: [6778137 m, 0 m], velocity: [0 m/s, 7668.5635 m/s]}
+"""
+
+
+@pytest.fixture(scope="module")
+def flown():
+    from workbench.case import loads_case
+    from workbench.runners import run
+
+    case = loads_case(CIRCLE, "circle.yaml")
+    return case, run(case)
+
+
+@pytest.mark.parametrize("name", REGISTRY.names("modes"))
+def test_every_mode_answers_applies(name, flown):
+    case, _ = flown
+    assert REGISTRY.get("modes", name)().applies(case) in (True, False)
+    assert REGISTRY.get("modes", name)().applies(case) == (name == "trajectory")  # only one applies
+
+
+@pytest.mark.parametrize("name", REGISTRY.names("exporters"))
+def test_every_exporter_writes_a_flight(name, flown, tmp_path):
+    case, result = flown
+    cls = REGISTRY.get("exporters", name)
+    path = tmp_path / f"out{cls.suffix}"
+    cls().export(result, case, path)
+    assert path.stat().st_size > 0
+
+
+@pytest.mark.parametrize("name", REGISTRY.names("atmospheres"))
+def test_every_atmosphere_gives_a_state(name):
+    import math
+
+    T, p, rho, a = REGISTRY.get("atmospheres", name)().state(0.0)
+    assert all(math.isfinite(x) and x > 0 for x in (T, p, rho, a))
+
+
+def test_a_failing_exporter_is_named_and_the_result_kept(tmp_path):
+    from dataclasses import replace
+
+    from workbench.case import loads_case
+    from workbench.case.model import ExportSpec, OutputSpec, PluginUse
+    from workbench.runners import run
+
+    class Failing:
+        description, options, suffix = "always fails", (), ".x"
+
+        def export(self, result, case, path):
+            raise OSError("disk full")
+
+    reg = Registry(extra={"exporters": {"failing": Failing}})
+    case = loads_case(CIRCLE, str(tmp_path / "circle.yaml"), reg)
+    case = replace(case, output=OutputSpec(exports=(ExportSpec(PluginUse("failing"), "x.x"),)))
+    result = run(case, reg)
+    assert result.status == "completed" and result.final_flight.ok
+    assert result.message.endswith(f"export failing to {tmp_path / 'x.x'} failed: OSError: disk full")
