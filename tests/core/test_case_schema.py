@@ -185,3 +185,9 @@ def test_a_plugin_section_inside_every_stage():
     assert str(exc.value) == f"x.yaml:{second + 2}: vehicle.stages[2].sail.area: expected a value >= 0 m^2, got '-3 m^2'"
     fields = {f.key: f for s in formspec.build("\n".join(lines), reg) for f in s.fields}
     assert fields["vehicle.stages[2].sail.area"].unit == "m^2" and "vehicle.stages[1].sail.area" not in fields
+
+
+def test_the_core_reference_leaves_the_plugins_out():
+    core = S.reference_markdown(core_only=True)
+    assert "## Stage: `vehicle.stages[i]`" in core and "declared by the plugin" not in core
+    assert core.count("\n## ") == len(S.core_sections())

@@ -257,15 +257,15 @@ def _type(k: Key) -> str:
     return k.type
 
 
-def reference_markdown(registry=None) -> str:
-    """The case reference as Markdown: one heading and one table per section (core and
-    installed plugins), generated from the declarations."""
+def reference_markdown(registry=None, core_only: bool = False) -> str:
+    """The case reference as Markdown: one heading and one table per section (the core's,
+    and the installed plugins' unless ``core_only``), generated from the declarations."""
     lines = ["# Case reference", "",
              "Generated from the schema (`workbench.case.schema`). A bare number is in the unit of "
              "its key; a value may carry its own unit (`500 d`, `7.8 km/s`). Bounds are in SI. "
              "Inputs are the quantities a key sets (level 1, level 2 and sweeps may vary them).", "",
              "Key types: " + "; ".join(f"**{t}** {d}" for t, d in TYPES.items()) + ".", ""]
-    for sec in sections(registry):
+    for sec in core_sections() if core_only else sections(registry):
         title = "the case itself (top-level keys)" if sec.path == ROOT else f"`{sec.path}`"
         lines += [f"## {sec.title}: {title}", ""]
         meta = []
