@@ -20,7 +20,7 @@ async def main(folder):
         fields = {f.key: {"unit": f.unit, "value": f.value, "kind": f.kind, "choices": list(f.choices)}
                   for f in form.fields.values()}
         titles = [str(w.content) for w in form.query(".section-title")]
-        control = form.control_for("shadow.limit")
+        control = form.control_for("eclipses.limit")
         control.focus()
         control.value = "35 min"
         await pilot.pause()

@@ -134,8 +134,9 @@ def test_an_unknown_top_level_key_lists_the_installed_sections():
 def test_a_mode_is_chosen_by_name_and_checked():
     with pytest.raises(CaseError) as exc:
         loads_case(EXAMPLE1 + "mode: nowhere\n", "x.yaml")
-    assert "x.yaml:" in str(exc.value) and ": mode: expected an installed analysis mode (level1, level2, " \
-        in str(exc.value) and str(exc.value).endswith("got 'nowhere'")
+    message = str(exc.value)
+    assert message.startswith(f"x.yaml:{EXAMPLE1.count(chr(10)) + 1}: mode: expected an installed analysis mode (")
+    assert "level1, level2, sweep, trajectory" in message and message.endswith("), got 'nowhere'")
     case = loads_case(EXAMPLE1 + "mode: level1\n", "x.yaml")
     assert case.mode == "level1" == case.structure
     with pytest.raises(CaseError, match=r"mode: the trajectory mode does not apply to this case \(this case's "

@@ -1,5 +1,5 @@
 """The example third-party plugin's analysis mode, case section and exporter, used by the
-case in its folder (plugins/example_thirdparty/cases/leo_shadow.yaml).
+case in its folder (plugins/example_thirdparty/cases/leo_eclipses.yaml).
 
 Truth: the umbra passage of a circular orbit with the Sun in its plane (beta = 0) in a
 cylindrical shadow lasts 2 asin(R_b / r) / (n - w) (the arc where the distance from the
@@ -26,7 +26,7 @@ from workbench.runners import run
 from workbench.tui import formspec
 
 PLUGIN = Path(__file__).resolve().parents[2] / "plugins" / "example_thirdparty"
-CASE = PLUGIN / "cases" / "leo_shadow.yaml"
+CASE = PLUGIN / "cases" / "leo_eclipses.yaml"
 # the case's Earth (point-mass: NBODY's Table I, GM_sun / 332945.6 = 3.98601e14 m^3/s^2), orbit radius, umbra radius
 MU, R0, RB = 2.959122083e-4 * 1.495978730e11**3 / 86400.0**2 / 332945.6, 6778137.0, 6378137.0
 
@@ -34,7 +34,7 @@ MU, R0, RB = 2.959122083e-4 * 1.495978730e11**3 / 86400.0**2 / 332945.6, 6778137
 @pytest.fixture(scope="module")
 def installed():
     reg = default_registry()
-    assert {"shadow"} <= set(reg.names("modes")) and "ccsds-oem" in reg.names("exporters"), (
+    assert {"eclipses"} <= set(reg.names("modes")) and "ccsds-oem" in reg.names("exporters"), (
         "the example plugin is not installed: pip install -e plugins/example_thirdparty")
 
 
@@ -47,7 +47,7 @@ def result(installed, tmp_path_factory):
 
 
 def test_the_package_uses_the_plugin_api_only():
-    for module in ("shadow.py", "oem.py", "srp.py", "levenberg.py"):
+    for module in ("eclipses.py", "oem.py", "srp.py", "levenberg.py"):
         tree = ast.parse((PLUGIN / "wb_example" / module).read_text())
         imported = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
         assert {m for m in imported if m and m.startswith("workbench")} <= {"workbench.plugin"}, module
@@ -55,33 +55,33 @@ def test_the_package_uses_the_plugin_api_only():
 
 def test_the_section_chooses_the_mode_and_is_validated_from_its_declaration(installed):
     text = CASE.read_text()
-    at = text.splitlines().index("shadow:") + 1  # the section's line
+    at = text.splitlines().index("eclipses:") + 1  # the section's line
     case = loads_case(text, "leo.yaml")
-    assert case.mode == "shadow" and case.structure == "trajectory"  # by ShadowMode.applies
-    assert case.sections["shadow"]["limit"] == 2400.0 and case.inputs["shadow.limit"] == 2400.0  # 40 min, SI
-    assert loads_case(text.replace("shadow:\n", "mode: shadow\nshadow:\n"), "leo.yaml").mode == "shadow"
+    assert case.mode == "eclipses" and case.structure == "trajectory"  # by EclipseMode.applies
+    assert case.sections["eclipses"]["limit"] == 2400.0 and case.inputs["eclipses.limit"] == 2400.0  # 40 min, SI
+    assert loads_case(text.replace("eclipses:\n", "mode: eclipses\neclipses:\n"), "leo.yaml").mode == "eclipses"
     with pytest.raises(CaseError) as exc:
-        loads_case(text.replace("shadow:\n", "mode: level2\nshadow:\n"), "leo.yaml")
+        loads_case(text.replace("eclipses:\n", "mode: level2\neclipses:\n"), "leo.yaml")
     assert str(exc.value) == (f"leo.yaml:{at}: mode: the level2 mode does not apply to this case (this case's "
                               "structure is trajectory)")
     with pytest.raises(CaseError) as exc:
         loads_case(text.replace("  limit: 40 min", "  limit: 40 min\n  limits: 1 h"), "leo.yaml")
-    assert str(exc.value) == f"leo.yaml:{at + 2}: shadow.limits: unknown key 'limits' (allowed: limit, min_duration)"
+    assert str(exc.value) == f"leo.yaml:{at + 2}: eclipses.limits: unknown key 'limits' (allowed: limit, min_duration)"
     with pytest.raises(CaseError) as exc:
         loads_case(text.replace("  limit: 40 min", "  limit: -1 min"), "leo.yaml")
-    assert str(exc.value) == f"leo.yaml:{at + 1}: shadow.limit: expected a value > 0 s, got '-1 min'"
+    assert str(exc.value) == f"leo.yaml:{at + 1}: eclipses.limit: expected a value > 0 s, got '-1 min'"
     with pytest.raises(CaseError) as exc:  # an unknown top-level key lists the installed sections
-        loads_case(text.replace("shadow:\n", "shadows:\n"), "leo.yaml")
-    assert "unknown key 'shadows'" in str(exc.value) and ", output, shadow)" in str(exc.value)
+        loads_case(text.replace("eclipses:\n", "eclipse:\n"), "leo.yaml")
+    assert "unknown key 'eclipse'" in str(exc.value) and ", output, eclipses)" in str(exc.value)
 
 
 def test_umbra_passages_last_as_the_cylinder_geometry_says(result):
     case, res, _ = result
-    assert res.status == "completed" and res.mode == "shadow"
+    assert res.status == "completed" and res.mode == "eclipses"
     n = math.sqrt(MU / R0**3)
     w = 2.0 * math.pi / (365.25 * 86400.0)  # the plugin's Sun circles in a year (its sun_period)
     expected = 2.0 * math.asin(RB / R0) / (n - w)  # 2166.85 s
-    block = res.to_json()["shadow"]
+    block = res.to_json()["eclipses"]
     assert len(block["passages"]) == 3  # three revolutions, each with one night
     for p in block["passages"]:
         assert p["complete"] and abs(p["duration"] - expected) < 0.05  # s: the located events
@@ -92,7 +92,7 @@ def test_umbra_passages_last_as_the_cylinder_geometry_says(result):
 
 def test_the_oem_file_holds_the_circular_orbit(result):
     case, res, folder = result
-    path = folder / "leo_shadow.oem"
+    path = folder / "leo_eclipses.oem"
     assert res.exports == [{"exporter": "ccsds-oem", "file": str(path)}]
     text = path.read_text()
     lines = text.splitlines()
@@ -123,23 +123,23 @@ def test_the_json_has_the_mode_block_and_the_exports(result, tmp_path, capsys):
     out = tmp_path / "r.json"
     assert cli.main(["run", str(folder / CASE.name), "--json", str(out), "--quiet"]) == 0
     data = json.loads(out.read_text())
-    assert data["mode"] == "shadow" and len(data["shadow"]["passages"]) == 3
+    assert data["mode"] == "eclipses" and len(data["eclipses"]["passages"]) == 3
     assert data["exports"][0]["exporter"] == "ccsds-oem"
 
 
 def test_plugins_listing_form_and_reference_show_it(installed, capsys):
     assert cli.main(["plugins"]) == 0
     listing = capsys.readouterr().out
-    assert "  shadow: shadow times" in listing and "case section shadow: limit, min_duration" in listing
+    assert "  eclipses: eclipse times" in listing and "case section eclipses: limit, min_duration" in listing
     assert "  ccsds-oem: CCSDS OEM 2.0" in listing and "  cannonball-srp: cannonball" in listing
     text = CASE.read_text()
     sections = {s.title: s for s in formspec.build(text, default_registry(), loads_case(text))}
     fields = {f.key: f for s in sections.values() for f in s.fields}
-    assert fields["shadow.limit"].unit == "s" and fields["shadow.limit"].value == "40 min"
-    assert fields["shadow.min_duration"].default == "0"
+    assert fields["eclipses.limit"].unit == "s" and fields["eclipses.limit"].value == "40 min"
+    assert fields["eclipses.min_duration"].default == "0"
     assert fields["model.forces[2].use"].value == "cannonball-srp" and fields["model.forces[2].area"].unit == "m^2"
     assert fields["output.export[1].object_name"].value == "EXAMPLE-LEO"
     assert fields["output.export[1].frame"].choices == ("ICRF", "EME2000", "GCRF", "ECLIPJ2000")
-    assert "wb-example-plugin plugin" in sections["Shadow times"].note
+    assert "wb-example-plugin plugin" in sections["Eclipse times"].note
     ref = reference_markdown()
-    assert "## Shadow times: `shadow`" in ref and "declared by the plugin `wb-example-plugin`" in ref
+    assert "## Eclipse times: `eclipses`" in ref and "declared by the plugin `wb-example-plugin`" in ref

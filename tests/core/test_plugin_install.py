@@ -59,27 +59,27 @@ def test_pip_install_into_a_fresh_environment(tmp_path):
     installed = time.perf_counter() - t0
 
     listing = _run([workbench, "plugins"], env=env)
-    for line in ("  cannonball-srp: cannonball solar radiation pressure", "  shadow: shadow times",
-                 "      case section shadow: limit, min_duration", "  ccsds-oem: CCSDS OEM 2.0",
+    for line in ("  cannonball-srp: cannonball solar radiation pressure", "  eclipses: eclipse times",
+                 "      case section eclipses: limit, min_duration", "  ccsds-oem: CCSDS OEM 2.0",
                  "  levenberg-marquardt: Levenberg-Marquardt"):
         assert line in listing, line
     assert "broken" not in listing
 
     cases = tmp_path / "cases"
     cases.mkdir()
-    shutil.copy(PLUGIN / "cases" / "leo_shadow.yaml", cases)
-    out = _run([workbench, "run", cases / "leo_shadow.yaml", "--json", tmp_path / "r.json", "--quiet"], env=env)
+    shutil.copy(PLUGIN / "cases" / "leo_eclipses.yaml", cases)
+    out = _run([workbench, "run", cases / "leo_eclipses.yaml", "--json", tmp_path / "r.json", "--quiet"], env=env)
     result = json.loads((tmp_path / "r.json").read_text())
-    assert result["mode"] == "shadow" and result["status"] == "completed"
-    assert len(result["shadow"]["passages"]) == 3 and result["shadow"]["within_limit"]
-    assert (cases / "leo_shadow.oem").read_text().startswith("CCSDS_OEM_VERS = 2.0\n")
+    assert result["mode"] == "eclipses" and result["status"] == "completed"
+    assert len(result["eclipses"]["passages"]) == 3 and result["eclipses"]["within_limit"]
+    assert (cases / "leo_eclipses.oem").read_text().startswith("CCSDS_OEM_VERS = 2.0\n")
     assert "umbra passages" in out
 
     seen = json.loads(_run([python, ROOT / "tests" / "core" / "plugin_form_pilot.py", cases], env=env,
                            cwd=tmp_path).splitlines()[-1])
     fields = seen["fields"]
-    assert "Shadow times" in seen["titles"] and seen["mode"] == "shadow"
-    assert fields["shadow.limit"]["unit"] == "s" and fields["shadow.limit"]["value"] == "40 min"
+    assert "Eclipse times" in seen["titles"] and seen["mode"] == "eclipses"
+    assert fields["eclipses.limit"]["unit"] == "s" and fields["eclipses.limit"]["value"] == "40 min"
     assert fields["model.forces[2].reflectivity"]["value"] == "1.3"  # the force plugin's options
     assert fields["output.export[1].frame"]["choices"] == ["ICRF", "EME2000", "GCRF", "ECLIPJ2000"]
     assert seen["edited"] and seen["error"] is None  # typed into the plugin's field, validated

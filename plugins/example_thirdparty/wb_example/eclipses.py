@@ -1,4 +1,4 @@
-"""An analysis mode with its own case section: the umbra passages of a trajectory.
+"""An analysis mode with its own case section: the eclipses (umbra passages) of a trajectory.
 
 MAESTRO lists the shadow times of a flight (CR-132910, its shadow program); this mode
 does the simplest part of that for the cannonball-srp force of this package: it runs the
@@ -10,14 +10,15 @@ case gives (a battery's endurance, say).
 
 The case opts in with its section, declared here and nowhere else::
 
-    shadow:
-      limit: 40 min        # the longest passage allowed (the input quantity shadow.limit)
+    eclipses:
+      limit: 40 min        # the longest passage allowed (the input quantity eclipses.limit)
       min_duration: 0 s    # shorter passages are left out of the list
 
 The loader validates the section from this declaration, the TUI form shows its fields,
-``workbench validate --reference`` documents it, and a case with a ``shadow:`` section
+``workbench validate --reference`` documents it, and a case with an ``eclipses:`` section
 (and the cannonball-srp force) runs in this mode without naming it (``applies``), or by
-``mode: shadow``.
+``mode: eclipses``. (Named so as not to take ``shadow``, the name a built-in MAESTRO
+shadow mode would want.)
 """
 
 from __future__ import annotations
@@ -26,12 +27,12 @@ from workbench.plugin import Key, Section, run_structure
 
 plugin_api = "1.0"  # the workbench.plugin version this is written for (the registry checks it)
 
-SECTION = Section("shadow", "Shadow times", (
-    Key("limit", unit="s", low=0.0, strict_low=True, required=True, quantity="shadow.limit",
+SECTION = Section("eclipses", "Eclipse times", (
+    Key("limit", unit="s", low=0.0, strict_low=True, required=True, quantity="eclipses.limit",
         doc="the longest umbra passage allowed"),
     Key("min_duration", unit="s", low=0.0, default=0.0, doc="passages shorter than this are not listed"),
 ), doc="Umbra passages of the final trajectory, from the located umbra events of the cannonball-srp force.",
-    owner="wb-example-plugin", quantities=("shadow.limit",), template="{limit: 40 min}")
+    owner="wb-example-plugin", quantities=("eclipses.limit",), template="{limit: 40 min}")
 
 
 def passages(flight) -> list[tuple[float, float, bool]]:
@@ -52,25 +53,25 @@ def passages(flight) -> list[tuple[float, float, bool]]:
     return out
 
 
-class ShadowMode:
+class EclipseMode:
     """The case's own problem, then its final trajectory's umbra passages."""
 
-    description = "shadow times: the umbra passages of the final trajectory (example third-party mode)"
+    description = "eclipse times: the umbra passages of the final trajectory (example third-party mode)"
     options = ()
     section = SECTION
 
     def applies(self, case) -> bool:
-        return "shadow" in case.sections and any(f.name == "cannonball-srp" for f in case.forces)
+        return "eclipses" in case.sections and any(f.name == "cannonball-srp" for f in case.forces)
 
     def run(self, case, registry, observer=None, should_stop=None):
         result = run_structure(case, registry, observer, should_stop)
-        result.mode = "shadow"
+        result.mode = "eclipses"
         flight = result.final_flight
         if flight is None or not flight.ok:
             result.message += "; no trajectory to look for shadows in"
             return result
-        spec = case.sections["shadow"]
-        limit = case.inputs.get("shadow.limit", spec["limit"])
+        spec = case.sections["eclipses"]
+        limit = case.inputs.get("eclipses.limit", spec["limit"])
         listed = [(a, b, closed) for a, b, closed in passages(flight) if b - a >= spec["min_duration"]]
         longest = max((b - a for a, b, _ in listed), default=0.0)
         result.block = {

@@ -1,6 +1,6 @@
 # The example plugin's case: a circular low Earth orbit, coasting three revolutions with
 # cannonball radiation pressure (this package's force term, with its umbra event), analysed
-# by this package's shadow mode (its own case section) and written as a CCSDS OEM file by
+# by this package's eclipses mode (its own case section) and written as a CCSDS OEM file by
 # this package's exporter.
 #
 # With the Sun in the orbit plane (beta = 0) the cylindrical umbra covers the arc where
@@ -8,7 +8,7 @@
 # n less the Sun's apparent rate w (the plugin's Sun circles in 365.25 d), so each passage
 # lasts 2 asin(R_b / r) / (n - w) = 2 asin(6378.137 / 6778.137) / (1.1313673e-3 - 1.991e-7) s
 # = 2166.85 s (36.11 min).
-name: LEO shadow passages (example third-party plugin)
+name: LEO eclipses (example third-party plugin)
 description: three revolutions at 400 km altitude; umbra passages against a 40-minute limit
 epoch: 2030-03-20T12:00:00 TDB
 model:
@@ -28,8 +28,8 @@ vehicle:
 initial_state:
   position: [6778137 m, 0 m, 0 m]
   velocity: [0 m/s, 7668.5635 m/s, 0 m/s]  # circular: sqrt(mu / r), mu of NBODY's Table I Earth
-shadow:
+eclipses:
   limit: 40 min
 output:
   export:
-    - {use: ccsds-oem, file: leo_shadow.oem, object_name: EXAMPLE-LEO}
+    - {use: ccsds-oem, file: leo_eclipses.oem, object_name: EXAMPLE-LEO}
