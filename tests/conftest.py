@@ -1,11 +1,7 @@
 """Shared fixtures: the bundled cases and a helper to build cases from text."""
 
-from pathlib import Path
-
 import pytest
-
-ROOT = Path(__file__).resolve().parents[1]
-CASES = ROOT / "cases"
+from paths import CASES
 
 
 @pytest.fixture(scope="session")
@@ -37,3 +33,14 @@ def example1_grid_text(example1_path):
     def text(workers: int) -> str:
         return example1_path.read_text().split("\noutput:")[0] + GRID.format(workers=workers)
     return text
+
+
+@pytest.fixture(scope="module")
+def dask_cluster():
+    """A local Dask cluster of 2 worker processes (one thread each) for the tests of a module
+    that run grids, studies and batch cases on a cluster; yields its scheduler address. Closed
+    with the module: other tests count the processes this one has as children."""
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        yield cluster.scheduler_address

@@ -75,15 +75,18 @@ def test_declared_defaults_are_the_loaders():
 def test_counts_and_reference():
     n_sections, n_keys = S.counts()
     core = S.core_sections()
-    assert len(core) == 24 and sum(len(s.keys) for s in core) == 160  # as declared (the reference's size)
-    assert n_sections >= len(core) and n_keys >= 160
+    assert len(core) == 24 and sum(len(s.keys) for s in core) == 161  # as declared (the reference's size)
+    assert n_sections >= len(core) and n_keys >= 161
     ref = S.reference_markdown()
     for sec in S.sections():
         assert f": `{sec.path}`" in ref or sec.path == S.ROOT
         for k in sec.keys:
-            assert f"| `{k.name}` |" in ref
-    assert "| `isp` | number | s |  | > 0 s | `stage[i].isp` | specific impulse (required for a thrusting stage); " \
-           "NBODY ISP |" in ref
+            assert f"| `{sec.path}.{k.name}` |" in ref or f"| `{k.name}` |" in ref
+    assert "| `vehicle.stages[i].isp` | number | s |  | > 0 s | `stage[i].isp` | specific impulse (required for a " \
+           "thrusting stage); NBODY ISP |" in ref
+    # the use: blocks' keys: every installed plugin's options
+    assert "**`use: nbody-rk4`** (integrator)" in ref and "| `eref` | float |" in ref
+    assert "**`use: point-mass`** (force)" in ref
     assert "One of: `position`, `velocity`; `earth_fixed`; `ephemeris`; `elements`." in ref
 
 
@@ -191,4 +194,4 @@ def test_a_plugin_section_inside_every_stage():
 def test_the_core_reference_leaves_the_plugins_out():
     core = S.reference_markdown(core_only=True)
     assert "## Stage: `vehicle.stages[i]`" in core and "declared by the plugin" not in core
-    assert core.count("\n## ") == len(S.core_sections())
+    assert core.count("\n## ") == len(S.core_sections()) + 1  # and the plugin blocks' options

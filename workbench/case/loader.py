@@ -1087,7 +1087,19 @@ def _sweep(ctx, data, inputs, level1, level2) -> SweepSpec:
         **{k: ctx.key(SWEEP.key(k), sw, f"sweep.{k}") for k in ("first_step", "max_growth", "max_cutbacks",
                                                                 "fit_order", "fit_points", "falter_runs",
                                                                 "workers")},
-        line=ctx.marks.line(data, "sweep"))
+        executor=_executor(ctx, sw), line=ctx.marks.line(data, "sweep"))
+
+
+def _executor(ctx, sw):
+    """``sweep.executor``: ``processes`` (the local pool, the default) or a Dask scheduler's
+    address, where a grid's points run (:mod:`workbench.executors`)."""
+    from ..executors import is_address
+
+    value = sw.get("executor", "processes")
+    if value != "processes" and not is_address(value):
+        ctx.fail(sw, "executor", "sweep.executor", f"expected processes (the local pool) or a Dask scheduler "
+                 f"address such as tcp://127.0.0.1:8786, got {value!r}")
+    return value
 
 
 def _manual_points(ctx, sw, settable, inputs, level1):
@@ -1326,6 +1338,8 @@ SWEEP = Section("sweep", "Sweep", (
     Key("print_at", "list", schemes=("multidimensional",), doc="l_s values in (0, 1] with a printout"),
     Key("grid", "mapping", schemes=("grid",), doc="quantity: [values]: every combination"),
     Key("workers", "whole", low=1, schemes=("grid",), doc="processes (default one per CPU; 1: in this process)"),
+    Key("executor", "text", default="processes", schemes=("grid",),
+        doc="where the points run: processes (the local pool) or a Dask scheduler's address (tcp://host:port)"),
     Key("target_error", unit="1", low=0.0, strict_low=True, default=0.1, nbody="ERRBAR", schemes=_STEP,
         doc="the starting level-1 error a step aims at"),
     Key("max_error", unit="1", low=0.0, strict_low=True, default=0.3, schemes=_STEP,

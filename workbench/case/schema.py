@@ -257,10 +257,11 @@ def _type(k: Key) -> str:
     return k.type
 
 
-def reference_markdown(registry=None, core_only: bool = False) -> str:
+def reference_markdown(registry=None, core_only: bool = False, title: bool = True) -> str:
     """The case reference as Markdown: one heading and one table per section (the core's,
-    and the installed plugins' unless ``core_only``), generated from the declarations."""
-    lines = ["# Case reference", "",
+    and the installed plugins' unless ``core_only``), generated from the declarations;
+    ``title`` False leaves out the page's own ``# Case reference`` heading."""
+    lines = (["# Case reference", ""] if title else []) + [
              "Generated from the schema (`workbench.case.schema`). A bare number is in the unit of "
              "its key; a value may carry its own unit (`500 d`, `7.8 km/s`). Bounds are in SI. "
              "Inputs are the quantities a key sets (level 1, level 2 and sweeps may vary them).", "",
@@ -285,11 +286,48 @@ def reference_markdown(registry=None, core_only: bool = False) -> str:
                   "|---|---|---|---|---|---|---|"]
         for k in sec.keys:
             lines.append("| " + " | ".join(_cell(x) for x in (
-                f"`{k.name}`", _type(k), k.unit if k.unit != "1" else "", _default(k), k.bounds(),
+                f"`{sec.path}.{k.name}`" if sec.path else f"`{k.name}`", _type(k), k.unit if k.unit != "1" else "",
+                _default(k), k.bounds(),
                 f"`{k.quantity}`" if k.quantity else "",
                 k.describe() + (f" (sweep schemes: {', '.join(k.schemes)})" if k.schemes else ""))) + " |")
         lines.append("")
-    return "\n".join(lines)
+    return "\n".join(lines + _plugin_options(registry))
+
+
+def _plugin_options(registry) -> list[str]:
+    """The options of every installed plugin a ``use:`` key names, by kind (the keys of
+    those blocks besides ``use``)."""
+    from ..errors import WorkbenchError
+    from ..registry import KINDS, default_registry, singular
+
+    registry = registry or default_registry()
+    kinds = [k for k in KINDS if any(key.plugin_kind == k and key.type in ("use", "uses")
+                                     for sec in core_sections() for key in sec.keys)]
+    lines = ["## Plugin blocks: the options of `use:`", "",
+             "A `use:` block names an installed plugin; its other keys are the plugin's declared options "
+             "(`workbench plugins --describe`). Every float option of a force term is also the input "
+             "`forces.<plugin>.<option>`.", ""]
+    for kind in kinds:
+        where = ", ".join(f"`{sec.path}.{key.name}`" if sec.path else f"`{key.name}`" for sec in core_sections()
+                          for key in sec.keys if key.plugin_kind == kind and key.type in ("use", "uses"))
+        lines += [f"### {KINDS[kind].split(':')[0].split('(')[0].strip().capitalize()} ({where})", ""]
+        for name in registry.names(kind):
+            try:
+                cls = registry.get(kind, name)
+            except WorkbenchError as exc:
+                lines += [f"* `{name}`: not loaded ({exc})", ""]
+                continue
+            options = getattr(cls, "options", ())
+            lines += [f"**`use: {name}`** ({singular(kind)}): {_cell(getattr(cls, 'description', ''))}", ""]
+            if options:
+                lines += ["| option | type | unit | default | description |", "|---|---|---|---|---|"]
+                lines += ["| " + " | ".join(_cell(x) for x in (
+                    f"`{o.name}`", o.type.__name__ + (" (one of " + ", ".join(map(str, o.choices)) + ")"
+                                                      if o.choices else ""),
+                    o.unit, "required" if o.required else ("" if o.default is None else f"`{o.default}`"),
+                    o.description)) + " |" for o in options]
+                lines.append("")
+    return lines
 
 
 def counts(registry=None) -> tuple[int, int]:
