@@ -17,7 +17,6 @@ import sysconfig
 import time
 from pathlib import Path
 
-import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 PLUGIN = ROOT / "plugins" / "example_thirdparty"
