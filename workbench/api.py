@@ -395,7 +395,7 @@ def fly(case, inputs: Mapping[str, object] | None = None, interval=None, registr
             raise CaseError(str(exc), file=case.file, key="interval") from None
         if not dt > 0.0:
             raise CaseError(f"expected a value > 0 s, got {interval!r}", file=case.file, key="interval")
-        case = replace(case, output_interval=dt, output_steps=0)
+        case = replace(case, output=replace(case.output, interval=dt, steps=0))
     model = FlightModel(case, registry or default_registry())
     return Trajectory(fly_guarded(model, dict(case.inputs)))
 

@@ -74,7 +74,13 @@ def test_scalar_cannot_break_the_document(typed, written):
 def test_form_sections_of_example1():
     case = loads_case(TEXT)
     sections = {s.title: s for s in formspec.build(TEXT, default_registry(), case)}
-    assert list(sections)[:3] == ["Model", "Stage 1", "Initial state"]
+    # every section of the schema, in a case file's order; the ones the case lacks are added by one action
+    assert list(sections)[:3] == ["Model", "Vehicle", "Stage 1"] and list(sections)[-2:] == ["Case", "More sections"]
+    add = sections["More sections"].actions[0]
+    assert (add.label, add.choices[:3]) == ("Add section", ("vehicle.aerodynamics", "vehicle.electric",
+                                                             "vehicle.launch"))
+    assert {"level2", "sweep", "vehicle.spiral", "vehicle.capture", "events", "level1.start"} <= set(add.choices)
+    assert "initial_state.earth_fixed" not in add.choices  # position and velocity given: the other forms hidden
     fields = {f.key: f for s in sections.values() for f in s.fields}
     isp = fields["vehicle.stages[1].isp"]
     assert (isp.value, isp.unit) == ("5000 s", "s") and "specific impulse" in isp.help
@@ -167,3 +173,18 @@ def test_templates_are_valid_and_plot_data():
     assert mass.series[0].y[0] == pytest.approx(1000.0)
     assert plotdata.target_radius(loads_case(TEXT)) == pytest.approx(7.0528e11)
     assert math.isclose(plane.series[1].x[0], plane.series[0].x[0], rel_tol=1e-9)
+
+
+def test_form_adds_the_sections_and_plugins_a_case_lacks():
+    """Every section the schema declares is in the form; Add writes its template (or a
+    chosen plugin's block) and the case still loads."""
+    sections = formspec.build(TEXT, default_registry())
+    actions = {a.label: a for s in sections for a in s.actions}
+    for label, chosen, check in (("Add section", "level2", lambda c: c.mode == "level2"),
+                                 ("Add section", "sweep", lambda c: c.sweep.scheme == "manual"),
+                                 ("Add section", "vehicle.electric", lambda c: c.electric is not None),
+                                 ("Add section", "events", lambda c: c.events[0].quantity == "r"),
+                                 ("Add ephemeris", "nbody-table1", lambda c: c.ephemeris.name == "nbody-table1"),
+                                 ("Add force", "third-body", lambda c: c.forces[-1].name == "third-body")):
+        new, _ = formspec.apply_action(TEXT, actions[label], chosen)
+        assert check(loads_case(new)), label
