@@ -238,3 +238,25 @@ def planet_fixed(mjd, ra0, ra_rate, dec0, dec_rate, t0, phe0, t0_phe, phe_rate):
     phe = phe0 + phe_rate * (mjd - t0_phe) * 86400.0
     d = mjd + 2400000.0 - B1950_JD
     return rot3(phe) @ rot1(0.5 * math.pi - dec) @ rot3(ra + 0.5 * math.pi) @ precession(d / 36525.0)
+
+
+BODY_FRAMES = {"inertial": 0, "moon": 1, "mars": 2, "jupiter": 3, "earth": 4}
+
+
+@njit(cache=True)
+def body_matrix(code, mjd_tdb):
+    """EME1950 -> a body's true equator and prime meridian at the TDB MJD, by the codes of
+    ``BODY_FRAMES`` (0: the identity; 4, the Earth, at UT = ET - ETC's default formula)."""
+    d = mjd_tdb + 2400000.0 - B1950_JD
+    if code == 1:
+        return moon_fixed(d)
+    if code == 2:
+        a, b = MARS_POLE, MARS_MERIDIAN
+        return planet_fixed(mjd_tdb, a[0], a[1], a[2], a[3], a[4], b[0], b[1], b[2])
+    if code == 3:
+        a, b = JUPITER_POLE, JUPITER_MERIDIAN
+        return planet_fixed(mjd_tdb, a[0], a[1], a[2], a[3], a[4], b[0], b[1], b[2])
+    if code == 4:
+        ut = mjd_tdb - (38.66 + 0.0025921 * (mjd_tdb - 40000.0)) / 86400.0
+        return earth_fixed(ut, d)
+    return np.eye(3)
