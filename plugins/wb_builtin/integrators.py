@@ -1,4 +1,5 @@
-"""Built-in integrators: NBODY's RK4, DOP853 and Prince-Dormand RK8(7), all compiled.
+"""Built-in integrators: NBODY's RK4, DOP853, Prince-Dormand RK8(7) and MAESTRO's Sarafyan
+RK7(4), all compiled.
 
 None knows any physics: each calls the stage's generated right-hand side and event
 functions (:mod:`workbench.kernels.signatures`) and shares the event locator and the jump
@@ -81,3 +82,16 @@ class RK87(_EmbeddedRK):
 
     description = "Prince-Dormand RK8(7)13M, compiled: the accurate default"
     tableau = (T.RK87_A, T.RK87_C, T.RK87_B, T.RK87_E, T.DOP853_E3[:0], 1.0 / 8.0)
+
+
+class SarafyanRK7(_EmbeddedRK):
+    """MAESTRO's RKSEVN: Sarafyan's 7th-order, 10-stage Runge-Kutta with the embedded
+    4th-order estimate (K0 + 4 K2 + K3)/6 (the printed K4 corrected, inventory sec. 3.11).
+
+    The step size follows the shared controller of :mod:`workbench.kernels.erk` with the
+    exponent 1/5 of MAESTRO's rule H (ERRC/err)^(1/5) (l. 7317); the error is the
+    4th-order estimate's, so the 7th-order solution carried on is far more accurate than
+    the tolerance (MAESTRO's ERRC is likewise a bound on that difference)."""
+
+    description = "MAESTRO RKSEVN: Sarafyan 7th-order Runge-Kutta with the embedded 4th-order estimate, compiled"
+    tableau = (T.SARAFYAN_A, T.SARAFYAN_C, T.SARAFYAN_B, T.SARAFYAN_E, T.DOP853_E3[:0], 1.0 / 5.0)

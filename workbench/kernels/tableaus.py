@@ -146,3 +146,27 @@ RK87_BHAT = np.array([
 
 # error weights of RK87: b - bhat, and 0 for f(t + h, y_new)
 RK87_E = np.append(RK87_B - RK87_BHAT, 0.0)
+
+# Sarafyan's 7th-order, 10-stage method of MAESTRO's RKSEVN (D. Sarafyan, LSU Tech. Rep. 38,
+# 1970; CR-132910 l. 7260-7330): the stage rows as printed (l. 7297-7301), the Weddle-rule
+# weights of the 7th-order solution (l. 7293) and the embedded 4th-order solution
+# (K0 + 4 K2 + K3)/6 (Simpson's rule on the nodes 0, 1/2, 1). The manual prints K4 for K3
+# there (l. 7309), which makes the estimate first order only (inventory sec. 3.11).
+SARAFYAN_C = np.array([0.0, 1 / 3, 1 / 2, 1.0, 1 / 6, 1 / 3, 1 / 2, 2 / 3, 5 / 6, 1.0])
+SARAFYAN_A = _lower([
+    [],
+    [1 / 3],
+    [1 / 8, 3 / 8],
+    [1 / 2, -3 / 2, 2.0],
+    [83 / 648, 0.0, 32 / 648, -7 / 648],
+    [-3 / 54, 0.0, -4 / 54, 1 / 54, 24 / 54],
+    [-290 / 5088, 0.0, -524 / 5088, 145 / 5088, 1908 / 5088, 1305 / 5088],
+    [292 / 1431, 0.0, 108 / 1431, 13 / 1431, -318 / 1431, 753 / 1431, 106 / 1431],
+    [14042 / 68688, 0.0, 11012 / 68688, -4477 / 68688, 5724 / 68688, -6903 / 68688, 6360 / 68688, 31482 / 68688],
+    [-2049 / 4346, 0.0, -1836 / 4346, 839 / 4346, 5724 / 4346, -4692 / 4346, 12084 / 4346, -9540 / 4346,
+     3816 / 4346],
+])
+SARAFYAN_B = np.array([41.0, 0.0, 0.0, 0.0, 216.0, 27.0, 272.0, 27.0, 216.0, 41.0]) / 840.0
+SARAFYAN_B4 = np.array([1.0, 0.0, 4.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]) / 6.0
+SARAFYAN_B4_PRINTED = np.array([1.0, 0.0, 4.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0]) / 6.0  # with K4: order 1
+SARAFYAN_E = np.append(SARAFYAN_B - SARAFYAN_B4, 0.0)
