@@ -25,6 +25,7 @@ model:
     use: dop853
     rtol: 1.0e-12
     atol: 1.0e-6
+    max_steps: 400000    # one year is about 164 000 steps at this tolerance
 
 vehicle:
   stages:
