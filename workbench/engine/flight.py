@@ -281,6 +281,10 @@ def _group_norm(y, i):
     return float(np.sqrt(y[g] ** 2 + y[g + 1] ** 2 + y[g + 2] ** 2))
 
 
+#: tags of plugin stop events that end a flight normally (MAESTRO's KCRASH 2, KHIGH)
+REGULAR_STOPS = ("closest-approach", "farthest-approach")
+
+
 class FlightModel:
     """A case made ready to fly: plugins instantiated, each stage's dynamics compiled."""
 
@@ -638,6 +642,8 @@ class FlightModel:
                 slot = dyn.structure.events[int(rec.counters[L.C_EVENT])]
                 if slot.user >= 0:
                     end_flight = case.events[slot.user].action == "end-flight"
+                elif slot.tag in REGULAR_STOPS:  # a plugin's stop that is an answer, not a fault
+                    end_flight = True
                 else:
                     ok, message = False, f"stage {i}: {slot.message or slot.name} at t = {t:.6g} s"
             elif status != L.DONE:
