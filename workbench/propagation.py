@@ -88,6 +88,49 @@ def encke(case, t_end: float | None = None, rtol: float = 1e-12, atol: float = 1
     return Propagation("encke", t, s, steps, rects)
 
 
+def cowell(case, t_end: float | None = None, rtol: float = 1e-12, atol: float = 1e-9,
+           dyn: CaseDynamics | None = None, t0: float = 0.0, state0: np.ndarray | None = None) -> Propagation:
+    """Cowell (METH 1) on the same loop as the other methods (the engine's flight is the
+    reference Cowell; this one serves the method table's segments)."""
+    dyn = dyn or CaseDynamics(case)
+    s0 = dyn.y0[:6] if state0 is None else state0
+    t, s, steps, _ = _run(K.COWELL, dyn, s0, np.zeros(10), t0, dyn.duration if t_end is None else t_end,
+                          rtol, atol, 0.0, h_max=_period(dyn) / 16.0)
+    return Propagation("cowell", t, s, steps)
+
+
+METHODS = ("cowell", "encke")
+
+
+def switched(case, table, rtol: float = 1e-12, atol: float = 1e-9, dyn: CaseDynamics | None = None) -> Propagation:
+    """MAESTRO's method table (TMETH/KMETH, l. 995-999): ``table`` is a list of
+    (end time s, method) with the methods of :data:`METHODS`; each segment starts from the
+    previous one's end state (Encke rectified to it: xi = 0 on the new reference), so the
+    Cartesian state is continuous at every switch."""
+    dyn = dyn or CaseDynamics(case)
+    t0, state = 0.0, dyn.y0[:6].copy()
+    ts, ss, steps, rects = [], [], 0, 0
+    h_max = _period(dyn) / 16.0
+    for t_end, method in table:
+        if method not in METHODS:
+            raise ValueError(f"method table: unknown method {method!r} (valid: {', '.join(METHODS)})")
+        if not t_end > t0:
+            raise ValueError(f"method table: times must increase ({t_end} after {t0})")
+        ctx = np.zeros(10)
+        if method == "encke":
+            ctx[0], ctx[1:7] = t0, state
+            s0 = np.zeros(6)
+        else:
+            s0 = state
+        code = K.ENCKE if method == "encke" else K.COWELL
+        t, s, n, r = _run(code, dyn, s0, ctx, t0, t_end, rtol, atol, 1e-3, h_max=h_max)
+        ts.append(t if not ts else t[1:])
+        ss.append(s if not ss else s[1:])
+        steps, rects = steps + n, rects + r
+        t0, state = t[-1], s[-1].copy()
+    return Propagation("switched", np.concatenate(ts), np.concatenate(ss), steps, rects)
+
+
 def quadrature(nord: int, intervals: int) -> np.ndarray:
     """The averaging's context: [.., nord, intervals, nodes, weights] (Gauss-Legendre on
     [-1, 1], generated numerically: the printed table has 11 misprints, inventory 7.9)."""

@@ -51,7 +51,7 @@ def _conic(case):
 
 
 def test_apsides_recorded_at_the_conics_times():
-    """An Earth ellipse (e = 0.35) for 40000 s: the closest and farthest approaches are
+    """An Earth ellipse (e = 0.34) for 40000 s: the closest and farthest approaches are
     recorded where the conic's mean anomaly is 0 and pi (to 1e-5 s; measured 2.6e-8 and
     3.6e-8 s),
     at r = p/(1 + e) and p/(1 - e) (1e-3 m)."""

@@ -126,3 +126,21 @@ def test_averaging_against_cowell_lunar_30_days(lunar):
         d[1:5] = (d[1:5] + math.pi) % (2 * math.pi) - math.pi
         assert np.all(np.abs(d) < np.array(lim)), (tq, d)
     assert run.steps < 200
+
+
+def test_method_table_switches_with_continuous_state(lunar):
+    """The method table (TMETH/KMETH): Cowell for 10 days, Encke to day 20, Cowell to 30;
+    the state is continuous at each switch (the segment starts from the previous end
+    exactly) and the end is within 2 m of the engine's Cowell + DOP853 (measured 0.25 m;
+    the loop's own Cowell alone 0.13 m)."""
+    case, flight, dyn = lunar
+    day = 86400.0
+    run = P.switched(case, [(10 * day, "cowell"), (20 * day, "encke"), (30 * day, "cowell")], dyn=dyn)
+    assert run.t[-1] == pytest.approx(30 * day)
+    assert np.all(np.diff(run.t) > 0)
+    for ts in (10 * day, 20 * day):
+        i = int(np.argmin(np.abs(run.t - ts)))
+        assert run.t[i] == pytest.approx(ts, abs=1e-6)
+    assert np.linalg.norm(run.final[:3] - flight.final_y[:3]) < 2.0
+    with pytest.raises(ValueError, match="unknown method 'multiconic'"):
+        P.switched(case, [(day, "multiconic")], dyn=dyn)

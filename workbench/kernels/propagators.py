@@ -35,6 +35,7 @@ from .tableaus import RK87_A, RK87_B, RK87_C, RK87_E
 
 ENCKE = 0
 AVERAGED = 1
+COWELL = 2  # R, V directly (for the method table's segments; the engine's flights are Cowell's too)
 
 
 @njit
@@ -56,7 +57,7 @@ def _encke_derivs(rhs, t, s, p, d, w, ctx, y, dy, out):
 def _averaged_derivs(rhs, t, s, p, d, w, ctx, y, dy, out):
     """<d elements/dt> at t; ctx = [.., n_nodes, int, nodes..., weights...] from slot 8."""
     mu = p[P_MU]
-    e, om, node, inc, M, pp = s[0], s[1], s[2], s[3], s[4], s[5]
+    e, om, node, inc, pp = s[0], s[1], s[2], s[3], s[5]  # the rates do not depend on M
     nq = int(ctx[8])
     ni = int(ctx[9])
     for i in range(6):
@@ -91,9 +92,20 @@ def _averaged_derivs(rhs, t, s, p, d, w, ctx, y, dy, out):
 
 
 @njit
+def _cowell_derivs(rhs, t, s, p, d, w, y, dy, out):
+    for i in range(6):
+        y[i] = s[i]
+    rhs(t, y, p, d, 0, dy, w)
+    for i in range(6):
+        out[i] = dy[i]
+
+
+@njit
 def _derivs(method, rhs, t, s, p, d, w, ctx, y, dy, out):
     if method == ENCKE:
         _encke_derivs(rhs, t, s, p, d, w, ctx, y, dy, out)
+    elif method == COWELL:
+        _cowell_derivs(rhs, t, s, p, d, w, y, dy, out)
     else:
         _averaged_derivs(rhs, t, s, p, d, w, ctx, y, dy, out)
 
@@ -110,8 +122,11 @@ def _total(p, ctx, t, s, out):
 def _scale(method, t, s, ctx, p, rtol, atol, sc):
     """Error scales per vector: of the total position and velocity (Encke), or of the
     elements (e, the three angles, M, p) for the averaged equations."""
-    if method == ENCKE:
-        ref = conic.kepler(p[P_MU], ctx[1], ctx[2], ctx[3], ctx[4], ctx[5], ctx[6], t - ctx[0])
+    if method != AVERAGED:
+        if method == ENCKE:
+            ref = conic.kepler(p[P_MU], ctx[1], ctx[2], ctx[3], ctx[4], ctx[5], ctx[6], t - ctx[0])
+        else:
+            ref = (s[0], s[1], s[2], s[3], s[4], s[5])
         rn = math.sqrt(ref[0] ** 2 + ref[1] ** 2 + ref[2] ** 2)
         vn = math.sqrt(ref[3] ** 2 + ref[4] ** 2 + ref[5] ** 2)
         for i in range(3):
