@@ -99,6 +99,17 @@ def cowell(case, t_end: float | None = None, rtol: float = 1e-12, atol: float = 
     return Propagation("cowell", t, s, steps)
 
 
+def elements(case, t_end: float | None = None, rtol: float = 1e-12, atol: float = 1e-14,
+             dyn: CaseDynamics | None = None) -> Propagation:
+    """The element equations of METH 7 (p, e cos omega, e sin omega, u, i, Omega; regular
+    at e = 0, not at i = 0). Records are Cartesian."""
+    dyn = dyn or CaseDynamics(case)
+    s0 = np.array(K.u_set_from_cartesian(dyn.mu, *map(float, dyn.y0[:6])))
+    t, s, steps, _ = _run(K.ELEMENTS_U, dyn, s0, np.zeros(10), 0.0, dyn.duration if t_end is None else t_end,
+                          rtol, atol, 0.0, h_max=_period(dyn) / 16.0)
+    return Propagation("elements", t, s, steps)
+
+
 METHODS = ("cowell", "encke")
 
 

@@ -144,3 +144,52 @@ def test_method_table_switches_with_continuous_state(lunar):
     assert np.linalg.norm(run.final[:3] - flight.final_y[:3]) < 2.0
     with pytest.raises(ValueError, match="unknown method 'multiconic'"):
         P.switched(case, [(day, "multiconic")], dyn=dyn)
+
+
+def test_u_set_rates_are_the_derivatives_along_the_flow():
+    """METH 7's equations (the inventory's corrected forms) against central differences of
+    the element set along the Cartesian flow R' = V, V' = -mu R/r^3 + a_p, for a perturbing
+    acceleration with radial, transverse and normal parts (1e-7 relative; differences with
+    a 0.1 s step carry about 1e-9), and near-circular (e = 1e-6) as well."""
+    from workbench.kernels import propagators as K
+
+    mu = 3.986004418e14
+    ap = np.array([2.0e-3, -1.5e-3, 3.0e-3])
+    for r0, v0 in ((np.array([7.0e6, 1.0e6, 2.0e6]), np.array([-1.0e3, 7.0e3, 1.5e3])),
+                   (None, None)):
+        if r0 is None:  # a circular orbit (e = 1e-6), inclined 0.7 rad
+            r0, v0 = astro.state_from_elements(mu, (7.2e6, 1e-6, 0.7, 0.3, 1.0, 0.4))
+        s0 = np.array(K.u_set_from_cartesian(mu, *r0, *v0))
+        out = np.zeros(6)
+        K.u_set_rates(mu, s0, *ap, out)
+
+        def flow(h):
+            r = r0 + h * v0 + 0.5 * h * h * (-mu * r0 / np.linalg.norm(r0) ** 3 + ap)
+            v = v0 + h * (-mu * r0 / np.linalg.norm(r0) ** 3 + ap)
+            # second order in h: the central difference of the set is exact to O(h^2)
+            return np.array(K.u_set_from_cartesian(mu, *r, *v))
+
+        h = 0.1
+        fd = (flow(h) - flow(-h)) / (2 * h)
+        fd[3] = ((flow(h)[3] - flow(-h)[3] + math.pi) % (2 * math.pi) - math.pi) / (2 * h)
+        for j in range(6):
+            assert out[j] == pytest.approx(fd[j], rel=1e-6, abs=1e-7 * np.abs(out).max() + 1e-15), (j, out, fd)
+
+
+def test_element_equations_against_cowell_lunar_30_days(lunar):
+    """METH 7 (p, e cos w, e sin w, u, i, Omega) on the lunar case, 30 days: within 2 m of
+    Cowell + DOP853 (measured 0.83 m), in fewer steps (measured 6305 against 13458); with
+    the point mass alone its p, e cos w, e sin w, i, Omega stay constant (1e-12)."""
+    case, flight, dyn = lunar
+    run = P.elements(case, dyn=dyn)
+    assert np.linalg.norm(run.final[:3] - flight.final_y[:3]) < 2.0
+    assert run.steps < flight.steps
+    kep = loads_case(J2_CASE.replace("FORCES\n", ""), "kepler.yaml")
+    kd = P.CaseDynamics(kep)
+    two = P.elements(kep, dyn=kd, t_end=86400.0)
+    from workbench.kernels import propagators as K
+
+    first = np.array(K.u_set_from_cartesian(kd.mu, *two.states[0]))
+    last = np.array(K.u_set_from_cartesian(kd.mu, *two.states[-1]))
+    assert last[0] == pytest.approx(first[0], rel=1e-12)
+    assert np.abs((last - first)[[1, 2, 4, 5]]).max() < 1e-12

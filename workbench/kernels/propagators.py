@@ -36,6 +36,50 @@ from .tableaus import RK87_A, RK87_B, RK87_C, RK87_E
 ENCKE = 0
 AVERAGED = 1
 COWELL = 2  # R, V directly (for the method table's segments; the engine's flights are Cowell's too)
+ELEMENTS_U = 3  # METH 7: p, e cos omega, e sin omega, u = omega + nu, i, Omega
+
+
+@njit
+def u_set_from_cartesian(mu, x, y, z, vx, vy, vz):
+    """(p, e cos omega, e sin omega, u, i, Omega) of a state: METH 7's set, regular at e = 0."""
+    p, e, inc, node, om, nu = conic.to_elements(mu, x, y, z, vx, vy, vz)
+    return p, e * math.cos(om), e * math.sin(om), om + nu, inc, node
+
+
+@njit
+def u_set_to_cartesian(mu, p, ec, es, u, inc, node):
+    e = math.sqrt(ec * ec + es * es)
+    om = math.atan2(es, ec) if e > 0.0 else 0.0
+    return conic.from_elements(mu, p, e, inc, node, om, u - om)
+
+
+@njit
+def u_set_rates(mu, s, ax, ay, az, out):
+    """METH 7's variation of parameters (l. 3375-3397, with the inventory's corrections):
+    R, C, W the radial, circumferential and normal components of the perturbing
+    acceleration (the rows of [A]), r = p/(1 + e cos omega cos u + e sin omega sin u),
+
+    p' = 2 r sqrt(p/mu) C,
+    (e cos w)' = sqrt(p/mu) {sin u R + [(1 + r/p) cos u + (r/p) e cos w] C + (r/p) e sin w sin u cot i W},
+    (e sin w)' = sqrt(p/mu) {-cos u R + [(1 + r/p) sin u + (r/p) e sin w] C - (r/p) e cos w sin u cot i W},
+    u' = sqrt(mu p)/r^2 - (r/sqrt(mu p)) sin u cot i W,
+    i' = r cos u W/sqrt(mu p),  Omega' = r sin u W/(sin i sqrt(mu p))."""
+    p, ec, es, u, inc, node = s[0], s[1], s[2], s[3], s[4], s[5]
+    cu, su, ci, si, cn, sn = math.cos(u), math.sin(u), math.cos(inc), math.sin(inc), math.cos(node), math.sin(node)
+    R = ax * (cn * cu - sn * su * ci) + ay * (sn * cu + cn * su * ci) + az * su * si
+    C = ax * (-cn * su - sn * cu * ci) + ay * (-sn * su + cn * cu * ci) + az * cu * si
+    W = ax * sn * si - ay * cn * si + az * ci
+    r = p / (1.0 + ec * cu + es * su)
+    q = math.sqrt(p / mu)
+    h = math.sqrt(mu * p)
+    k = r / p
+    cot = ci / si
+    out[0] = 2.0 * r * q * C
+    out[1] = q * (su * R + ((1.0 + k) * cu + k * ec) * C + k * es * su * cot * W)
+    out[2] = q * (-cu * R + ((1.0 + k) * su + k * es) * C - k * ec * su * cot * W)
+    out[3] = h / (r * r) - r / h * su * cot * W
+    out[4] = r * cu * W / h
+    out[5] = r * su * W / (si * h)
 
 
 @njit
@@ -101,8 +145,22 @@ def _cowell_derivs(rhs, t, s, p, d, w, y, dy, out):
 
 
 @njit
+def _u_set_derivs(rhs, t, s, p, d, w, y, dy, out):
+    mu = p[P_MU]
+    st = u_set_to_cartesian(mu, s[0], s[1], s[2], s[3], s[4], s[5])
+    for i in range(6):
+        y[i] = st[i]
+    rhs(t, y, p, d, 0, dy, w)
+    r = math.sqrt(st[0] * st[0] + st[1] * st[1] + st[2] * st[2])
+    k = mu / (r * r * r)
+    u_set_rates(mu, s, dy[3] + k * st[0], dy[4] + k * st[1], dy[5] + k * st[2], out)
+
+
+@njit
 def _derivs(method, rhs, t, s, p, d, w, ctx, y, dy, out):
-    if method == ENCKE:
+    if method == ELEMENTS_U:
+        _u_set_derivs(rhs, t, s, p, d, w, y, dy, out)
+    elif method == ENCKE:
         _encke_derivs(rhs, t, s, p, d, w, ctx, y, dy, out)
     elif method == COWELL:
         _cowell_derivs(rhs, t, s, p, d, w, y, dy, out)
@@ -132,6 +190,10 @@ def _scale(method, t, s, ctx, p, rtol, atol, sc):
         for i in range(3):
             sc[i] = atol + rtol * rn
             sc[3 + i] = atol + rtol * vn
+    elif method == ELEMENTS_U:
+        sc[0] = atol + rtol * abs(s[0])
+        for i in range(1, 6):
+            sc[i] = atol + rtol * (1.0 if i < 3 else math.pi)
     else:
         sc[0] = atol + rtol
         for i in range(1, 5):
@@ -141,9 +203,14 @@ def _scale(method, t, s, ctx, p, rtol, atol, sc):
 
 @njit
 def _record(method, p, ctx, t, s, out):
-    """What a record holds: Encke's total state, the averaged method's mean elements."""
+    """What a record holds: the Cartesian state (Encke, the element set), the averaged
+    method's mean elements."""
     if method == ENCKE:
         _total(p, ctx, t, s, out)
+    elif method == ELEMENTS_U:
+        st = u_set_to_cartesian(p[P_MU], s[0], s[1], s[2], s[3], s[4], s[5])
+        for i in range(6):
+            out[i] = st[i]
     else:
         for i in range(6):
             out[i] = s[i]
