@@ -9,7 +9,7 @@ NBODY compatibility is not asked for; ``nbody-rk4`` reproduces the manual's runs
 
 from __future__ import annotations
 
-from workbench.kernels import erk, rk4_nbody
+from workbench.kernels import erk, rk4_nbody, twelve
 from workbench.kernels import tableaus as T
 from workbench.options import Option
 
@@ -95,3 +95,27 @@ class SarafyanRK7(_EmbeddedRK):
 
     description = "MAESTRO RKSEVN: Sarafyan 7th-order Runge-Kutta with the embedded 4th-order estimate, compiled"
     tableau = (T.SARAFYAN_A, T.SARAFYAN_C, T.SARAFYAN_B, T.SARAFYAN_E, T.DOP853_E3[:0], 1.0 / 5.0)
+
+
+class MaestroTwelve:
+    """MAESTRO's TWELVE: the 12th-order summed Adams predictor-corrector with a fixed step
+    (the stage's ``step``, default t_f/100), started and restarted at every event by
+    Sarafyan's RK7 with half steps (:mod:`workbench.kernels.twelve`)."""
+
+    description = ("MAESTRO TWELVE: 12th-order summed Adams predictor-corrector, fixed step (the stage's step), "
+                   "RK7 start-up and restarts at events, compiled")
+    options = (
+        Option("tol", float, 1e-12, low=0.0, high=1e-3,
+               description="corrector convergence: the largest change relative to the state (TOL, INPUT 8)"),
+        Option("iterations", int, 3, low=1, high=10, description="corrector iterations at most (3 in MAESTRO)"),
+        Option("max_steps", int, 1000000, low=1, description="step limit per flight"),
+    )
+    uses_stage_step = True
+
+    def __init__(self, tol=1e-12, iterations=3, max_steps=1000000):
+        self.tol, self.iterations, self.max_steps = tol, iterations, max_steps
+
+    def integrate(self, seg):
+        args = seg.args()
+        return twelve.integrate(*args[:11], seg.h, self.tol, self.iterations, self.max_steps, seg.print_dt,
+                                seg.t_print, *seg.buffers())

@@ -22,7 +22,7 @@ def test_builtins_are_registered_through_entry_points():
 def test_unknown_name_lists_installed_ones():
     with pytest.raises(PluginError) as exc:
         Registry().get("integrators", "rk45")
-    assert str(exc.value).startswith("unknown integrator plugin 'rk45' (installed: dop853, dp87, maestro-rk7, nbody-rk4")
+    assert str(exc.value).startswith("unknown integrator plugin 'rk45' (installed: dop853, dp87, maestro-rk7, maestro-twelve, nbody-rk4")
 
 
 def test_listing_does_not_import_and_broken_plugin_is_skipped():

@@ -218,3 +218,82 @@ def test_twelve_restarts_at_a_discontinuity():
     assert np.abs(y[-1] - ref[:2]).max() < 1e-10
     t2, y2, v2, _ = MS.integrate_second_order(_burn_by_time, 0.0, s0[:2], s0[2:], 0.02 * 1.0001, 6.0)
     assert np.abs(y2[-1] - ref[:2]).max() > 1e-8
+
+
+_TWELVE_CASE = """
+name: twelve
+EPOCH
+model:
+  dimensions: 3
+  EPHEMERIS
+  forces:
+    - use: point-mass
+      body: moon
+FORCES
+  integrator: INTEGRATOR
+vehicle:
+  stages:
+    - duration: DURATION s
+      mass: 331.4 kg
+      steering: none
+      step: STEP s
+initial_state:
+  position: [1.9e6 m, 0 m, 0 m]
+  velocity: VELOCITY
+output:
+  interval: 1000 s
+"""
+
+
+def _twelve_flight(integrator, step, duration, forces="    - use: approach\n", epoch="", ephemeris="",
+                   velocity="[100 m/s, 1400 m/s, 700 m/s]"):
+    from workbench.case import loads_case
+    from workbench.engine.flight import FlightModel
+
+    text = (_TWELVE_CASE.replace("INTEGRATOR", integrator).replace("STEP", str(step))
+            .replace("DURATION", repr(duration)).replace("FORCES\n", forces).replace("EPOCH", epoch)
+            .replace("EPHEMERIS", ephemeris).replace("VELOCITY", velocity))
+    case = loads_case(text, "twelve.yaml")
+    flight = FlightModel(case).fly(dict(case.inputs))
+    assert flight.ok, flight.message
+    return flight
+
+
+def test_twelve_plugin_on_a_kepler_orbit_with_events():
+    """The ``maestro-twelve`` integrator plugin (fixed steps, RK7 start-up) flies three
+    revolutions of a lunar ellipse: 60 s steps end 2.4e-4 m from the conic (workbench.astro),
+    30 s steps 1.1e-7 m (a factor 2090 for half the step: order 11 here), and the closest
+    approaches it records (the approach plugin's located events, each followed by a new
+    start-up) fall at the conic's periapsis times within 1e-6 s (measured 6e-8 s between
+    the two step sizes)."""
+    from workbench.constants import mu_of
+
+    mu = mu_of("moon")
+    r0, v0 = np.array([1.9e6, 0.0, 0.0]), np.array([100.0, 1400.0, 700.0])
+    el = astro.elements(mu, r0, v0)
+    period = astro.period(mu, el)
+    errors = []
+    for step in (60, 30):
+        flight = _twelve_flight("{use: maestro-twelve}", step, 3 * period)
+        r, _ = astro.kepler(mu, r0, v0, flight.final_t)
+        errors.append(np.linalg.norm(flight.final_y[:3] - r))
+        n = 2 * math.pi / period
+        want = np.array([((0.0 - el.mean_anomaly) % (2 * math.pi) + 2 * math.pi * k) / n for k in range(3)])
+        assert np.abs(flight.event_times("closest-approach") - want).max() < 1e-6
+    assert errors[0] < 1e-3 and errors[1] < 1e-6 and errors[0] / errors[1] > 1000, errors
+
+
+def test_twelve_plugin_through_switch_events():
+    """Solar pressure switched off in the lunar umbra (switch events, each a restart of
+    the back values): TWELVE with 20 s steps through six umbra crossings in 0.3 days ends
+    within 1e-3 m of DOP853 at rtol 1e-12 (measured 7.6e-5 m), the crossings within 1e-4 s
+    (measured 4.4e-8 s)."""
+    mu_v = 1679.9  # m/s: 4.6 % above the circular speed at 1900 km, an ellipse through the umbra
+    kw = dict(forces="    - use: solar-pressure\n", epoch="epoch: 1972-01-01T00:00:00 TDB",
+              ephemeris="ephemeris: {use: jpl-de, frame: icrf}",
+              velocity=f"[0 m/s, {0.3 * mu_v} m/s, {0.954 * mu_v} m/s]")
+    a = _twelve_flight("{use: maestro-twelve}", 20, 0.3 * 86400, **kw)
+    b = _twelve_flight("{use: dop853, rtol: 1.0e-12, atol: 1.0e-6}", 20, 0.3 * 86400, **kw)
+    assert len(a.event_records("shadow")) == len(b.event_records("shadow")) >= 2
+    assert np.abs(a.event_times("shadow") - b.event_times("shadow")).max() < 1e-4
+    assert np.linalg.norm(a.final_y[:3] - b.final_y[:3]) < 1e-3
