@@ -261,3 +261,34 @@ def test_drag_table_interpolation_and_units():
         col = (np.array(k.acceleration(0.0, yp, (0.0, 0.0, 0.0), st.p, pl.o, st.d, pl.od))
                - np.array(k.acceleration(0.0, ym, (0.0, 0.0, 0.0), st.p, pl.o, st.d, pl.od))) / (2 * h)
         assert J[:, j] == pytest.approx(col, rel=1e-6, abs=1e-9 * np.abs(a).max())
+
+
+def test_umbra_function_is_the_distance_to_the_cone():
+    """The shadow function against the umbra's geometry (MAESTRO's SHADOW, l. 7594): zero on
+    the cone tangent to the Moon, half-angle sin(alpha) = (R_sun - R)/d, at points built
+    from that geometry (1e-6 m), negative inside it, positive outside; the apex at R/sin(alpha)
+    behind the Moon."""
+    from wb_builtin.forces.solar_pressure import SUN_RADIUS, _sun, shadow
+
+    st = _stage("    - use: solar-pressure\n")
+    pl = _term(st, "forces.solar-pressure")
+    R = 1.7374e6  # the Moon's radius (Table I radii of workbench.constants)
+    s = np.array(_sun(0.0, st.p, pl.o))
+    ds = np.linalg.norm(s)
+    u = -s / ds
+    sa = (SUN_RADIUS - R) / ds
+    ca = math.sqrt(1 - sa * sa)
+    side = np.cross(u, [0.0, 0.0, 1.0])
+    side /= np.linalg.norm(side)
+    y = st.y.copy()
+    for x in (0.1 * R, 10 * R, 100 * R):
+        rho = (R - x * sa) / ca  # the cone's surface
+        for off, sign in ((0.0, 0), (-1e3, -1), (1e3, 1)):
+            y[:3] = x * u + (rho + off) * side
+            g = shadow(0.0, y, st.p, pl.o, 0)
+            if sign == 0:
+                assert abs(g) < 1e-6, (x, g)
+            else:
+                assert np.sign(g) == sign
+    y[:3] = 1.01 * (R / sa) * u  # beyond the apex: lit
+    assert shadow(0.0, y, st.p, pl.o, 0) > 0

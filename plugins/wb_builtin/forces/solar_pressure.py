@@ -14,9 +14,11 @@ RAE-B defaults) and (1 - REFLEK) as printed (REFLK 0.2). At 1 AU the defaults gi
 
 The umbra (SOLP's "zero inside any planet's umbral cone", l. 7937): for each shadow body
 (the central body, and ``shadow_bodies``) a conical umbra of the Sun (radius 6.957e8 m)
-behind a sphere of the body's radius; ``g = (rho - R_b + x tan(alpha)) cos(alpha)`` on
-the night side (x along the anti-Sun axis, rho from the axis, sin(alpha) = (R_s - R_b)/d_s)
-and ``(r - R_b) cos(alpha)`` on the day side, continuous, negative in the umbra. Each
+behind a sphere of the body's radius: the signed distance to the cone
+``g = rho cos(alpha) + x sin(alpha) - R_b`` (x along the anti-Sun axis, rho from the axis,
+sin(alpha) = (R_s - R_b)/d_s; SHADOW's "distance to cone") beyond the circle x = R_b
+sin(alpha) where the cone touches the body, ``r - R_b`` short of it (the two have the same
+sign on that plane), negative in the umbra. Each
 body's lit flag is a discrete state switched by a located event (the declared
 discontinuity), so the integrators step exactly to the shadow boundary.
 
@@ -61,10 +63,10 @@ def shadow(t, y, p, o, i):
     ca = math.sqrt(1.0 - sa * sa)
     ux, uy, uz = -sx / ds, -sy / ds, -sz / ds  # the anti-Sun axis
     x = rx * ux + ry * uy + rz * uz
-    if x <= 0.0:
-        return (math.sqrt(rx * rx + ry * ry + rz * rz) - rb) * ca
+    if x <= rb * sa:  # short of the circle where the cone touches the body: outside it
+        return math.sqrt(rx * rx + ry * ry + rz * rz) - rb
     px, py, pz = rx - x * ux, ry - x * uy, rz - x * uz
-    return (math.sqrt(px * px + py * py + pz * pz) - rb + x * sa / ca) * ca
+    return math.sqrt(px * px + py * py + pz * pz) * ca + x * sa - rb
 
 
 @kernel
