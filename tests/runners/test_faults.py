@@ -192,9 +192,11 @@ sweep:
     assert data["solution"] and data["payload_ratio"] is not None
 
 
-def test_a_flight_that_fills_the_record_buffer_is_not_taken_for_its_end(example1_start_text):
-    # a point every 1500 s over 500 days: 28 800 records, more than the buffer holds; the
-    # last record was at 3.0e7 s, not at the end of the flight (4.32e7 s)
+def test_a_flight_that_fills_the_record_buffer_is_not_taken_for_its_end(example1_start_text, monkeypatch):
+    # a point every 1500 s over 500 days: 28 800 records, more than the buffer holds (its
+    # growth capped here at the 20 000 it starts with); the last record was at 3.0e7 s,
+    # not at the end of the flight (4.32e7 s)
+    monkeypatch.setattr("workbench.engine.flight.MAX_RECORDS", 20000)
     case = example1_with(example1_start_text, "  steps: 100 ", "  interval: 1500 s ")
     result = run(case)
     assert result.status == "not-converged" and result.trajectories == 1

@@ -281,6 +281,8 @@ def _group_norm(y, i):
     return float(np.sqrt(y[g] ** 2 + y[g + 1] ** 2 + y[g + 2] ** 2))
 
 
+#: the most records a flight may grow its buffer to (about 0.25 GB per million points)
+MAX_RECORDS = 1_000_000
 #: tags of plugin stop events that end a flight normally (MAESTRO's KCRASH 2, KHIGH)
 REGULAR_STOPS = ("closest-approach", "farthest-approach")
 
@@ -542,6 +544,7 @@ class FlightModel:
         k = len(sens)
         rec = self.records
         rec.reset()
+        given = inputs
         inputs = self._complete(inputs)
         y = np.zeros(NY * (1 + k))
         try:
@@ -690,6 +693,14 @@ class FlightModel:
                         liftoff_pressure=self.pressure(0.0) if launch is not None else 0.0,
                         param_of=param_of, centers=centers, shifts=shifts, epoch=inputs.get("epoch"),
                         bvp_record=bvp_record, sens_start=sens_start, mode_switches=mode_switches)
+        if rec.counters[L.C_OVERFLOW] and rec.t.shape[0] < MAX_RECORDS:
+            # the record did not fit (a long flight of short steps, e.g. a year of a low lunar
+            # orbit): fly again with room for it, scaled by the time the full buffer covered
+            cap = rec.t.shape[0]
+            covered = max(float(rec.t[cap - 1] - rec.t[0]), 1e-300)
+            need = int(1.25 * cap * max(float(t - rec.t[0]), covered) / covered) + 1000
+            self.records = RecordBuffer(min(MAX_RECORDS, max(need, 2 * cap)), rec.d.shape[1])
+            return self.fly(given, sens)
         if rec.counters[L.C_OVERFLOW]:
             # the integrator stops recording when the buffer is full: the last record is not the end
             flight.ok, flight.message = False, (f"more than {rec.t.shape[0]} recorded points: the end of the "
