@@ -1,4 +1,5 @@
-"""Built-in integrators: NBODY's RK4, DOP853 and Prince-Dormand RK8(7), all compiled.
+"""Built-in integrators: NBODY's RK4, DOP853, Prince-Dormand RK8(7) and MAESTRO's Sarafyan
+RK7(4), all compiled.
 
 None knows any physics: each calls the stage's generated right-hand side and event
 functions (:mod:`workbench.kernels.signatures`) and shares the event locator and the jump
@@ -8,7 +9,7 @@ NBODY compatibility is not asked for; ``nbody-rk4`` reproduces the manual's runs
 
 from __future__ import annotations
 
-from workbench.kernels import erk, rk4_nbody
+from workbench.kernels import erk, rk4_nbody, twelve
 from workbench.kernels import tableaus as T
 from workbench.options import Option
 
@@ -81,3 +82,40 @@ class RK87(_EmbeddedRK):
 
     description = "Prince-Dormand RK8(7)13M, compiled: the accurate default"
     tableau = (T.RK87_A, T.RK87_C, T.RK87_B, T.RK87_E, T.DOP853_E3[:0], 1.0 / 8.0)
+
+
+class SarafyanRK7(_EmbeddedRK):
+    """MAESTRO's RKSEVN: Sarafyan's 7th-order, 10-stage Runge-Kutta with the embedded
+    4th-order estimate (K0 + 4 K2 + K3)/6 (the printed K4 corrected, inventory sec. 3.11).
+
+    The step size follows the shared controller of :mod:`workbench.kernels.erk` with the
+    exponent 1/5 of MAESTRO's rule H (ERRC/err)^(1/5) (l. 7317); the error is the
+    4th-order estimate's, so the 7th-order solution carried on is far more accurate than
+    the tolerance (MAESTRO's ERRC is likewise a bound on that difference)."""
+
+    description = "MAESTRO RKSEVN: Sarafyan 7th-order Runge-Kutta with the embedded 4th-order estimate, compiled"
+    tableau = (T.SARAFYAN_A, T.SARAFYAN_C, T.SARAFYAN_B, T.SARAFYAN_E, T.DOP853_E3[:0], 1.0 / 5.0)
+
+
+class MaestroTwelve:
+    """MAESTRO's TWELVE: the 12th-order summed Adams predictor-corrector with a fixed step
+    (the stage's ``step``, default t_f/100), started and restarted at every event by
+    Sarafyan's RK7 with half steps (:mod:`workbench.kernels.twelve`)."""
+
+    description = ("MAESTRO TWELVE: 12th-order summed Adams predictor-corrector, fixed step (the stage's step), "
+                   "RK7 start-up and restarts at events, compiled")
+    options = (
+        Option("tol", float, 1e-12, low=0.0, high=1e-3,
+               description="corrector convergence: the largest change relative to the state (TOL, INPUT 8)"),
+        Option("iterations", int, 3, low=1, high=10, description="corrector iterations at most (3 in MAESTRO)"),
+        Option("max_steps", int, 1000000, low=1, description="step limit per flight"),
+    )
+    uses_stage_step = True
+
+    def __init__(self, tol=1e-12, iterations=3, max_steps=1000000):
+        self.tol, self.iterations, self.max_steps = tol, iterations, max_steps
+
+    def integrate(self, seg):
+        args = seg.args()
+        return twelve.integrate(*args[:11], seg.h, self.tol, self.iterations, self.max_steps, seg.print_dt,
+                                seg.t_print, *seg.buffers())
