@@ -7,6 +7,9 @@
     el = astro.elements(mu, r, v)                              # Elements(p, e, inc, raan, argp, nu)
     r, v = astro.state_from_elements(mu, el)                   # and back
     el.a, el.mean_anomaly, astro.period(mu, el)                # derived values
+    for v1, v2 in astro.lambert(mu, r1, r2, tof, revolutions=1):  # every conic r1 -> r2
+        ...
+    b = astro.bplane(mu, r, v)                                 # B.T, B.R, |B|, theta, S, T, R
 
 Every conic is handled: ellipses, the parabola and hyperbolas (``kepler`` by universal
 variables, :mod:`workbench.kernels.conic`), with the singular element sets of MAESTRO's
@@ -23,8 +26,10 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .bplane import BPlane, bplane  # noqa: F401  (public: B-plane parameters, MAESTRO's BVE)
 from .kernels import conic as _conic
 from .kernels import elements as _el
+from .lambert import lambert  # noqa: F401  (public: Lambert's problem, Izzo's method)
 
 
 class Elements(NamedTuple):

@@ -15,8 +15,9 @@ so the signed distance of a point outside the cone is
 
     D = y cos(alpha) + s x sin(alpha) - R        (negative inside; SHADOW's "distance to cone")
 
-A cone touches the body along the circle x = s R sin(alpha): only points beyond it
-(x > s R sin(alpha), and short of the umbra's apex) can be in that cone's shadow.
+A cone touches the body along the circle x = s R sin(alpha): only points beyond it can be
+in that cone's shadow (short of it D is r - R; :func:`workbench.kernels.cones.cone_distance`,
+the compiled function the solar-pressure force's umbra events use too).
 
 which is smooth along a trajectory and serves as an event function. :func:`region` names
 the region of a point, :func:`sunlit_fraction` gives the visible fraction of the solar disk
@@ -45,37 +46,23 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .kernels.cones import cone_distance
+
 R_SUN = 6.957e8  # m, IAU 2015 nominal solar radius
 
 SUNLIT, PENUMBRA, UMBRA = "sunlit", "penumbra", "umbra"
 
 
-def _axis(r, r_sun):
-    r = np.asarray(r, dtype=float)
-    r_sun = np.asarray(r_sun, dtype=float)
-    d = float(np.linalg.norm(r_sun))
-    u = r_sun / d
-    x = -float(r @ u)
-    y = float(np.linalg.norm(r + x * u))
-    return x, y, d
-
-
 def cone_distances(r, r_sun, radius: float, sun_radius: float = R_SUN) -> tuple[float, float]:
     """(D_umbra, D_penumbra), m: the signed distances of the point ``r`` (body-centred) from the
     two cones, negative inside. ``r_sun``: the Sun's position from the body's centre."""
-    x, y, d = _axis(r, r_sun)
-    su = (sun_radius - radius) / d
-    sp = (sun_radius + radius) / d
-    cu, cp = math.sqrt(1.0 - su * su), math.sqrt(1.0 - sp * sp)
-    du = y * cu + x * su - radius
-    dp = y * cp - x * sp - radius
-    # on the Sun's side of a cone's circle of contact, or beyond the umbra's apex (the other
-    # nappe), a point is outside that cone
-    if x <= radius * su or x > radius / su:
-        du = abs(du)
-    if x <= -radius * sp:
-        dp = abs(dp)
-    return du, dp
+    r = np.asarray(r, dtype=float)
+    r_sun = np.asarray(r_sun, dtype=float)
+    d = float(np.linalg.norm(r_sun))
+    u = -r_sun / d
+    args = (float(r[0]), float(r[1]), float(r[2]), float(u[0]), float(u[1]), float(u[2]), radius)
+    return (cone_distance(*args, (sun_radius - radius) / d, 1.0),
+            cone_distance(*args, (sun_radius + radius) / d, -1.0))
 
 
 def region(r, r_sun, radius: float, sun_radius: float = R_SUN) -> str:
@@ -189,8 +176,10 @@ def _polish(p, e, P, Q, u, radius, nu, s, sa, ca) -> float:
 
 def _signed_distance(p, e, P, Q, u, radius, nu, s, sa, ca) -> tuple[float, bool]:
     """D of the module text at true anomaly ``nu`` for one cone, and whether the point lies
-    where that cone casts shadow (past the circle of contact, short of the umbra's apex)."""
+    where the cone itself is the boundary (past the circle of contact, short of the umbra's
+    apex: the squared equations also hold on the cone's continuation and its other nappe)."""
     r = p / (1.0 + e * math.cos(nu)) * (math.cos(nu) * P + math.sin(nu) * Q)
     x = -float(r @ u)
-    y = float(np.linalg.norm(r + x * u))
-    return y * ca + s * x * sa - radius, not (x <= s * radius * sa or (s > 0.0 and x > radius / sa))
+    d = cone_distance(float(r[0]), float(r[1]), float(r[2]), float(-u[0]), float(-u[1]), float(-u[2]), radius,
+                      sa, s)
+    return d, not (x <= s * radius * sa or (s > 0.0 and x > radius / sa))

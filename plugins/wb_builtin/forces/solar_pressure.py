@@ -32,6 +32,7 @@ from __future__ import annotations
 import math
 
 from workbench.constants import BODIES
+from workbench.kernels.cones import cone_distance
 from workbench.kernels.ephemeris import relative_state
 from workbench.plugin import EV_SWITCH, EventDecl, ForceKernels, ForceTerm, Option, kernel
 
@@ -59,14 +60,7 @@ def shadow(t, y, p, o, i):
     else:
         rx, ry, rz = y[0], y[1], y[2]
     ds = math.sqrt(sx * sx + sy * sy + sz * sz)
-    sa = (p[o + 6] - rb) / ds
-    ca = math.sqrt(1.0 - sa * sa)
-    ux, uy, uz = -sx / ds, -sy / ds, -sz / ds  # the anti-Sun axis
-    x = rx * ux + ry * uy + rz * uz
-    if x <= rb * sa:  # short of the circle where the cone touches the body: outside it
-        return math.sqrt(rx * rx + ry * ry + rz * rz) - rb
-    px, py, pz = rx - x * ux, ry - x * uy, rz - x * uz
-    return math.sqrt(px * px + py * py + pz * pz) * ca + x * sa - rb
+    return cone_distance(rx, ry, rz, -sx / ds, -sy / ds, -sz / ds, rb, (p[o + 6] - rb) / ds, 1.0)
 
 
 @kernel
