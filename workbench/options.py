@@ -49,7 +49,9 @@ class Option:
                 raise ValueError(f"expected true or false, got {raw!r}")
             return raw
         if self.type is list:
-            if not isinstance(raw, list) or not raw or not all(isinstance(x, str) for x in raw):
+            # an empty list is a value (no names) unless the option is required
+            if not isinstance(raw, (list, tuple)) or (self.required and not raw) \
+                    or not all(isinstance(x, str) for x in raw):
                 raise ValueError(f"expected a list of names, got {raw!r}")
             bad = [x for x in raw if self.choices and x not in self.choices]
             if bad:

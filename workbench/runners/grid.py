@@ -324,6 +324,12 @@ def _dead_workers(executor, seen=None) -> str:
     ``seen`` holds the workers of earlier looks at it)."""
     table = dict(seen or {})
     table.update(getattr(executor, "_processes", None) or {})
+    # the pool may report itself broken before the dead worker is reaped (its exit code not
+    # yet known, seen under load): give the workers a moment, at most a second in all
+    deadline = time.monotonic() + 1.0
+    for p in table.values():
+        if p.exitcode is None and time.monotonic() < deadline:
+            p.join(max(0.0, min(0.2, deadline - time.monotonic())))
     codes = [(pid, p.exitcode) for pid, p in table.items() if p.exitcode not in (None, 0)]
     if not codes:
         return "a worker process died"
