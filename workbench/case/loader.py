@@ -77,7 +77,7 @@ class _Ctx:
         if k.type == "choice":
             return self.choice(mapping, k.name, path, k.choices, k.default)
         if k.type == "whole":
-            return _whole(self, mapping, k.name, path, k.default, low=1 if k.low is None else int(k.low))
+            return _whole(self, mapping, k.name, path, k.default, low=1 if k.low is None else int(k.low), high=k.high)
         if k.type == "quantity":
             if k.name not in mapping and k.default is None:
                 if k.required:
@@ -920,12 +920,14 @@ def _at_most(value) -> str:
     return f" and <= {INT_LIMIT}" if isinstance(value, int) and not isinstance(value, bool) and value > INT_LIMIT else ""
 
 
-def _whole(ctx, mapping, key, path, default, low=1):
+def _whole(ctx, mapping, key, path, default, low=1, high=None):
     value = mapping.get(key, default)
     if value is None:
         return None
     if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= INT_LIMIT:
         ctx.fail(mapping, key, path, f"expected a whole number >= {low}{_at_most(value)}, got {value!r}")
+    if high is not None and value > high:
+        ctx.fail(mapping, key, path, f"expected a whole number in [{low}, {high:g}], got {value!r}")
     return value
 
 

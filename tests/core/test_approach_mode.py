@@ -1,0 +1,114 @@
+"""MAESTRO modes 1 and 2 as the ``approach`` mode plugin, through the case path
+(cases/maestro/rae_b_approach.yaml): the flight to closest approach against the hyperbola the
+case was built from, the circularizing retro (DELV = v_p - sqrt(mu / r_p) against the velocity
+at periapsis leaves the 2838 km circle: e = 0, no trim), the three KAPOPT grids, RETDV's DELV,
+and mode 1 (the finite burn integrated) against mode 2 (the impulse) for short burns."""
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from workbench import cli
+from workbench.case import loads_case
+from workbench.errors import CaseError
+from workbench.runners import run
+
+CASE = Path(__file__).resolve().parents[2] / "cases" / "maestro" / "rae_b_approach.yaml"
+TEXT = CASE.read_text()
+MU = 4902780915138.736  # m^3/s^2, the case's point-mass Moon
+R_P, V_INF, INC = 2.838e6, 620.0, math.radians(59.0)  # the hyperbola the case's state was built from
+V_P = math.sqrt(V_INF**2 + 2.0 * MU / R_P)  # vis-viva at periapsis
+SMALL = TEXT.replace("kfire: 4", "kfire: 2").replace("jra: 4", "jra: 2").replace("jdec: 4", "jdec: 2")
+
+
+def _run(text):
+    res = run(loads_case(text, "rae_b_approach.yaml"))
+    assert res.status == "completed", res.message
+    return res.block
+
+
+@pytest.fixture(scope="module")
+def impulsive():
+    return _run(TEXT)
+
+
+def test_the_section_is_validated():
+    case = loads_case(TEXT, "rae_b_approach.yaml")
+    assert case.mode == "approach" and case.sections["approach"]["spread"] == pytest.approx(math.radians(5.0))
+    at = TEXT.splitlines().index("approach:") + 1
+    with pytest.raises(CaseError) as exc:
+        loads_case(TEXT.replace("burn: impulsive", "burn: precise"), "a.yaml")
+    assert str(exc.value).startswith(f"a.yaml:{at + 1}: approach.burn: ") and "impulsive, finite" in str(exc.value)
+    with pytest.raises(CaseError) as exc:
+        loads_case(TEXT.replace("kapopt: 1", "kapopt: 4"), "a.yaml")
+    assert str(exc.value).startswith(f"a.yaml:{at + 2}: approach.kapopt: ")
+    with pytest.raises(CaseError) as exc:
+        loads_case(TEXT.replace("kapopt: 1", "kapopt: 3\n  tfire1: 100 s\n  tfire2: -100 s"), "a.yaml")
+    assert str(exc.value) == (f"a.yaml:{at + 4}: approach.tfire2: expected a firing time after tfire1 (100 s), "
+                              "got -100 s")
+
+
+def test_the_flight_reaches_the_closest_approach_of_the_built_hyperbola(impulsive):
+    conic = impulsive["approach_conic"]
+    assert abs(conic["periapsis"] - R_P) < 1.0  # m
+    assert abs(conic["v_infinity"] - V_INF) < 1e-4  # m/s
+    assert abs(conic["inclination"] - INC) < 1e-9  # rad
+    # |B| = |a| sqrt(e^2 - 1) = r_p sqrt(1 + 2 mu / (r_p v_inf^2)) (the asymptote's miss distance)
+    assert abs(conic["b_mag"] - R_P * math.sqrt(1.0 + 2.0 * MU / (R_P * V_INF**2))) < 2.0  # m
+    assert abs(conic["time_to_closest_approach"]) < 1e-3  # s: the flight stopped there
+
+
+def test_retdv_and_the_grid_shapes(impulsive):
+    """RETDV (l. 7050-7082): 71.1 kg at 282.5 s from 331.4 kg (the inventory's 669.02 m/s)."""
+    assert abs(impulsive["delv"] - 9.80665 * 282.5 * math.log(331.4 / (331.4 - 71.1))) < 1e-9
+    assert abs(impulsive["delv"] - 669.02) < 0.01  # m/s
+    assert np.array(impulsive["min_eccentricity"]).shape == (5, 5) and impulsive["trials"] == 125
+    times = impulsive["firing_times"]
+    assert times[2] == 0.0 and abs(times[0] + times[4]) < 1e-9  # symmetric about closest approach
+
+
+def test_the_circularizing_retro_is_found_at_the_centre():
+    delv = V_P - math.sqrt(MU / R_P)  # 645.09 m/s
+    b = _run(TEXT.replace("  retro_fuel: 71.1 kg", f"  delv: {delv!r} m/s\n  retro_fuel: 71.1 kg"))
+    best = b["best"]
+    assert best["time"] == 0.0 and best["orbit"]["e"] < 1e-6
+    assert abs(best["orbit"]["periapsis"] - R_P) < 5.0  # m
+    assert best["trim_dv"] < 0.02 and best["trim_fuel"] < 0.002  # m/s, kg
+    assert b["min_eccentricity"][2][2] == best["orbit"]["e"]
+    # the anti-velocity at closest approach: (RA, Dec) of -v_p (cos i y + sin i z)
+    assert abs(best["ra"] - math.atan2(-math.cos(INC), 0.0)) < 1e-9 and abs(best["dec"] + INC) < 1e-9
+
+
+def test_kapopt_2_and_3_grids():
+    two = _run(SMALL.replace("kapopt: 1", "kapopt: 2\n  ra0: 10 deg\n  dec0: -20 deg\n  delra: 2 deg\n  deldec: 3 deg"))
+    assert np.allclose(np.degrees(two["right_ascensions"]), [10.0, 12.0]) and np.allclose(
+        np.degrees(two["declinations"]), [-20.0, -17.0])
+    edge = math.acos(-1.0 / two["approach_conic"]["e"])  # the asymptotes
+    assert np.allclose(two["firing_true_anomalies"], [-edge / 2, 0.0, edge / 2])
+    three = _run(SMALL.replace("kapopt: 1", "kapopt: 3\n  tfire1: -900 s\n  tfire2: 300 s"))
+    t = three["firing_times"]
+    assert abs(t[0] + 900.0) < 1e-6 and abs(t[-1] - 300.0) < 1e-6  # s, Kepler's equation both ways
+
+
+def test_mode_1_agrees_with_mode_2_for_short_burns(tmp_path):
+    """The finite burn centred on the firing point tends to the impulse as the burn shortens
+    (measured on this grid: eccentricities within 2.7e-5 at RBURN's 20 s, 2.4e-6 at 2 s;
+    trim fuel within 1.8 g and 0.16 g)."""
+    imp = _run(SMALL)
+    gaps = {}
+    for burn in (20.0, 2.0):
+        path = tmp_path / f"finite_{burn:g}.yaml"
+        path.write_text(SMALL.replace("burn: impulsive", "burn: finite").replace("burn_time: 20 s",
+                                                                                 f"burn_time: {burn:g} s"))
+        out = tmp_path / f"finite_{burn:g}.json"
+        assert cli.main(["run", str(path), "--json", str(out), "--quiet"]) == 0
+        fin = json.loads(out.read_text())["approach"]
+        assert fin["mode"] == 1 and fin["burn_time"] == burn
+        de = np.max(np.abs(np.array(fin["min_eccentricity"]) - np.array(imp["min_eccentricity"])))
+        dm = np.max(np.abs(np.array(fin["trim_fuel"]) - np.array(imp["trim_fuel"])))
+        gaps[burn] = de
+        assert de < 5e-5 * burn / 20.0 and dm < 4e-3 * burn / 20.0  # eccentricity; kg
+    assert gaps[2.0] < gaps[20.0] / 5.0  # the gap falls with the burn's length
