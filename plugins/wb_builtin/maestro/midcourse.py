@@ -1,0 +1,284 @@
+"""MAESTRO mode 3, midcourse guidance (PROTO and MDCORS, CR-132910 l. 416-437, 4682-4862,
+6687-6770; SENSO l. 7440-7442; inventory 2.3): the velocity correction DV at the execution
+time that brings the case's coast to its target's B-plane constraints.
+
+The case's own trajectory (its force model: the central body, the target from the case's
+ephemeris, ...) is flown to the execution time ``execution_time`` (s from the case's start);
+Psi(DV) flies it from there with the impulse DV added to closest approach of ``target``
+(the case needs ``{use: approach, body: TARGET, stop: closest}``) and computes the B-plane
+there (:func:`workbench.bplane.bplane`, T = S x z of the case's frame). The constraint errors
+Psi-bar - Psi are nulled by :func:`workbench.guidance.target` (secant partials with
+perturbation ``dink``, steps limited to ALIMIT = ``mclim`` ``dink``, at most ``nt`` trials,
+partials regenerated on the first ``ngropt``) for the law ``law``:
+
+* ``minimum-fuel`` (MFG): B.T and B.R;
+* ``fixed-time-of-arrival`` (FTA): B.T, B.R and the time of closest approach
+  ``flight_time`` (s from the case's start);
+* ``fixed-target-energy`` (FTE): B.T, B.R and the approach's v-infinity ``v_infinity``;
+* ``variable-target-energy`` (VTE): B.T, B.R and the circular excess v_p - sqrt(mu / r_p)
+  at closest approach, the retro speed ``excess`` (a retro of that Delta-v at periapsis
+  leaves the circle of radius r_p: the target energy follows the periapsis).
+
+``constraints: b-plane`` targets (``b_t``, ``b_r``) (IBTR 1); ``constraints: periapsis``
+(IBTR 2) the periapsis radius ``radius`` and inclination ``inclination``: as in MDCORS the
+correction is still solved from B.T and B.R errors, the desired B-vector being computed at
+every evaluation from r_p, i and the actual asymptote (l. 4785; :func:`workbench.pretarget.arrival`,
+``above`` picks the miss vector above or below the equator). ``jet: true`` starts from
+JET's patched-conic correction (:func:`workbench.pretarget.jet`, to r_p and i at the flight
+time, the stretch 1.015 of l. 4155) instead of DV = 0.
+
+The block: the execution state, the first guess, each trial (DV, Psi), the correction
+(vector, size, critical direction of the last partials and the correction's part along
+it), the achieved and desired constraints, and POST's fuel and burn time (``isp``,
+``flow_rate``: :func:`workbench.finite_burn.burn_time`).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from workbench import finite_burn, guidance, pretarget
+from workbench.bplane import bplane
+from workbench.constants import BODIES, mu_of
+from workbench.plugin import IM, IR, IV, Key, Section
+
+from .common import fuel, result, vec
+
+plugin_api = "1.0"
+
+LAWS = ("minimum-fuel", "fixed-time-of-arrival", "fixed-target-energy", "variable-target-energy")
+THIRD = {"fixed-time-of-arrival": "flight_time", "fixed-target-energy": "v_infinity",
+         "variable-target-energy": "excess", "minimum-fuel": "flight_time"}
+
+
+def _check(values, fail):
+    if values["law"] == "fixed-time-of-arrival" and values["flight_time"] is not None and \
+            not values["flight_time"] > values["execution_time"]:
+        fail("flight_time", f"expected a time of arrival after the execution time "
+                            f"({values['execution_time']:g} s), got {values['flight_time']:g} s")
+    if values["law"] == "fixed-target-energy" and values["v_infinity"] is None:
+        fail("v_infinity", "the fixed-target-energy law needs the approach's v-infinity (e.g. 620 m/s)")
+    if values["law"] == "variable-target-energy" and values["excess"] is None:
+        fail("excess", "the variable-target-energy law needs the circular excess (the retro's Delta-v, "
+                       "e.g. 650 m/s)")
+
+
+SECTION = Section("midcourse", "Midcourse guidance (MAESTRO mode 3)", (
+    Key("execution_time", unit="s", low=0.0, default=7200.0, quantity="midcourse.execution_time",
+        doc="TMC: the execution time, from the case's start"),
+    Key("law", type="choice", choices=LAWS, default="minimum-fuel", doc="KGLAW: the guidance law"),
+    Key("constraints", type="choice", choices=("b-plane", "periapsis"), default="periapsis",
+        doc="IBTR: 1 B.T and B.R; 2 the periapsis radius and inclination"),
+    Key("target", type="choice", choices=tuple(BODIES), default="moon", doc="the body approached"),
+    Key("b_t", unit="km", default=6.0e6, doc="BVD(1): desired B.T (constraints: b-plane)"),
+    Key("b_r", unit="km", default=6.0e6, doc="BVD(2): desired B.R (constraints: b-plane)"),
+    Key("radius", unit="km", low=0.0, strict_low=True, default=2.838e6, doc="PSID(1): desired periapsis radius"),
+    Key("inclination", unit="deg", low=0.0, high=math.pi, default=math.radians(116.5),
+        doc="PSID(2): desired inclination of the approach, about z of the case's frame"),
+    Key("above", type="flag", default=True, doc="the miss vector above the equator (sin theta >= 0) or below"),
+    Key("flight_time", unit="s", low=0.0, strict_low=True, doc="PSID(3): time of closest approach from the "
+        "case's start (FTA); default the uncorrected flight's"),
+    Key("v_infinity", unit="m/s", low=0.0, strict_low=True, doc="PSID(4): desired v-infinity (FTE)"),
+    Key("excess", unit="m/s", low=0.0, strict_low=True, doc="PSID(5): desired circular excess at periapsis (VTE)"),
+    Key("tol_b_t", unit="km", low=0.0, strict_low=True, default=1.0e4, doc="TOL(1): B.T tolerance"),
+    Key("tol_b_r", unit="km", low=0.0, strict_low=True, default=1.0e4, doc="TOL(2): B.R tolerance"),
+    Key("tol_time", unit="s", low=0.0, strict_low=True, default=10.0, doc="TOL(3): time-of-arrival tolerance"),
+    Key("tol_v_infinity", unit="m/s", low=0.0, strict_low=True, default=0.1, doc="TOL(4): v-infinity tolerance"),
+    Key("tol_excess", unit="m/s", low=0.0, strict_low=True, default=0.1, doc="TOL(5): circular-excess tolerance"),
+    Key("dink", unit="m/s", low=0.0, strict_low=True, default=guidance.DINK, doc="DINK: the secant perturbation"),
+    Key("mclim", low=0.0, strict_low=True, default=100.0, doc="MCLIM: the step limit ALIMIT in DINKs"),
+    Key("nt", type="whole", low=1, high=200, default=20, doc="NT: the most trials"),
+    Key("ngropt", type="whole", low=1, high=200, default=20, doc="NGROPT: trials with new partials"),
+    Key("jet", type="flag", default=False, doc="MCKLUG: start from JET's patched-conic correction"),
+    Key("staged", type="flag", default=True, doc="a three-constraint law starts from the minimum-fuel solution (its "
+        "partials reused), as MINTF starts from MFG's"),
+    Key("soi", unit="km", low=0.0, strict_low=True, default=6.6e7, doc="JET's patch radius about the target"),
+    Key("isp", unit="s", low=0.0, strict_low=True, default=226.0, doc="ASPMC: the midcourse motor's Isp"),
+    Key("flow_rate", unit="kg/s", low=0.0, strict_low=True, default=0.02204,
+        doc="the midcourse motor's flow rate (Table I motor 1 at ignition), for the burn time"),
+), doc="MAESTRO mode 3: the midcourse correction at the execution time that meets the B-plane constraints at "
+       "closest approach of the target, by the guidance law's secant iteration on the case's flights.",
+    owner="wb-builtin", quantities=("midcourse.execution_time",), manual="CR-132910 l. 416-437, 4682-4862",
+    template="{execution_time: 2 h, law: minimum-fuel}", check=_check)
+
+
+class Coast:
+    """The case's flight from the execution state with an impulse, to closest approach."""
+
+    def __init__(self, case, registry, spec):
+        from workbench.engine.flight import FlightModel
+
+        if case.initial_form != "cartesian":
+            raise ValueError(f"the midcourse mode starts from a Cartesian initial_state (this case's is "
+                             f"{case.initial_form})")
+        self.model = FlightModel(case, registry)
+        self.inputs = dict(case.inputs)
+        self.spec = spec
+        self.central = case.central_body
+        self.target = spec["target"]
+        self.mu_t = mu_of(self.target)
+        self.epoch = float(self.inputs.get("epoch", 0.0))
+        self.duration = float(self.inputs["stage[1].duration"])
+        self.t_exec = float(self.inputs.get("midcourse.execution_time", spec["execution_time"]))
+        self.flights = 0
+        self.last = None
+
+    def fly(self, t_start: float, y, duration: float):
+        inputs = dict(self.inputs)
+        for k, ax in enumerate("xyz"):
+            inputs[f"initial.{ax}"], inputs[f"initial.v{ax}"] = float(y[k]), float(y[3 + k])
+        inputs["epoch"] = self.epoch + t_start
+        inputs["stage[1].duration"] = duration
+        inputs["stage[1].mass"] = float(y[6])
+        self.flights += 1
+        return self.model.fly(inputs)
+
+    def execution_state(self):
+        """The state (r, v, m) at the execution time, flown from the case's start."""
+        start = self.model.initial_state(self.inputs)
+        y0 = np.concatenate([start[IR:IR + 3], start[IV:IV + 3], [start[IM]]])
+        if self.t_exec == 0.0:
+            return y0
+        f = self.fly(0.0, y0, self.t_exec)
+        if not f.ok or f.event_times("closest-approach").size or abs(f.final_t - self.t_exec) > 1e-6:
+            raise ValueError(f"the flight to the execution time {self.t_exec:g} s did not reach it: {f.message}")
+        y = f.final_y
+        return np.concatenate([y[IR:IR + 3], y[IV:IV + 3], [y[IM]]])
+
+    def arrive(self, y_exec, dv):
+        """The target-relative state and time (from the case's start) at closest approach
+        after the impulse ``dv``; None when the flight does not get there."""
+        y = y_exec.copy()
+        y[3:6] += dv
+        f = self.fly(self.t_exec, y, self.duration - self.t_exec)
+        if not f.ok or not len(f.event_times("closest-approach")):
+            return None
+        t = self.t_exec + f.final_t
+        xb = self.model.body_state(self.target, self.central, self.epoch + t)
+        return f.final_y[IR:IR + 3] - xb[:3], f.final_y[IV:IV + 3] - xb[3:], t
+
+    def state_of_target(self, t_abs):
+        return self.model.body_state(self.target, self.central, t_abs)
+
+
+def desired_b(spec, bp, mu_t: float):
+    """(B.T, B.R) desired: given (IBTR 1), or from r_p, i and the actual asymptote (IBTR 2)."""
+    if spec["constraints"] == "b-plane":
+        return spec["b_t"], spec["b_r"]
+    v_inf = math.sqrt(max(bp.c3, 0.0))
+    far = 1e3 * spec["radius"]  # the asymptote as the state far away: V^2 = v_inf^2 + 2 mu / r
+    V = math.sqrt(v_inf * v_inf + 2.0 * mu_t / far) * bp.s
+    arr = pretarget.arrival(V, spec["radius"], spec["inclination"], far, mu_t, above=spec["above"])
+    return float(arr.B @ bp.t), float(arr.B @ bp.r)
+
+
+def measures(spec, mu_t: float, rel, v_rel, t) -> dict:
+    bp = bplane(mu_t, rel, v_rel, departure=False)
+    h = np.cross(rel, v_rel)
+    r_p = float(np.linalg.norm(rel))
+    v_p = float(np.linalg.norm(v_rel))
+    bt_d, br_d = desired_b(spec, bp, mu_t)
+    return {"b_t": bp.b_t, "b_r": bp.b_r, "desired_b_t": bt_d, "desired_b_r": br_d, "periapsis": bp.periapsis,
+            "radius_at_closest_approach": r_p,
+            "inclination": math.acos(max(-1.0, min(1.0, h[2] / np.linalg.norm(h)))),
+            "v_infinity": math.sqrt(bp.c3) if bp.c3 > 0 else math.nan, "flight_time": t,
+            "excess": v_p - math.sqrt(mu_t / r_p)}
+
+
+class MidcourseMode:
+    """MAESTRO mode 3 on the case's coast."""
+
+    description = ("midcourse guidance (MAESTRO mode 3): the correction at the execution time meeting the "
+                   "B-plane constraints at closest approach, by MFG, FTA, FTE or VTE with secant partials")
+    options = ()
+    section = SECTION
+
+    def applies(self, case) -> bool:
+        return "midcourse" in case.sections and case.structure == "trajectory"
+
+    def run(self, case, registry, observer=None, should_stop=None):
+        t0 = time.perf_counter()
+        spec = dict(case.sections["midcourse"])
+        law = spec["law"]
+        try:
+            coast = Coast(case, registry, spec)
+            y_exec = coast.execution_state()
+            nominal = coast.arrive(y_exec, np.zeros(3))
+        except ValueError as exc:
+            return result(case, "midcourse", "failed", f"midcourse: {exc}", t0, {})
+        if nominal is None:
+            return result(case, "midcourse", "failed", f"midcourse: the uncorrected flight does not reach closest "
+                          f"approach of {spec['target']} within the stage's duration", t0, {},
+                          trajectories=coast.flights)
+        mu_t = coast.mu_t
+        before = measures(spec, mu_t, *nominal)
+        if spec["flight_time"] is None:
+            spec["flight_time"] = before["flight_time"]
+        third = THIRD[law]
+        want3 = spec[third]
+
+        def psi(dv):
+            got = coast.arrive(y_exec, np.asarray(dv, float))
+            if got is None:
+                return np.full(3, math.nan)
+            m = measures(spec, mu_t, *got)
+            coast.last = m
+            return np.array([m["desired_b_t"] - m["b_t"], m["desired_b_r"] - m["b_r"], want3 - m[third]])
+
+        tolerances = [spec["tol_b_t"], spec["tol_b_r"]]
+        if law != "minimum-fuel":
+            tolerances.append({"flight_time": spec["tol_time"], "v_infinity": spec["tol_v_infinity"],
+                               "excess": spec["tol_excess"]}[third])
+        guess, first = np.zeros(3), None
+        if spec["jet"]:
+            t_abs_exec = coast.epoch + coast.t_exec
+            try:
+                pre = pretarget.jet(coast.model.environment(coast.inputs).mu, y_exec[:3], y_exec[3:6], t_abs_exec,
+                                    coast.epoch + spec["flight_time"], coast.state_of_target, mu_t, spec["soi"],
+                                    spec["radius"], spec["inclination"], above=spec["above"], launch=coast.epoch,
+                                    time_factor=1.015)
+                guess = np.asarray(pre.dv, float)
+                first = {"dv": vec(guess), "size": float(np.linalg.norm(guess)), "iterations": pre.iterations}
+            except (ValueError, np.linalg.LinAlgError) as exc:
+                first = {"failed": str(exc)}
+        settings = dict(dink=spec["dink"], limit=spec["mclim"] * spec["dink"], trials=int(spec["nt"]),
+                        regenerate=int(spec["ngropt"]))
+        stage = None
+        if law != "minimum-fuel" and spec["staged"]:
+            pre_mfg = guidance.target(psi, guess, tolerances[:2], "minimum-fuel", **settings)
+            stage = {"converged": pre_mfg.converged, "dv": vec(pre_mfg.dv), "trials": pre_mfg.trials,
+                     "message": pre_mfg.message}
+            if pre_mfg.converged:
+                guess = pre_mfg.dv
+                settings["G0"] = pre_mfg.G
+        out = guidance.target(psi, guess, tolerances, law, **settings)
+        final = psi(out.dv)  # the state of the answer (the last evaluation may be a perturbation)
+        got = coast.last
+        size = float(np.linalg.norm(out.dv))
+        block = {
+            "law": law, "constraints": spec["constraints"], "target": spec["target"],
+            "execution_time": coast.t_exec, "execution_state": vec(y_exec[:6]), "mass": float(y_exec[6]),
+            "converged": out.converged, "message": out.message, "trials": out.trials,
+            "flights": coast.flights, "jet": first, "minimum_fuel_start": stage,
+            "dv": vec(out.dv), "dv_size": size,
+            "history": [{"trial": k, "dv": vec(d), "psi": vec(p)} for k, d, p in out.history],
+            "tolerances": vec(tolerances), "psi": vec(final),
+            "uncorrected": before, "achieved": got,
+            "desired": {"radius": spec["radius"], "inclination": spec["inclination"], "b_t": got["desired_b_t"],
+                        "b_r": got["desired_b_r"], third: want3},
+            "fuel": fuel(float(y_exec[6]), size, spec["isp"]),
+            "burn_time": finite_burn.burn_time(size, float(y_exec[6]), 9.80665 * spec["isp"], spec["flow_rate"]),
+            "units": "SI: m, m/s, s, kg, rad",
+        }
+        if out.G is not None:
+            c3 = guidance.critical_direction(out.G)
+            block["critical_direction"] = vec(c3)
+            block["dv_along_critical"] = float(out.dv @ c3)
+        status = "converged" if out.converged else "not-converged"
+        msg = (f"midcourse {law} at {coast.t_exec:g} s: |DV| {size:.4f} m/s, {out.message}; closest approach "
+               f"{got['radius_at_closest_approach'] / 1e3:.3f} km, inclination {math.degrees(got['inclination']):.4f} deg, "
+               f"B.T {got['b_t'] / 1e3:.3f} km, B.R {got['b_r'] / 1e3:.3f} km")
+        return result(case, "midcourse", status, msg, t0, block, trajectories=coast.flights)

@@ -1,0 +1,139 @@
+"""MAESTRO mode 3 as the ``midcourse`` mode plugin on the translunar case
+(cases/maestro/rae_b_midcourse.yaml: the Earth's point mass and the DE421 Moon): each
+guidance law meets its constraints within the case's tolerances, the minimum-fuel correction
+has no part along the critical direction and is the smallest, JET's start, and the answer
+flown again by scipy's DOP853 with the Moon read from the jpl-de plugin (an integration
+independent of the engine) reaches the desired periapsis and inclination."""
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from workbench import cli
+from workbench.case import loads_case
+from workbench.constants import mu_of
+from workbench.errors import CaseError
+from workbench.registry import default_registry
+from workbench.runners import run
+
+CASE = Path(__file__).resolve().parents[2] / "cases" / "maestro" / "rae_b_midcourse.yaml"
+TEXT = CASE.read_text()
+R_P, INC = 2.838e6, math.radians(116.5)  # PSID(1), PSID(2)
+T_F, V_INF, EXCESS = 72 * 3600.0, 1000.0, 800.0  # the case's PSID(3)-(5)
+LAWS = ("minimum-fuel", "fixed-time-of-arrival", "fixed-target-energy", "variable-target-energy")
+
+
+def _text(law, jet=False):
+    return TEXT.replace("law: minimum-fuel", f"law: {law}").replace("jet: false", f"jet: {str(jet).lower()}")
+
+
+@pytest.fixture(scope="module")
+def solved():
+    return {law: run(loads_case(_text(law), "rae_b_midcourse.yaml")) for law in LAWS}
+
+
+def test_the_section_is_validated():
+    assert loads_case(TEXT, "m.yaml").mode == "midcourse"
+    at = TEXT.splitlines().index("midcourse:") + 1
+    with pytest.raises(CaseError) as exc:
+        loads_case(TEXT.replace("law: minimum-fuel", "law: minimum-total-fuel"), "m.yaml")
+    assert str(exc.value).startswith(f"m.yaml:{at + 2}: midcourse.law: ") and "fixed-time-of-arrival" in str(exc.value)
+    with pytest.raises(CaseError) as exc:
+        loads_case(_text("fixed-target-energy").replace("  v_infinity: 1000 m/s", "  #"), "m.yaml")
+    assert str(exc.value) == (f"m.yaml:{at + 1}: midcourse.v_infinity: the fixed-target-energy law needs the "
+                              "approach's v-infinity (e.g. 620 m/s)")
+    with pytest.raises(CaseError) as exc:
+        loads_case(TEXT.replace("execution_time: 12 h", "execution_time: -1 h"), "m.yaml")
+    assert str(exc.value).startswith(f"m.yaml:{at + 1}: midcourse.execution_time: expected a value >= 0")
+
+
+@pytest.mark.parametrize("law", LAWS)
+def test_each_law_meets_its_constraints(solved, law):
+    res = solved[law]
+    assert res.status == "converged", res.message
+    b = res.block
+    psi, tol = np.abs(b["psi"]), np.array(b["tolerances"])
+    assert np.all(psi[:len(tol)] <= tol)
+    got = b["achieved"]
+    assert abs(got["b_t"] - got["desired_b_t"]) <= 1e3 and abs(got["b_r"] - got["desired_b_r"]) <= 1e3  # m
+    # the periapsis constraints behind the B-vector: within 1 km of B, 0.2 km and 0.005 deg here
+    assert abs(got["radius_at_closest_approach"] - R_P) < 500.0  # m
+    assert abs(got["inclination"] - INC) < math.radians(0.01)
+    third = {"fixed-time-of-arrival": ("flight_time", T_F, 10.0), "fixed-target-energy": ("v_infinity", V_INF, 0.1),
+             "variable-target-energy": ("excess", EXCESS, 0.1)}.get(law)
+    if third:
+        name, want, tol3 = third
+        assert abs(got[name] - want) <= tol3
+    unc = b["uncorrected"]  # the coast the correction was needed for: 1223 km at 22 deg
+    assert abs(unc["radius_at_closest_approach"] - R_P) > 1e6 and abs(unc["inclination"] - INC) > 1.0
+
+
+def test_minimum_fuel_is_normal_to_the_critical_direction_and_smallest(solved):
+    """MFG (l. 4787-4823): the correction lies in the critical plane and is the least that
+    meets B.T and B.R, so no larger than the laws with a third constraint (measured 32.14
+    against FTA 36.14, VTE 87.30 and FTE 94.34 m/s)."""
+    mfg = solved["minimum-fuel"].block
+    dv = np.array(mfg["dv"])
+    c = np.array(mfg["critical_direction"])
+    assert abs(np.linalg.norm(c) - 1.0) < 1e-12
+    assert abs(dv @ c) < 1e-9 * np.linalg.norm(dv)  # m/s
+    for law in LAWS[1:]:
+        assert mfg["dv_size"] <= solved[law].block["dv_size"]
+    assert abs(solved["fixed-time-of-arrival"].block["dv_along_critical"]) > 1.0  # FTA uses that direction
+
+
+def test_the_answer_flown_by_scipy_reaches_the_desired_orbit(solved):
+    """The case's coast with the MFG correction at 12 h, integrated by DOP853 (rtol 1e-12) with
+    the Earth's point mass and the Moon's direct and indirect terms from the jpl-de plugin."""
+    b = solved["minimum-fuel"].block
+    case = loads_case(TEXT, "m.yaml")
+    eph = default_registry().get("ephemerides", "jpl-de")(frame="icrf")
+    mu_e, mu_m = case.inputs["forces.point-mass.mu"], mu_of("moon")
+    t0 = case.inputs["epoch"]
+
+    def rhs(t, y):
+        m = np.asarray(eph.state("moon", "earth", t0 + t), float)[:3]
+        d = y[:3] - m
+        a = -mu_e * y[:3] / np.linalg.norm(y[:3]) ** 3 - mu_m * (d / np.linalg.norm(d) ** 3 + m / np.linalg.norm(m) ** 3)
+        return np.concatenate([y[3:], a])
+
+    def ca(t, y):
+        x = np.asarray(eph.state("moon", "earth", t0 + t), float)
+        return (y[:3] - x[:3]) @ (y[3:] - x[3:])
+    ca.terminal, ca.direction = True, 1
+    y0 = np.array([case.inputs[f"initial.{k}"] for k in ("x", "y", "z", "vx", "vy", "vz")])
+    leg = solve_ivp(rhs, (0.0, b["execution_time"]), y0, method="DOP853", rtol=1e-12, atol=1e-6)
+    y1 = leg.y[:, -1]
+    assert np.linalg.norm(y1[:3] - b["execution_state"][:3]) < 10.0  # m: the engine's execution state
+    y1[3:] += b["dv"]
+    sol = solve_ivp(rhs, (b["execution_time"], 6 * 86400.0), y1, method="DOP853", rtol=1e-12, atol=1e-6, events=ca)
+    t, y = sol.t_events[0][0], sol.y_events[0][0]
+    x = np.asarray(eph.state("moon", "earth", t0 + t), float)
+    d, w = y[:3] - x[:3], y[3:] - x[3:]
+    h = np.cross(d, w)
+    assert abs(np.linalg.norm(d) - b["achieved"]["radius_at_closest_approach"]) < 50.0  # m
+    assert abs(t - b["achieved"]["flight_time"]) < 1.0  # s
+    assert abs(np.linalg.norm(d) - R_P) < 1000.0 and abs(math.acos(h[2] / np.linalg.norm(h)) - INC) < 1e-3
+
+
+def test_jet_start_and_the_json_block(tmp_path):
+    """JET's patched-conic first guess (MCKLUG): measured 3.9 m/s from the FTA answer, which
+    then takes no more trials than from zero."""
+    path = tmp_path / "fta.yaml"
+    path.write_text(_text("fixed-time-of-arrival", jet=True))
+    out = tmp_path / "fta.json"
+    assert cli.main(["run", str(path), "--json", str(out), "--quiet"]) == 0
+    data = json.loads(out.read_text())
+    assert data["mode"] == "midcourse" and data["status"] == "converged"
+    b = data["midcourse"]
+    assert np.linalg.norm(np.array(b["jet"]["dv"]) - np.array(b["dv"])) < 10.0  # m/s
+    cold = run(loads_case(_text("fixed-time-of-arrival"), "m.yaml")).block
+    assert b["trials"] <= cold["trials"] and abs(b["dv_size"] - cold["dv_size"]) < 0.01  # m/s
+    assert b["history"][0]["dv"] == b["minimum_fuel_start"]["dv"]
+    # POST: the fuel by the rocket equation at ASPMC = 226 s, the burn time at the motor's flow
+    assert abs(b["fuel"] - b["mass"] * -math.expm1(-b["dv_size"] / (9.80665 * 226.0))) < 1e-9
+    assert abs(b["burn_time"] - b["fuel"] / 0.02204) < 1e-6  # s at constant flow
