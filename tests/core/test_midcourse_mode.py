@@ -137,3 +137,29 @@ def test_jet_start_and_the_json_block(tmp_path):
     # POST: the fuel by the rocket equation at ASPMC = 226 s, the burn time at the motor's flow
     assert abs(b["fuel"] - b["mass"] * -math.expm1(-b["dv_size"] / (9.80665 * 226.0))) < 1e-9
     assert abs(b["burn_time"] - b["fuel"] / 0.02204) < 1e-6  # s at constant flow
+
+
+def test_b_plane_constraints_bvd():
+    """IBTR 1 with Table I's BVD (B.T = B.R = 6000 km): MFG and FTA meet them within TOL."""
+    text = TEXT.replace("constraints: periapsis", "constraints: b-plane\n  b_t: 6000 km\n  b_r: 6000 km")
+    sizes = {}
+    for law in ("minimum-fuel", "fixed-time-of-arrival"):
+        res = run(loads_case(text.replace("law: minimum-fuel", f"law: {law}"), "m.yaml"))
+        assert res.status == "converged", res.message
+        got = res.block["achieved"]
+        assert abs(got["b_t"] - 6.0e6) <= 1e3 and abs(got["b_r"] - 6.0e6) <= 1e3  # m
+        sizes[law] = res.block["dv_size"]
+    assert sizes["minimum-fuel"] <= sizes["fixed-time-of-arrival"]  # measured 38.60 against 52.42 m/s
+
+
+def test_scan_over_execution_times():
+    """PROTO's scan (KTF = 0, JMC times DELTMC apart): every point meets the constraints and a
+    later correction costs more (measured 32.14, 38.44, 49.48, 70.87 m/s at 12, 24, 36, 48 h)."""
+    res = run(loads_case(TEXT.replace("  jet: false", "  jet: false\n  scan_count: 4\n  scan_step: 12 h"), "m.yaml"))
+    assert res.status == "converged", res.message
+    rows = res.block["scan"]
+    assert [r["execution_time"] for r in rows] == [43200.0, 86400.0, 129600.0, 172800.0]
+    assert all(r["converged"] and abs(r["achieved"]["radius_at_closest_approach"] - R_P) < 500.0 for r in rows)
+    sizes = [r["dv_size"] for r in rows]
+    assert all(b > a for a, b in zip(sizes, sizes[1:]))
+    assert rows[0]["dv_size"] == res.block["dv_size"]  # the block's correction is the first point's

@@ -30,7 +30,9 @@ time, the stretch 1.015 of l. 4155) instead of DV = 0.
 The block: the execution state, the first guess, each trial (DV, Psi), the correction
 (vector, size, critical direction of the last partials and the correction's part along
 it), the achieved and desired constraints, and POST's fuel and burn time (``isp``,
-``flow_rate``: :func:`workbench.finite_burn.burn_time`).
+``flow_rate``: :func:`workbench.finite_burn.burn_time`). ``scan_count`` > 1 scans the
+execution times ``execution_time`` + k ``scan_step`` (PROTO with KTF = 0), each solved from
+zero, listed under ``scan``; the block's own correction is the first time's.
 """
 
 from __future__ import annotations
@@ -45,7 +47,7 @@ from workbench.bplane import bplane
 from workbench.constants import BODIES, mu_of
 from workbench.plugin import IM, IR, IV, Key, Section
 
-from .common import fuel, result, vec
+from .common import G0, fuel, result, vec
 
 plugin_api = "1.0"
 
@@ -96,6 +98,8 @@ SECTION = Section("midcourse", "Midcourse guidance (MAESTRO mode 3)", (
     Key("staged", type="flag", default=True, doc="a three-constraint law starts from the minimum-fuel solution (its "
         "partials reused), as MINTF starts from MFG's"),
     Key("soi", unit="km", low=0.0, strict_low=True, default=6.6e7, doc="JET's patch radius about the target"),
+    Key("scan_count", type="whole", low=1, high=100, default=1, doc="JMC: execution times scanned (KTF = 0)"),
+    Key("scan_step", unit="s", low=0.0, strict_low=True, default=7200.0, doc="DELTMC: the step between them"),
     Key("isp", unit="s", low=0.0, strict_low=True, default=226.0, doc="ASPMC: the midcourse motor's Isp"),
     Key("flow_rate", unit="kg/s", low=0.0, strict_low=True, default=0.02204,
         doc="the midcourse motor's flow rate (Table I motor 1 at ignition), for the burn time"),
@@ -202,83 +206,112 @@ class MidcourseMode:
     def run(self, case, registry, observer=None, should_stop=None):
         t0 = time.perf_counter()
         spec = dict(case.sections["midcourse"])
-        law = spec["law"]
         try:
             coast = Coast(case, registry, spec)
-            y_exec = coast.execution_state()
-            nominal = coast.arrive(y_exec, np.zeros(3))
         except ValueError as exc:
             return result(case, "midcourse", "failed", f"midcourse: {exc}", t0, {})
-        if nominal is None:
-            return result(case, "midcourse", "failed", f"midcourse: the uncorrected flight does not reach closest "
-                          f"approach of {spec['target']} within the stage's duration", t0, {},
-                          trajectories=coast.flights)
-        mu_t = coast.mu_t
-        before = measures(spec, mu_t, *nominal)
-        if spec["flight_time"] is None:
-            spec["flight_time"] = before["flight_time"]
-        third = THIRD[law]
-        want3 = spec[third]
-
-        def psi(dv):
-            got = coast.arrive(y_exec, np.asarray(dv, float))
-            if got is None:
-                return np.full(3, math.nan)
-            m = measures(spec, mu_t, *got)
-            coast.last = m
-            return np.array([m["desired_b_t"] - m["b_t"], m["desired_b_r"] - m["b_r"], want3 - m[third]])
-
-        tolerances = [spec["tol_b_t"], spec["tol_b_r"]]
-        if law != "minimum-fuel":
-            tolerances.append({"flight_time": spec["tol_time"], "v_infinity": spec["tol_v_infinity"],
-                               "excess": spec["tol_excess"]}[third])
-        guess, first = np.zeros(3), None
-        if spec["jet"]:
-            t_abs_exec = coast.epoch + coast.t_exec
+        first_time = coast.t_exec
+        rows, block, statuses = [], None, []
+        for k in range(int(spec["scan_count"])):
+            if k and should_stop is not None and should_stop():
+                break
+            coast.t_exec = first_time + k * spec["scan_step"]
             try:
-                pre = pretarget.jet(coast.model.environment(coast.inputs).mu, y_exec[:3], y_exec[3:6], t_abs_exec,
-                                    coast.epoch + spec["flight_time"], coast.state_of_target, mu_t, spec["soi"],
-                                    spec["radius"], spec["inclination"], above=spec["above"], launch=coast.epoch,
-                                    time_factor=1.015)
-                guess = np.asarray(pre.dv, float)
-                first = {"dv": vec(guess), "size": float(np.linalg.norm(guess)), "iterations": pre.iterations}
-            except (ValueError, np.linalg.LinAlgError) as exc:
-                first = {"failed": str(exc)}
-        settings = dict(dink=spec["dink"], limit=spec["mclim"] * spec["dink"], trials=int(spec["nt"]),
-                        regenerate=int(spec["ngropt"]))
-        stage = None
-        if law != "minimum-fuel" and spec["staged"]:
-            pre_mfg = guidance.target(psi, guess, tolerances[:2], "minimum-fuel", **settings)
-            stage = {"converged": pre_mfg.converged, "dv": vec(pre_mfg.dv), "trials": pre_mfg.trials,
-                     "message": pre_mfg.message}
-            if pre_mfg.converged:
-                guess = pre_mfg.dv
-                settings["G0"] = pre_mfg.G
-        out = guidance.target(psi, guess, tolerances, law, **settings)
-        final = psi(out.dv)  # the state of the answer (the last evaluation may be a perturbation)
-        got = coast.last
-        size = float(np.linalg.norm(out.dv))
-        block = {
-            "law": law, "constraints": spec["constraints"], "target": spec["target"],
-            "execution_time": coast.t_exec, "execution_state": vec(y_exec[:6]), "mass": float(y_exec[6]),
-            "converged": out.converged, "message": out.message, "trials": out.trials,
-            "flights": coast.flights, "jet": first, "minimum_fuel_start": stage,
-            "dv": vec(out.dv), "dv_size": size,
-            "history": [{"trial": k, "dv": vec(d), "psi": vec(p)} for k, d, p in out.history],
-            "tolerances": vec(tolerances), "psi": vec(final),
-            "uncorrected": before, "achieved": got,
-            "desired": {"radius": spec["radius"], "inclination": spec["inclination"], "b_t": got["desired_b_t"],
-                        "b_r": got["desired_b_r"], third: want3},
-            "fuel": fuel(float(y_exec[6]), size, spec["isp"]),
-            "burn_time": finite_burn.burn_time(size, float(y_exec[6]), 9.80665 * spec["isp"], spec["flow_rate"]),
-            "units": "SI: m, m/s, s, kg, rad",
-        }
-        if out.G is not None:
-            c3 = guidance.critical_direction(out.G)
-            block["critical_direction"] = vec(c3)
-            block["dv_along_critical"] = float(out.dv @ c3)
-        status = "converged" if out.converged else "not-converged"
-        msg = (f"midcourse {law} at {coast.t_exec:g} s: |DV| {size:.4f} m/s, {out.message}; closest approach "
+                one = solve(coast, dict(spec))
+            except ValueError as exc:
+                if block is None:
+                    return result(case, "midcourse", "failed", f"midcourse: {exc}", t0, {}, trajectories=coast.flights)
+                rows.append({"execution_time": coast.t_exec, "converged": False, "message": str(exc)})
+                statuses.append(False)
+                continue
+            block = block or one
+            statuses.append(one["converged"])
+            rows.append({key: one[key] for key in ("execution_time", "converged", "message", "trials", "dv", "dv_size",
+                                                   "fuel", "burn_time")})
+            rows[-1]["achieved"] = {key: one["achieved"][key] for key in ("b_t", "b_r", "radius_at_closest_approach",
+                                                                         "inclination", "flight_time")}
+        if spec["scan_count"] > 1:
+            block["scan"] = rows
+        block["flights"] = coast.flights
+        got, size = block["achieved"], block["dv_size"]
+        status = "converged" if all(statuses) else "not-converged"
+        msg = (f"midcourse {spec['law']} at {first_time:g} s: |DV| {size:.4f} m/s, {block['message']}; closest approach "
                f"{got['radius_at_closest_approach'] / 1e3:.3f} km, inclination {math.degrees(got['inclination']):.4f} deg, "
                f"B.T {got['b_t'] / 1e3:.3f} km, B.R {got['b_r'] / 1e3:.3f} km")
+        if len(rows) > 1:
+            msg += "; scan: " + ", ".join(f"{r['execution_time'] / 3600:g} h {r.get('dv_size', math.nan):.3f} m/s"
+                                          + ("" if r["converged"] else " (not converged)") for r in rows)
         return result(case, "midcourse", status, msg, t0, block, trajectories=coast.flights)
+
+
+def solve(coast: Coast, spec: dict) -> dict:
+    """The midcourse correction at ``coast.t_exec`` for the law of ``spec`` (its block)."""
+    law = spec["law"]
+    y_exec = coast.execution_state()
+    nominal = coast.arrive(y_exec, np.zeros(3))
+    if nominal is None:
+        raise ValueError(f"the uncorrected flight does not reach closest approach of {spec['target']} within the "
+                         "stage's duration")
+    mu_t = coast.mu_t
+    before = measures(spec, mu_t, *nominal)
+    if spec["flight_time"] is None:
+        spec["flight_time"] = before["flight_time"]
+    third = THIRD[law]
+    want3 = spec[third]
+
+    def psi(dv):
+        got = coast.arrive(y_exec, np.asarray(dv, float))
+        if got is None:
+            return np.full(3, math.nan)
+        m = measures(spec, mu_t, *got)
+        coast.last = m
+        return np.array([m["desired_b_t"] - m["b_t"], m["desired_b_r"] - m["b_r"], want3 - m[third]])
+
+    tolerances = [spec["tol_b_t"], spec["tol_b_r"]]
+    if law != "minimum-fuel":
+        tolerances.append({"flight_time": spec["tol_time"], "v_infinity": spec["tol_v_infinity"],
+                           "excess": spec["tol_excess"]}[third])
+    guess, first = np.zeros(3), None
+    if spec["jet"]:
+        try:
+            pre = pretarget.jet(coast.model.environment(coast.inputs).mu, y_exec[:3], y_exec[3:6],
+                                coast.epoch + coast.t_exec, coast.epoch + spec["flight_time"], coast.state_of_target,
+                                mu_t, spec["soi"], spec["radius"], spec["inclination"], above=spec["above"],
+                                launch=coast.epoch, time_factor=1.015)
+            guess = np.asarray(pre.dv, float)
+            first = {"dv": vec(guess), "size": float(np.linalg.norm(guess)), "iterations": pre.iterations}
+        except (ValueError, np.linalg.LinAlgError) as exc:
+            first = {"failed": str(exc)}
+    settings = dict(dink=spec["dink"], limit=spec["mclim"] * spec["dink"], trials=int(spec["nt"]),
+                    regenerate=int(spec["ngropt"]))
+    stage = None
+    if law != "minimum-fuel" and spec["staged"]:
+        pre_mfg = guidance.target(psi, guess, tolerances[:2], "minimum-fuel", **settings)
+        stage = {"converged": pre_mfg.converged, "dv": vec(pre_mfg.dv), "trials": pre_mfg.trials,
+                 "message": pre_mfg.message}
+        if pre_mfg.converged:
+            guess = pre_mfg.dv
+            settings["G0"] = pre_mfg.G
+    out = guidance.target(psi, guess, tolerances, law, **settings)
+    final = psi(out.dv)  # the state of the answer (the last evaluation may be a perturbation)
+    got = coast.last
+    size = float(np.linalg.norm(out.dv))
+    mass = float(y_exec[6])
+    block = {
+        "law": law, "constraints": spec["constraints"], "target": spec["target"],
+        "execution_time": coast.t_exec, "execution_state": vec(y_exec[:6]), "mass": mass,
+        "converged": out.converged, "message": out.message, "trials": out.trials,
+        "jet": first, "minimum_fuel_start": stage, "dv": vec(out.dv), "dv_size": size,
+        "history": [{"trial": k, "dv": vec(d), "psi": vec(p)} for k, d, p in out.history],
+        "tolerances": vec(tolerances), "psi": vec(final), "uncorrected": before, "achieved": got,
+        "desired": {"radius": spec["radius"], "inclination": spec["inclination"], "b_t": got["desired_b_t"],
+                    "b_r": got["desired_b_r"], third: want3},
+        "fuel": fuel(mass, size, spec["isp"]),
+        "burn_time": finite_burn.burn_time(size, mass, G0 * spec["isp"], spec["flow_rate"]),
+        "units": "SI: m, m/s, s, kg, rad",
+    }
+    if out.G is not None:
+        c3 = guidance.critical_direction(out.G)
+        block["critical_direction"] = vec(c3)
+        block["dv_along_critical"] = float(out.dv @ c3)
+    return block
