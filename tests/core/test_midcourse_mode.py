@@ -163,3 +163,23 @@ def test_scan_over_execution_times():
     sizes = [r["dv_size"] for r in rows]
     assert all(b > a for a, b in zip(sizes, sizes[1:]))
     assert rows[0]["dv_size"] == res.block["dv_size"]  # the block's correction is the first point's
+
+
+def test_mars_arrival_b_plane_targeting():
+    """The mode about another central body and target (cases/maestro/mars_arrival_bplane.yaml:
+    the Sun and DE421's Mars): MFG and FTA (to the uncorrected arrival time) meet B.T = 8000 km,
+    B.R = 4000 km within 1 km; the achieved hyperbola satisfies |B|^2 = r_p^2 + 2 mu r_p /
+    v_inf^2 (the asymptote's miss distance, from the energy and the angular momentum)."""
+    text = (Path(__file__).resolve().parents[2] / "cases" / "maestro" / "mars_arrival_bplane.yaml").read_text()
+    sizes = {}
+    for law in ("minimum-fuel", "fixed-time-of-arrival"):
+        res = run(loads_case(text.replace("law: minimum-fuel", f"law: {law}"), "mars.yaml"))
+        assert res.status == "converged", res.message
+        b = res.block
+        got = b["achieved"]
+        assert abs(got["b_t"] - 8.0e6) <= 1e3 and abs(got["b_r"] - 4.0e6) <= 1e3  # m
+        r_p, v = got["radius_at_closest_approach"], got["v_infinity"]
+        assert abs(math.hypot(got["b_t"], got["b_r"]) - math.sqrt(r_p**2 + 2 * mu_of("mars") * r_p / v**2)) < 100.0
+        assert b["uncorrected"]["radius_at_closest_approach"] < 3.4e6  # m: it would hit Mars (radius 3390 km)
+        sizes[law] = b["dv_size"]
+    assert sizes["minimum-fuel"] <= sizes["fixed-time-of-arrival"]  # m/s
