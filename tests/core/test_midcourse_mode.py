@@ -86,38 +86,83 @@ def test_minimum_fuel_is_normal_to_the_critical_direction_and_smallest(solved):
     assert abs(solved["fixed-time-of-arrival"].block["dv_along_critical"]) > 1.0  # FTA uses that direction
 
 
-def test_the_answer_flown_by_scipy_reaches_the_desired_orbit(solved):
-    """The case's coast with the MFG correction at 12 h, integrated by DOP853 (rtol 1e-12) with
-    the Earth's point mass and the Moon's direct and indirect terms from the jpl-de plugin."""
-    b = solved["minimum-fuel"].block
-    case = loads_case(TEXT, "m.yaml")
-    eph = default_registry().get("ephemerides", "jpl-de")(frame="icrf")
-    mu_e, mu_m = case.inputs["forces.point-mass.mu"], mu_of("moon")
-    t0 = case.inputs["epoch"]
+class Scipy:
+    """The case's force model written out for scipy's DOP853 (rtol 1e-12): the Earth's point
+    mass and the Moon's direct and indirect terms, the Moon from the jpl-de plugin; an optional
+    thrust of exhaust speed c and flow mdot along u."""
 
-    def rhs(t, y):
-        m = np.asarray(eph.state("moon", "earth", t0 + t), float)[:3]
+    def __init__(self):
+        self.case = loads_case(TEXT, "m.yaml")
+        self.eph = default_registry().get("ephemerides", "jpl-de")(frame="icrf")
+        self.mu_e, self.mu_m = self.case.inputs["forces.point-mass.mu"], mu_of("moon")
+        self.t0 = self.case.inputs["epoch"]
+
+    def moon(self, t):
+        return np.asarray(self.eph.state("moon", "earth", self.t0 + t), float)
+
+    def rhs(self, t, y, thrust=None):
+        m = self.moon(t)[:3]
         d = y[:3] - m
-        a = -mu_e * y[:3] / np.linalg.norm(y[:3]) ** 3 - mu_m * (d / np.linalg.norm(d) ** 3 + m / np.linalg.norm(m) ** 3)
-        return np.concatenate([y[3:], a])
+        a = -self.mu_e * y[:3] / np.linalg.norm(y[:3]) ** 3 - self.mu_m * (d / np.linalg.norm(d) ** 3
+                                                                          + m / np.linalg.norm(m) ** 3)
+        if thrust is None:
+            return np.concatenate([y[3:6], a, [0.0]])
+        u, c, mdot = thrust
+        return np.concatenate([y[3:6], a + c * mdot / y[6] * u, [-mdot]])
 
-    def ca(t, y):
-        x = np.asarray(eph.state("moon", "earth", t0 + t), float)
-        return (y[:3] - x[:3]) @ (y[3:] - x[3:])
-    ca.terminal, ca.direction = True, 1
-    y0 = np.array([case.inputs[f"initial.{k}"] for k in ("x", "y", "z", "vx", "vy", "vz")])
-    leg = solve_ivp(rhs, (0.0, b["execution_time"]), y0, method="DOP853", rtol=1e-12, atol=1e-6)
-    y1 = leg.y[:, -1]
+    def fly(self, t1, t2, y, thrust=None):
+        sol = solve_ivp(self.rhs, (t1, t2), y, method="DOP853", rtol=1e-12, atol=1e-6, args=(thrust,))
+        return sol.y[:, -1]
+
+    def closest(self, t1, y):
+        """(distance, inclination, time) at closest approach of the Moon."""
+        def ca(t, y, _):
+            x = self.moon(t)
+            return (y[:3] - x[:3]) @ (y[3:6] - x[3:])
+        ca.terminal, ca.direction = True, 1
+        sol = solve_ivp(self.rhs, (t1, 6 * 86400.0), y, method="DOP853", rtol=1e-12, atol=1e-6, events=ca,
+                        args=(None,))
+        t, y = sol.t_events[0][0], sol.y_events[0][0]
+        x = self.moon(t)
+        d, w = y[:3] - x[:3], y[3:6] - x[3:]
+        h = np.cross(d, w)
+        return np.linalg.norm(d), math.acos(h[2] / np.linalg.norm(h)), t
+
+
+def test_the_answer_flown_by_scipy_reaches_the_desired_orbit(solved):
+    """The case's coast with the MFG correction at 12 h, flown again by scipy."""
+    b = solved["minimum-fuel"].block
+    sp = Scipy()
+    y0 = np.array([sp.case.inputs[f"initial.{k}"] for k in ("x", "y", "z", "vx", "vy", "vz")] + [331.4])
+    y1 = sp.fly(0.0, b["execution_time"], y0)
     assert np.linalg.norm(y1[:3] - b["execution_state"][:3]) < 10.0  # m: the engine's execution state
-    y1[3:] += b["dv"]
-    sol = solve_ivp(rhs, (b["execution_time"], 6 * 86400.0), y1, method="DOP853", rtol=1e-12, atol=1e-6, events=ca)
-    t, y = sol.t_events[0][0], sol.y_events[0][0]
-    x = np.asarray(eph.state("moon", "earth", t0 + t), float)
-    d, w = y[:3] - x[:3], y[3:] - x[3:]
-    h = np.cross(d, w)
-    assert abs(np.linalg.norm(d) - b["achieved"]["radius_at_closest_approach"]) < 50.0  # m
+    y1[3:6] += b["dv"]
+    r, inc, t = sp.closest(b["execution_time"], y1)
+    assert abs(r - b["achieved"]["radius_at_closest_approach"]) < 50.0  # m
     assert abs(t - b["achieved"]["flight_time"]) < 1.0  # s
-    assert abs(np.linalg.norm(d) - R_P) < 1000.0 and abs(math.acos(h[2] / np.linalg.norm(h)) - INC) < 1e-3
+    assert abs(r - R_P) < 1000.0 and abs(inc - INC) < 1e-3
+
+
+def test_verification_with_the_finite_burn():
+    """Mode 5's check: the MFG correction burnt over 216.5 s (4.77 kg at Table I's 0.02204 kg/s,
+    ASPMC 226 s) centred on the execution time moves closest approach by metres (measured:
+    B.T +9.2 m, r_ca -3.5 m; ten times less for a ten times shorter burn); the same burn
+    integrated by scipy with the thrust along DV lands 0.06 m from the closed form's."""
+    res = run(loads_case(TEXT.replace("  jet: false", "  jet: false\n  verify: true"), "m.yaml"))
+    assert res.status == "converged", res.message
+    b = res.block
+    v = b["verification"]
+    assert abs(v["burn_time"] - b["fuel"] / 0.02204) < 1e-6 and abs(v["ignition_time"] - (43200.0 - v["burn_time"] / 2)) < 1e-9
+    assert abs(v["shift"]["b_t"]) < 50.0 and abs(v["shift"]["radius_at_closest_approach"]) < 20.0  # m
+    assert abs(v["shift"]["flight_time"]) < 0.1  # s
+    sp = Scipy()
+    y_ig = np.concatenate([v["ignition_state"], [331.4]])
+    dv = np.array(b["dv"])
+    y_bo = sp.fly(v["ignition_time"], v["burnout_time"], y_ig, (dv / np.linalg.norm(dv), 9.80665 * 226.0, 0.02204))
+    assert abs(y_bo[6] - v["mass_at_burnout"]) < 1e-9  # kg
+    r, inc, t = sp.closest(v["burnout_time"], y_bo)
+    assert abs(r - v["achieved"]["radius_at_closest_approach"]) < 2.0  # m
+    assert abs(t - v["achieved"]["flight_time"]) < 0.1  # s
 
 
 def test_jet_start_and_the_json_block(tmp_path):
@@ -182,4 +227,4 @@ def test_mars_arrival_b_plane_targeting():
         assert abs(math.hypot(got["b_t"], got["b_r"]) - math.sqrt(r_p**2 + 2 * mu_of("mars") * r_p / v**2)) < 100.0
         assert b["uncorrected"]["radius_at_closest_approach"] < 3.4e6  # m: it would hit Mars (radius 3390 km)
         sizes[law] = b["dv_size"]
-    assert sizes["minimum-fuel"] <= sizes["fixed-time-of-arrival"]  # m/s
+    assert sizes["minimum-fuel"] <= sizes["fixed-time-of-arrival"]  # m/s: measured 0.61 against 4.97

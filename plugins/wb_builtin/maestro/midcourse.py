@@ -98,6 +98,8 @@ SECTION = Section("midcourse", "Midcourse guidance (MAESTRO mode 3)", (
     Key("staged", type="flag", default=True, doc="a three-constraint law starts from the minimum-fuel solution (its "
         "partials reused), as MINTF starts from MFG's"),
     Key("soi", unit="km", low=0.0, strict_low=True, default=6.6e7, doc="JET's patch radius about the target"),
+    Key("verify", type="flag", default=False, doc="mode 5: fly the solution with the burn of finite length "
+        "(MCBURN's closed form), centred on the execution time"),
     Key("scan_count", type="whole", low=1, high=100, default=1, doc="JMC: execution times scanned (KTF = 0)"),
     Key("scan_step", unit="s", low=0.0, strict_low=True, default=7200.0, doc="DELTMC: the step between them"),
     Key("isp", unit="s", low=0.0, strict_low=True, default=226.0, doc="ASPMC: the midcourse motor's Isp"),
@@ -142,25 +144,33 @@ class Coast:
 
     def execution_state(self):
         """The state (r, v, m) at the execution time, flown from the case's start."""
-        start = self.model.initial_state(self.inputs)
-        y0 = np.concatenate([start[IR:IR + 3], start[IV:IV + 3], [start[IM]]])
-        if self.t_exec == 0.0:
-            return y0
-        f = self.fly(0.0, y0, self.t_exec)
-        if not f.ok or f.event_times("closest-approach").size or abs(f.final_t - self.t_exec) > 1e-6:
-            raise ValueError(f"the flight to the execution time {self.t_exec:g} s did not reach it: {f.message}")
+        return self.state_at(self.t_exec)
+
+    def state_at(self, t: float, y=None, t_from: float = 0.0):
+        """The state (r, v, m) at ``t`` (s from the case's start), flown from the case's start
+        or from ``y`` at ``t_from``."""
+        if y is None:
+            start = self.model.initial_state(self.inputs)
+            y = np.concatenate([start[IR:IR + 3], start[IV:IV + 3], [start[IM]]])
+        if t == t_from:
+            return np.array(y, float)
+        f = self.fly(t_from, y, t - t_from)
+        if not f.ok or len(f.event_times("closest-approach")) or abs(f.final_t - (t - t_from)) > 1e-6:
+            raise ValueError(f"the flight to {t:g} s did not reach it: {f.message}")
         y = f.final_y
         return np.concatenate([y[IR:IR + 3], y[IV:IV + 3], [y[IM]]])
 
-    def arrive(self, y_exec, dv):
+    def arrive(self, y_exec, dv, t_from: float | None = None):
         """The target-relative state and time (from the case's start) at closest approach
-        after the impulse ``dv``; None when the flight does not get there."""
-        y = y_exec.copy()
+        after the impulse ``dv`` at ``t_from`` (default the execution time); None when the
+        flight does not get there."""
+        t_from = self.t_exec if t_from is None else t_from
+        y = np.array(y_exec, float)
         y[3:6] += dv
-        f = self.fly(self.t_exec, y, self.duration - self.t_exec)
+        f = self.fly(t_from, y, self.duration - t_from)
         if not f.ok or not len(f.event_times("closest-approach")):
             return None
-        t = self.t_exec + f.final_t
+        t = t_from + f.final_t
         xb = self.model.body_state(self.target, self.central, self.epoch + t)
         return f.final_y[IR:IR + 3] - xb[:3], f.final_y[IV:IV + 3] - xb[3:], t
 
@@ -314,4 +324,32 @@ def solve(coast: Coast, spec: dict) -> dict:
         c3 = guidance.critical_direction(out.G)
         block["critical_direction"] = vec(c3)
         block["dv_along_critical"] = float(out.dv @ c3)
+    if spec["verify"] and size > 0.0:
+        block["verification"] = verify(coast, spec, out.dv, block["burn_time"], got)
     return block
+
+
+def verify(coast: Coast, spec: dict, dv, t_b: float, impulsive: dict) -> dict:
+    """Mode 5's check of a guidance solution with the burn of finite length: ignition half
+    the burn before the execution time, the case's coast over the burn with MCBURN's
+    closed-form increments (dV, dR and the first-order gravity correction, eqs. (13)-(23),
+    :mod:`workbench.finite_burn`) added at burnout, then the flight to closest approach."""
+    t_ig = coast.t_exec - 0.5 * t_b
+    if t_ig < 0.0:
+        raise ValueError(f"verification: the burn of {t_b:.6g} s centred on {coast.t_exec:g} s starts before the case")
+    y_ig = coast.state_at(t_ig)
+    y_bo = coast.state_at(t_ig + t_b, y_ig, t_ig)
+    inc = finite_burn.increments(dv, t_b, float(y_ig[6]), G0 * spec["isp"], spec["flow_rate"])
+    mu = coast.model.environment(coast.inputs).mu
+    post = y_bo.copy()
+    post[:3] += inc.dr
+    post[6] = inc.mass_final
+    got = coast.arrive(post, inc.dv + finite_burn.gravity_correction(mu, y_bo[:3], inc.dr_integral), t_ig + t_b)
+    if got is None:
+        raise ValueError("verification: the flight after the finite burn does not reach closest approach")
+    m = measures(spec, coast.mu_t, *got)
+    return {"ignition_time": t_ig, "burnout_time": t_ig + t_b, "burn_time": t_b, "ignition_state": vec(y_ig[:6]),
+            "mass_at_burnout": inc.mass_final, "achieved": m,
+            "shift": {k: m[k] - impulsive[k] for k in ("b_t", "b_r", "radius_at_closest_approach", "inclination",
+                                                       "flight_time")},
+            "model": "MCBURN closed form between the case's coasts"}
