@@ -128,9 +128,9 @@ def test_a_plugin_section_input_can_be_swept():
 
 def test_an_unknown_top_level_key_lists_the_installed_sections():
     with pytest.raises(CaseError) as exc:
-        loads_case(EXAMPLE1 + "midcourse: {}\n", "x.yaml")
+        loads_case(EXAMPLE1 + "no_such_section: {}\n", "x.yaml")  # (midcourse is a mode's section now)
     message = str(exc.value)
-    assert "unknown key 'midcourse' (allowed: schema, name, description, reference, mode, epoch, model, " \
+    assert "unknown key 'no_such_section' (allowed: schema, name, description, reference, mode, epoch, model, " \
            "vehicle, initial_state, costates, events, level1, level2, sweep, output" in message
 
 
