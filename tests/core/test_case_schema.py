@@ -139,7 +139,9 @@ def test_a_mode_is_chosen_by_name_and_checked():
         loads_case(EXAMPLE1 + "mode: nowhere\n", "x.yaml")
     message = str(exc.value)
     assert message.startswith(f"x.yaml:{EXAMPLE1.count(chr(10)) + 1}: mode: expected an installed analysis mode (")
-    assert "level1, level2, sweep, trajectory" in message and message.endswith("), got 'nowhere'")
+    listed = message[message.index("(") + 1:message.rindex(")")].split(", ")
+    assert listed == sorted(listed) and {"level1", "level2", "sweep", "trajectory"} <= set(listed)
+    assert message.endswith("), got 'nowhere'")
     case = loads_case(EXAMPLE1 + "mode: level1\n", "x.yaml")
     assert case.mode == "level1" == case.structure
     with pytest.raises(CaseError, match=r"mode: the trajectory mode does not apply to this case \(this case's "
