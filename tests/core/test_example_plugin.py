@@ -72,7 +72,9 @@ def test_the_section_chooses_the_mode_and_is_validated_from_its_declaration(inst
     assert str(exc.value) == f"leo.yaml:{at + 1}: eclipses.limit: expected a value > 0 s, got '-1 min'"
     with pytest.raises(CaseError) as exc:  # an unknown top-level key lists the installed sections
         loads_case(text.replace("eclipses:\n", "eclipse:\n"), "leo.yaml")
-    assert "unknown key 'eclipse'" in str(exc.value) and ", output, eclipses)" in str(exc.value)
+    message = str(exc.value)
+    listed = message[message.index("(allowed: ") + 10:message.rindex(")")].split(", ")
+    assert "unknown key 'eclipse'" in message and "eclipses" in listed[listed.index("output") + 1:]
 
 
 def test_umbra_passages_last_as_the_cylinder_geometry_says(result):
