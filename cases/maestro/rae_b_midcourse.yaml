@@ -41,7 +41,7 @@ initial_state:
 
 midcourse:
   execution_time: 12 h     # TMC
-  law: minimum-fuel        # KGLAW 1; fixed-time-of-arrival, fixed-target-energy, variable-target-energy
+  law: minimum-fuel        # KGLAW 1; fixed-time-of-arrival, fixed-target-energy, variable-target-energy, minimum-total-fuel
   constraints: periapsis   # IBTR 2: r_p and inclination
   target: moon
   radius: 2838 km          # PSID(1)

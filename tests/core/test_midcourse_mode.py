@@ -40,7 +40,7 @@ def test_the_section_is_validated():
     assert loads_case(TEXT, "m.yaml").mode == "midcourse"
     at = TEXT.splitlines().index("midcourse:") + 1
     with pytest.raises(CaseError) as exc:
-        loads_case(TEXT.replace("law: minimum-fuel", "law: minimum-total-fuel"), "m.yaml")
+        loads_case(TEXT.replace("law: minimum-fuel", "law: minimum-time"), "m.yaml")
     assert str(exc.value).startswith(f"m.yaml:{at + 2}: midcourse.law: ") and "fixed-time-of-arrival" in str(exc.value)
     with pytest.raises(CaseError) as exc:
         loads_case(_text("fixed-target-energy").replace("  v_infinity: 1000 m/s", "  #"), "m.yaml")
@@ -228,3 +228,25 @@ def test_mars_arrival_b_plane_targeting():
         assert b["uncorrected"]["radius_at_closest_approach"] < 3.4e6  # m: it would hit Mars (radius 3390 km)
         sizes[law] = b["dv_size"]
     assert sizes["minimum-fuel"] <= sizes["fixed-time-of-arrival"]  # m/s: measured 0.61 against 4.97
+
+
+def test_minimum_total_fuel_is_no_worse_than_mfg_or_fta(solved):
+    """MTF (MINTF): FTA inside a search of the flight time for the least total correction fuel
+    (the midcourse fuel and POST's trim fuel after RETDV's retro at closest approach). Measured:
+    22.22 kg at 73.84 h against MFG's 22.82 kg and FTA's 24.19 kg (at 72 h)."""
+    res = run(loads_case(_text("minimum-total-fuel"), "m.yaml"))
+    assert res.status == "converged", res.message
+    b = res.block
+    total = b["post"]["total_fuel"]
+    assert total <= solved["minimum-fuel"].block["post"]["total_fuel"]
+    assert total <= solved["fixed-time-of-arrival"].block["post"]["total_fuel"]
+    assert abs(total - min(p["total_fuel"] for p in b["mintf"])) < 1e-12
+    times = [p["flight_time"] for p in b["mintf"]]
+    assert b["mintf"][0]["law"] == "minimum-fuel" and abs(times[1] - times[0] - 1800.0) < 10.0  # s: MINTF's step
+    got = b["achieved"]
+    assert abs(got["radius_at_closest_approach"] - R_P) < 500.0 and abs(got["inclination"] - INC) < math.radians(0.01)
+    p = b["post"]  # the budget: RETDV after the midcourse burn, the trim from the rocket equation
+    m_f = 331.4 * math.exp(-b["dv_size"] / (9.80665 * 226.0))
+    assert abs(p["retro_dv"] - 9.80665 * 282.5 * math.log(m_f / (m_f - 71.1))) < 1e-9  # m/s
+    assert abs(p["trim_fuel"] - (m_f - 71.1) * -math.expm1(-p["trim_dv"] / (9.80665 * 226.0))) < 1e-9  # kg
+    assert abs(p["total_fuel"] - p["midcourse_fuel"] - p["trim_fuel"]) < 1e-12

@@ -17,7 +17,9 @@ partials regenerated on the first ``ngropt``) for the law ``law``:
 * ``fixed-target-energy`` (FTE): B.T, B.R and the approach's v-infinity ``v_infinity``;
 * ``variable-target-energy`` (VTE): B.T, B.R and the circular excess v_p - sqrt(mu / r_p)
   at closest approach, the retro speed ``excess`` (a retro of that Delta-v at periapsis
-  leaves the circle of radius r_p: the target energy follows the periapsis).
+  leaves the circle of radius r_p: the target energy follows the periapsis);
+* ``minimum-total-fuel`` (MTF): FTA inside MINTF's search of the flight time for the least
+  total correction fuel (:func:`minimum_total_fuel`).
 
 ``constraints: b-plane`` targets (``b_t``, ``b_r``) (IBTR 1); ``constraints: periapsis``
 (IBTR 2) the periapsis radius ``radius`` and inclination ``inclination``: as in MDCORS the
@@ -30,7 +32,8 @@ time, the stretch 1.015 of l. 4155) instead of DV = 0.
 The block: the execution state, the first guess, each trial (DV, Psi), the correction
 (vector, size, critical direction of the last partials and the correction's part along
 it), the achieved and desired constraints, and POST's fuel and burn time (``isp``,
-``flow_rate``: :func:`workbench.finite_burn.burn_time`). ``scan_count`` > 1 scans the
+``flow_rate``: :func:`workbench.finite_burn.burn_time`) and fuel budget (:func:`post`: the
+retro of ``retro_fuel`` at closest approach, the trim to ``radius`` and ``inclination``). ``scan_count`` > 1 scans the
 execution times ``execution_time`` + k ``scan_step`` (PROTO with KTF = 0), each solved from
 zero, listed under ``scan``; the block's own correction is the first time's.
 """
@@ -42,7 +45,7 @@ import time
 
 import numpy as np
 
-from workbench import finite_burn, guidance, pretarget
+from workbench import finite_burn, guidance, pretarget, retro, trim
 from workbench.bplane import bplane
 from workbench.constants import BODIES, mu_of
 from workbench.plugin import IM, IR, IV, Key, Section
@@ -51,9 +54,10 @@ from .common import G0, fuel, result, vec
 
 plugin_api = "1.0"
 
-LAWS = ("minimum-fuel", "fixed-time-of-arrival", "fixed-target-energy", "variable-target-energy")
+LAWS = ("minimum-fuel", "fixed-time-of-arrival", "fixed-target-energy", "variable-target-energy",
+        "minimum-total-fuel")
 THIRD = {"fixed-time-of-arrival": "flight_time", "fixed-target-energy": "v_infinity",
-         "variable-target-energy": "excess", "minimum-fuel": "flight_time"}
+         "variable-target-energy": "excess", "minimum-fuel": "flight_time", "minimum-total-fuel": "flight_time"}
 
 
 def _check(values, fail):
@@ -100,6 +104,11 @@ SECTION = Section("midcourse", "Midcourse guidance (MAESTRO mode 3)", (
     Key("soi", unit="km", low=0.0, strict_low=True, default=6.6e7, doc="JET's patch radius about the target"),
     Key("verify", type="flag", default=False, doc="mode 5: fly the solution with the burn of finite length "
         "(MCBURN's closed form), centred on the execution time"),
+    Key("retro_fuel", unit="kg", low=0.0, strict_low=True, default=71.1, doc="WRETRO: the retro fuel (POST, MTF)"),
+    Key("isp_retro", unit="s", low=0.0, strict_low=True, default=282.5, doc="ASPR: the retro motor's Isp"),
+    Key("drop", unit="kg", low=0.0, default=0.0, doc="WDROP: mass dropped after the retro"),
+    Key("mintf_step", unit="s", low=0.0, strict_low=True, default=1800.0,
+        doc="MINTF's step of the flight time (minimum-total-fuel)"),
     Key("scan_count", type="whole", low=1, high=100, default=1, doc="JMC: execution times scanned (KTF = 0)"),
     Key("scan_step", unit="s", low=0.0, strict_low=True, default=7200.0, doc="DELTMC: the step between them"),
     Key("isp", unit="s", low=0.0, strict_low=True, default=226.0, doc="ASPMC: the midcourse motor's Isp"),
@@ -130,7 +139,7 @@ class Coast:
         self.duration = float(self.inputs["stage[1].duration"])
         self.t_exec = float(self.inputs.get("midcourse.execution_time", spec["execution_time"]))
         self.flights = 0
-        self.last = None
+        self.last = self.last_state = None
 
     def fly(self, t_start: float, y, duration: float):
         inputs = dict(self.inputs)
@@ -206,7 +215,7 @@ class MidcourseMode:
     """MAESTRO mode 3 on the case's coast."""
 
     description = ("midcourse guidance (MAESTRO mode 3): the correction at the execution time meeting the "
-                   "B-plane constraints at closest approach, by MFG, FTA, FTE or VTE with secant partials")
+                   "B-plane constraints at closest approach, by MFG, FTA, FTE, VTE or MTF with secant partials")
     options = ()
     section = SECTION
 
@@ -254,9 +263,12 @@ class MidcourseMode:
         return result(case, "midcourse", status, msg, t0, block, trajectories=coast.flights)
 
 
-def solve(coast: Coast, spec: dict) -> dict:
-    """The midcourse correction at ``coast.t_exec`` for the law of ``spec`` (its block)."""
+def solve(coast: Coast, spec: dict, start=None) -> dict:
+    """The midcourse correction at ``coast.t_exec`` for the law of ``spec`` (its block);
+    ``start`` (DV, partials) replaces the first guess and the staged MFG start."""
     law = spec["law"]
+    if law == "minimum-total-fuel":
+        return minimum_total_fuel(coast, spec)
     y_exec = coast.execution_state()
     nominal = coast.arrive(y_exec, np.zeros(3))
     if nominal is None:
@@ -274,7 +286,7 @@ def solve(coast: Coast, spec: dict) -> dict:
         if got is None:
             return np.full(3, math.nan)
         m = measures(spec, mu_t, *got)
-        coast.last = m
+        coast.last, coast.last_state = m, got
         return np.array([m["desired_b_t"] - m["b_t"], m["desired_b_r"] - m["b_r"], want3 - m[third]])
 
     tolerances = [spec["tol_b_t"], spec["tol_b_r"]]
@@ -295,7 +307,9 @@ def solve(coast: Coast, spec: dict) -> dict:
     settings = dict(dink=spec["dink"], limit=spec["mclim"] * spec["dink"], trials=int(spec["nt"]),
                     regenerate=int(spec["ngropt"]))
     stage = None
-    if law != "minimum-fuel" and spec["staged"]:
+    if start is not None:
+        guess, settings["G0"] = np.asarray(start[0], float), start[1]
+    elif law != "minimum-fuel" and spec["staged"]:
         pre_mfg = guidance.target(psi, guess, tolerances[:2], "minimum-fuel", **settings)
         stage = {"converged": pre_mfg.converged, "dv": vec(pre_mfg.dv), "trials": pre_mfg.trials,
                  "message": pre_mfg.message}
@@ -318,8 +332,10 @@ def solve(coast: Coast, spec: dict) -> dict:
                     "b_r": got["desired_b_r"], third: want3},
         "fuel": fuel(mass, size, spec["isp"]),
         "burn_time": finite_burn.burn_time(size, mass, G0 * spec["isp"], spec["flow_rate"]),
+        "post": post(spec, coast.mu_t, *coast.last_state[:2], mass, size),
         "units": "SI: m, m/s, s, kg, rad",
     }
+    block["partials"] = None if out.G is None else [vec(row) for row in out.G]
     if out.G is not None:
         c3 = guidance.critical_direction(out.G)
         block["critical_direction"] = vec(c3)
@@ -327,6 +343,80 @@ def solve(coast: Coast, spec: dict) -> dict:
     if spec["verify"] and size > 0.0:
         block["verification"] = verify(coast, spec, out.dv, block["burn_time"], got)
     return block
+
+
+def post(spec: dict, mu_t: float, rel, v_rel, mass: float, dv: float) -> dict:
+    """POST's fuel budget (l. 6623-6645): the midcourse fuel, RETDV's retro Delta-v from the
+    retro fuel (l. 7050-7082) fired at closest approach against the velocity, the post-retro
+    orbit and TRIM's Hohmann trim to the circle of ``radius`` and ``inclination``; the total
+    correction fuel is the midcourse fuel and the trim fuel."""
+    mc = fuel(mass, dv, spec["isp"])
+    try:
+        retro_dv, _, after = retro.retro_dv(dv, mass, spec["isp"], spec["isp_retro"], spec["retro_fuel"])
+    except ValueError as exc:
+        return {"midcourse_fuel": mc, "retro": str(exc), "total_fuel": math.inf}
+    v = np.asarray(v_rel, float)
+    o = retro.orbit_of(mu_t, rel, v * (1.0 - retro_dv / float(np.linalg.norm(v))))
+    if o.captured:
+        trim_dv = trim.hohmann(mu_t, o.p, o.e, o.inc, o.argp, spec["radius"], spec["inclination"]).total
+    else:
+        trim_dv = math.inf
+    left = after - spec["drop"]
+    trim_fuel = fuel(left, trim_dv, spec["isp"])
+    return {"midcourse_fuel": mc, "retro_dv": retro_dv, "mass_after_retro": after, "captured": o.captured,
+            "orbit": {"a": o.a, "e": o.e, "inclination": o.inc, "periapsis": o.r_p,
+                      "apoapsis": o.r_a if math.isfinite(o.r_a) else None},
+            "trim_dv": trim_dv if math.isfinite(trim_dv) else None,
+            "trim_fuel": trim_fuel if math.isfinite(trim_fuel) else None, "total_fuel": mc + trim_fuel}
+
+
+def minimum_total_fuel(coast: Coast, spec: dict) -> dict:
+    """MTF (MINTF, l. 4855-4859, 4868-4907): FTA solved inside a search of the flight time
+    for the least total correction fuel (POST's midcourse and trim fuel), from the MFG
+    solution's flight time in steps of ``mintf_step`` until the total rises, then the
+    minimum of the parabola through the three points about the least, solved by FTA; the
+    answer is the best point solved."""
+    base = solve(coast, dict(spec, law="minimum-fuel"))
+    points = [base]
+
+    def total(block):
+        return block["post"]["total_fuel"] if block["converged"] else math.inf
+
+    def at(t_f, near):
+        one = solve(coast, dict(spec, law="fixed-time-of-arrival", flight_time=t_f, staged=False),
+                    start=(near["dv"], np.array(near["partials"]) if near["partials"] else None))
+        points.append(one)
+        return one
+
+    t_f, step = base["achieved"]["flight_time"], spec["mintf_step"]
+    up = at(t_f + step, base)
+    if total(up) > total(base):
+        step, prev = -step, base
+    else:
+        prev, t_f = up, t_f + step
+    for _ in range(20):  # walk downhill until the total rises
+        t_f += step
+        nxt = at(t_f, prev)
+        if total(nxt) >= total(prev):
+            break
+        prev = nxt
+    solved = [p for p in points if math.isfinite(total(p))]
+    if len(solved) >= 3:
+        times = [p["achieved"]["flight_time"] for p in solved]
+        k = int(np.argmin([total(p) for p in solved]))
+        order = np.argsort(times)
+        j = int(np.where(order == k)[0][0])
+        if 0 < j < len(order) - 1:
+            tri = [solved[order[i]] for i in (j - 1, j, j + 1)]
+            a, b, _ = np.polyfit([p["achieved"]["flight_time"] for p in tri], [total(p) for p in tri], 2)
+            if a > 0.0:
+                at(-b / (2.0 * a), tri[1])
+    best = min(points, key=total)
+    out = dict(best, law="minimum-total-fuel")
+    out["mintf"] = [{"law": p["law"], "flight_time": p["achieved"]["flight_time"], "dv_size": p["dv_size"],
+                     "total_fuel": total(p), "converged": p["converged"]} for p in points]
+    out["message"] = f"{best['message']} (the least total fuel of {len(points)} flight times, by {best['law']})"
+    return out
 
 
 def verify(coast: Coast, spec: dict, dv, t_b: float, impulsive: dict) -> dict:
