@@ -37,22 +37,24 @@ def test_form_rejects_a_bad_target_with_the_cli_message(case_dir, tui, capsys):
         assert "distance from the central body" in str(target.tooltip)
 
         await _type_into(pilot, target, "fast")
-        message = str(app.editor.error)
+        message = str(target.tooltip)  # the loader's message for the text as typed
         assert message.startswith(f"{path}:") and "level1.match.r:" in message
-        assert target.has_class("-invalid")
-        assert str(app.query_one("#validation", Static).content) == f"✗ {message}"
-        assert "r: fast" in app.query_one("#yaml", TextArea).text  # the form wrote the text
+        assert target.has_class("-invalid") and target.value == "fast"
+        assert str(app.query_one("#validation", Static).content).startswith(f"✗ {message}")
+        assert app.editor.error is None  # the case kept its last valid value
+        assert "r: 7.0528e11 m" in app.query_one("#yaml", TextArea).text
 
-        await pilot.press("ctrl+s")  # saving an invalid case is allowed, with a warning
+        await pilot.press("ctrl+s")
         await pilot.pause()
         return message
 
     message = tui.drive(app, script)
+    assert path.read_text() == original  # nothing changed: the bad text was not written
+    # the message is the CLI's, word for word, for the file with the text as typed
+    path.write_text(original.replace("    r: 7.0528e11 m\n", "    r: fast\n"))
     capsys.readouterr()
     assert cli.main(["validate", str(path)]) == 2
-    assert capsys.readouterr().err.strip() == f"error {message}"
-    saved = path.read_text()
-    assert saved == original.replace("    r: 7.0528e11 m\n", "    r: fast\n")  # comments kept
+    assert capsys.readouterr().err.strip() == f"error: {message}"
 
 
 def test_form_edit_then_save_writes_clean_yaml(case_dir, tui):
@@ -158,7 +160,8 @@ def test_third_party_plugin_options_appear_in_the_form(case_dir, tui):
         assert isinstance(damping, Input) and damping.placeholder == "0.5"
         assert "step factor" in str(damping.tooltip)
         await _type_into(pilot, damping, "2")
-        assert str(app.editor.error).endswith("level1.solver.damping: expected a value <= 1.0, got 2")
+        assert str(damping.tooltip).endswith("level1.solver.damping: expected a value <= 1.0, got 2")
+        assert damping.has_class("-invalid") and "damping" not in app.editor.text
         # switching the solver drops the options the new one does not declare
         use = form.control_for("level1.solver.use")
         use.value = "nbody-hybrid"

@@ -284,7 +284,7 @@ class WorkbenchApp(App):
 
         def done(answer):
             if answer:
-                new_text, _ = yamledit.set_value(text, ("name",), yamledit.scalar(answer["Case name"] or name))
+                new_text, _ = yamledit.set_scalar(text, ("name",), answer["Case name"] or name)
                 self._write_new(path.parent / answer["File name"], new_text)
 
         self.push_screen(FormModal(f"Copy {path}", [("File name", f"{path.stem}_copy{path.suffix}"),
@@ -303,14 +303,14 @@ class WorkbenchApp(App):
             raise WorkbenchError(f"{new} exists already: choose another file name")
         text = path.read_text()
         if answer["Case name"] and answer["Case name"] != name:
-            text, _ = yamledit.set_value(text, ("name",), yamledit.scalar(answer["Case name"]))
+            text, _ = yamledit.set_scalar(text, ("name",), answer["Case name"])
         path.rename(new)
         new.write_text(text)
         self.history.rename(path, new)
         ed = self.editor
         if ed.path == path:  # keep unsaved edits; take the new name into them
             ed.path = new
-            edited, _ = yamledit.set_value(ed.text, ("name",), yamledit.scalar(answer["Case name"] or name))
+            edited, _ = yamledit.set_scalar(ed.text, ("name",), answer["Case name"] or name)
             ed.saved = text
             ed._set_text(edited if ed.modified else text)
         self.rescan(select=new)

@@ -289,9 +289,9 @@ def apply_action(text: str, action: Action, chosen: str | None = None) -> tuple[
 
 def set_field(text: str, f: Field, raw: str, registry=None) -> tuple[str, bool]:
     """Text after the user typed ``raw`` into field ``f`` (blank removes the key)."""
+    text, rewritten = yamledit.set_field_text(text, f.path, raw, f.wrap_key)  # never a structural change
     if not raw.strip():
-        return yamledit.delete(text, f.path)
-    text, rewritten = yamledit.set_value(text, f.path, yamledit.scalar(raw), f.wrap_key)
+        return text, rewritten
     if f.plugin_kind and registry is not None:
         # a new plugin: drop the options the old one had and the new one does not know
         try:

@@ -18,17 +18,43 @@ import re
 
 import yaml
 
-_PLAIN = re.compile(r"[A-Za-z0-9_.+\-][A-Za-z0-9_.+\-/ ^*()]*")
 _RESERVED = {"", "~", "null", "Null", "NULL"}
+
+
+def _reads_as(fragment: str):
+    """What ``fragment`` reads as inside a flow sequence (the strictest place a value is
+    spliced: ``[..., fragment, ...]``): the loaded scalar, or ``_NOT_A_SCALAR``."""
+    try:
+        node = yaml.compose(f"[{fragment}]", Loader=yaml.SafeLoader)
+    except yaml.YAMLError:
+        return _NOT_A_SCALAR
+    if not isinstance(node, yaml.SequenceNode) or len(node.value) != 1 \
+            or not isinstance(node.value[0], yaml.ScalarNode):
+        return _NOT_A_SCALAR
+    return node.value[0]
+
+
+_NOT_A_SCALAR = object()
 
 
 def scalar(text: str) -> str:
     """The YAML spelling of what a user typed: verbatim when it reads back as the same
-    plain scalar (``30 deg``, ``1.0e-4``, ``true``), else double-quoted (JSON strings
-    are YAML), so no input can break the document's structure."""
+    plain scalar in block and flow context alike (``30 deg``, ``-88 deg``, ``1.0e-4``,
+    ``true``), else double-quoted (JSON strings are YAML), so no input can change the
+    document's structure: ``-`` (a list item), ``a: b`` (a mapping), ``[1]``, ``1, 2``,
+    ``x # y`` (a comment) and ``null`` all become strings."""
     text = text.strip()
-    if _PLAIN.fullmatch(text) and ": " not in text and " #" not in text and text not in _RESERVED:
-        return text
+    if text in _RESERVED or "\n" in text:
+        return json.dumps(text)
+    node = _reads_as(text)
+    if node is not _NOT_A_SCALAR and node.style is None and node.value == text:
+        try:
+            block = yaml.compose(f"k: {text}\n", Loader=yaml.SafeLoader)
+        except yaml.YAMLError:
+            block = None
+        if (isinstance(block, yaml.MappingNode) and len(block.value) == 1
+                and isinstance(block.value[0][1], yaml.ScalarNode) and block.value[0][1].value == text):
+            return text
     return json.dumps(text)
 
 
@@ -271,3 +297,76 @@ def duplicate_item(text: str, seq_path, index: int) -> tuple[str, bool]:
 def clean(text: str) -> str:
     """Text as saved: no trailing blanks, one final newline."""
     return "\n".join(line.rstrip() for line in text.splitlines()).rstrip("\n") + "\n"
+
+
+class UnsafeEdit(ValueError):
+    """A form value that could not be written without changing the document's structure."""
+
+
+def _plain(data):
+    """A deep copy as plain JSON-like data (dates as text), for comparisons."""
+    return json.loads(json.dumps(data, default=str))
+
+
+def _without(data, path, wrap_key=None):
+    """``data`` with the value at ``path`` removed; a scalar parent (which a weight field
+    wraps as ``{wrap_key: old}``) is replaced by that wrapping first."""
+    data = _plain(data)
+    parent = data
+    for i, key in enumerate(path[:-1]):
+        try:
+            child = parent[key]
+        except (KeyError, IndexError, TypeError):
+            return data  # the path is new: nothing to remove
+        if wrap_key and i == len(path) - 2 and not isinstance(child, (dict, list)):
+            parent[key] = {wrap_key: child}
+            return data
+        parent = child
+    try:
+        del parent[path[-1]]
+    except (KeyError, IndexError, TypeError):
+        pass
+    return data
+
+
+def set_scalar(text: str, path, raw: str, wrap_key: str | None = None) -> tuple[str, bool]:
+    """Write what a user typed into a form field as one scalar at ``path``.
+
+    The value is spelled by :func:`scalar` and spliced by :func:`set_value`; the result
+    is then read back: it must hold the value the fragment reads as at ``path`` and
+    everything else as before, else the value is written double-quoted, and if even that
+    does not read back, :class:`UnsafeEdit` is raised and nothing is written. So a field
+    can never turn a value into a list, a mapping or a comment, whatever is typed.
+    Returns (new text, rewritten) like :func:`set_value`.
+    """
+    path = tuple(path)
+    try:
+        before = yaml.safe_load(text)
+    except yaml.YAMLError:
+        before = None  # an unparsable document: no structure to keep
+    for fragment in dict.fromkeys((scalar(raw), json.dumps(raw.strip()))):
+        value = yaml.safe_load(f"[{fragment}]")[0]
+        new, rewritten = set_value(text, path, fragment, wrap_key)
+        try:
+            after = yaml.safe_load(new)
+        except yaml.YAMLError:
+            continue
+        if _plain(get(new, path)) != _plain(value):
+            continue
+        if isinstance(before, (dict, list)) and _without(after, path) != _without(before, path, wrap_key):
+            continue
+        return new, rewritten
+    raise UnsafeEdit(f"cannot write {raw!r} as one value at {'.'.join(map(str, path))}")
+
+
+def set_field_text(text: str, path, raw: str, wrap_key: str | None = None) -> tuple[str, bool]:
+    """What a form field does with the text typed into it: blank removes a mapping key
+    (the loader's default applies), anything else is written by :func:`set_scalar`. A
+    blank list item is refused (:class:`UnsafeEdit`): removing it would shift the other
+    components of a vector into its place."""
+    path = tuple(path)
+    if raw.strip():
+        return set_scalar(text, path, raw, wrap_key)
+    if path and isinstance(path[-1], int):
+        raise UnsafeEdit("a component of a list cannot be left blank (type 0 for zero)")
+    return delete(text, path)

@@ -43,11 +43,12 @@ class CaseForm(VerticalScroll):
         self.controls: dict[str, object] = {}  # by field id: no DOM queries per keystroke
         self.signature = None
         self.generation = 0
+        self.held: dict[str, str] = {}  # field id -> the loader's message for text not written
 
     async def rebuild(self, sections) -> None:
         self.generation += 1
         g = self.generation
-        self.fields, self.actions, self.known, self.controls = {}, {}, {}, {}
+        self.fields, self.actions, self.known, self.controls, self.held = {}, {}, {}, {}, {}
         widgets = []
         for sec in sections:
             widgets.append(Static(sec.title, classes="section-title", markup=False))
@@ -137,14 +138,35 @@ class CaseForm(VerticalScroll):
         self.post_message(self.ActionChosen(action, chosen))
 
     def mark_error(self, key: str | None) -> None:
-        """Outline the fields the loader's error is about."""
+        """Outline the fields the loader's error is about, and those holding text not written."""
         for fid, f in self.fields.items():
-            bad = bool(key) and (key == f.key or key.startswith(f.key + ".") or key.startswith(f.key + "["))
-            self.controls[fid].set_class(bad, "-invalid")
+            self.controls[fid].set_class(fid in self.held or about(key, f), "-invalid")
+
+    def field_id(self, f: Field) -> str | None:
+        return next((fid for fid, g in self.fields.items() if g is f), None)
+
+    def hold(self, f: Field, message: str) -> None:
+        """The field keeps text the document did not take: marked, the message as its tooltip."""
+        fid = self.field_id(f)
+        if fid is not None:
+            self.held.pop(fid, None)  # the latest last: the validation line shows it
+            self.held[fid] = message
+            self.controls[fid].tooltip = message
+
+    def release(self, f: Field) -> None:
+        fid = self.field_id(f)
+        if fid is not None and self.held.pop(fid, None) is not None:
+            tip = f.help + (f"  (default {f.default})" if f.default else "")
+            self.controls[fid].tooltip = tip or None
 
     def control_for(self, key: str):
         """The control of the field with this loader key (tests, go-to-error)."""
         return next((self.controls[fid] for fid, f in self.fields.items() if f.key == key), None)
+
+
+def about(key: str | None, f: Field) -> bool:
+    """Whether a loader error at ``key`` is about field ``f`` (or a value inside it)."""
+    return bool(key) and (key == f.key or key.startswith(f.key + ".") or key.startswith(f.key + "["))
 
 
 class EditorPane(Vertical):
@@ -183,31 +205,41 @@ class EditorPane(Vertical):
         self._set_text(text)
         await self.refresh_form()
 
-    def _set_text(self, text: str) -> None:
+    def _set_text(self, text: str, checked=None) -> None:
         self.text = text
         ta = self.query_one("#yaml", TextArea)
         if ta.text != text:
             ta.load_text(text)
-        self.validate()
+        self.validate(checked)
 
-    def validate(self) -> None:
-        """Validate the text exactly as ``workbench validate PATH`` would."""
+    def check(self, text: str):
+        """(case, error) of a text, loaded exactly as ``workbench validate PATH`` would."""
+        file = str(self.path) if self.path else None
+        try:
+            return loads_case(text, file, self.registry), None
+        except WorkbenchError as exc:
+            return None, exc
+        except Exception as exc:  # a loader bug on odd input: still a message
+            return None, WorkbenchError(f"{file}: {type(exc).__name__}: {exc}")
+
+    def validate(self, checked=None) -> None:
+        """Validate the text (or take ``checked``, the (case, error) :meth:`check` gave for it)."""
         file = str(self.path) if self.path else None
         line = self.query_one("#validation", Static)
-        try:
-            self.case, self.error = loads_case(self.text, file, self.registry), None
-        except WorkbenchError as exc:
-            self.case, self.error = None, exc
-        except Exception as exc:  # a loader bug on odd input: still a message
-            self.case, self.error = None, WorkbenchError(f"{file}: {type(exc).__name__}: {exc}")
+        self.case, self.error = checked or self.check(self.text)
         if self.error is None:
             c = self.case
             extra = f", level 1: {len(c.level1.vary)} variables" if c.level1 else ""
             line.update(f"✓ {file}: ok ({c.mode}, {len(c.stages)} stage(s){extra})")
         else:
             line.update(f"✗ {self.error}")
-        line.set_class(self.error is not None, "-error")
-        self.query_one(CaseForm).mark_error(getattr(self.error, "key", None))
+        form = self.query_one(CaseForm)
+        if form.held:  # another field still holds text the case did not take: say so
+            latest = list(form.held.values())[-1]
+            more = f"; {len(form.held) - 1} more field(s) hold text not written" if len(form.held) > 1 else ""
+            line.update(f"{line.content}\n✗ {latest}  (not written{more})")
+        line.set_class(self.error is not None or bool(form.held), "-error")
+        form.mark_error(getattr(self.error, "key", None))
         self._title()
         self.app.post_message(DocumentChanged())
 
@@ -240,12 +272,40 @@ class EditorPane(Vertical):
 
     # -- events ------------------------------------------------------------------------
     async def on_case_form_edited(self, event: CaseForm.Edited) -> None:
+        """Write a field's value into the document only if the loader takes it: text it
+        rejects stays in the field, marked, with the loader's message, and the document
+        keeps its last valid value (a field never writes a structural change either:
+        :func:`yamledit.set_scalar`)."""
+        form = self.query_one(CaseForm)
+        f = event.field
         try:
-            text, rewritten = formspec.set_field(self.text, event.field, event.raw, self.registry)
+            text, rewritten = formspec.set_field(self.text, f, event.raw, self.registry)
         except Exception as exc:
-            self.app.notify(f"{event.field.key}: {exc}", severity="error", title="Cannot apply")
+            self._hold(form, f, f"{f.key}: {exc}")
             return
-        await self._apply(text, rewritten, structural=event.final)
+        checked = self.check(text)
+        error = checked[1]
+        if error is not None and (self.error is None or about(getattr(error, "key", None), f)):
+            self._hold(form, f, str(error))
+            return
+        form.release(f)
+        await self._apply(text, rewritten, structural=event.final, checked=checked)
+
+    def _hold(self, form: CaseForm, f: Field, message: str) -> None:
+        form.hold(f, message)
+        form.mark_error(getattr(self.error, "key", None))
+        kept = yamledit.get(self.text, f.path)
+        kept = "absent" if kept is None else repr(kept) if isinstance(kept, str) else kept
+        line = self.query_one("#validation", Static)
+        line.update(f"✗ {message}\n  not written: the case keeps {f.key} = {kept}")
+        line.set_class(True, "-error")
+        self.app.post_message(DocumentChanged())
+
+    @property
+    def held(self) -> list[str]:
+        """Keys of the fields holding text the document did not take."""
+        form = self.query_one(CaseForm)
+        return [form.fields[fid].key for fid in form.held if fid in form.fields]
 
     async def on_case_form_action_chosen(self, event: CaseForm.ActionChosen) -> None:
         try:
@@ -255,11 +315,11 @@ class EditorPane(Vertical):
             return
         await self._apply(text, rewritten, structural=True)
 
-    async def _apply(self, text: str, rewritten: bool, structural: bool) -> None:
+    async def _apply(self, text: str, rewritten: bool, structural: bool, checked=None) -> None:
         if rewritten:
             self.app.notify("This edit needed the file to be written out again: its comments "
                             "were dropped (undo by reopening without saving).", severity="warning")
-        self._set_text(text)
+        self._set_text(text, checked)
         if structural:
             sections = formspec.build(self.text, self.registry, self.case)
             if formspec.signature(sections) != self.query_one(CaseForm).signature:
