@@ -19,6 +19,7 @@ import sys
 from pathlib import Path
 
 from rich.console import Console
+from rich.markup import escape
 from rich.live import Live
 from rich.table import Table
 
@@ -29,8 +30,14 @@ from .errors import WorkbenchError
 from .outfiles import check_writable, write_with_fallback
 from .registry import KINDS, default_registry
 
-out = Console(highlight=False, soft_wrap=True)
-err = Console(stderr=True, highlight=False, soft_wrap=True)
+# markup off: case names, titles ("[level1]") and loader messages ("[kg s/m]") are text
+out = Console(highlight=False, soft_wrap=True, markup=False)
+err = Console(stderr=True, highlight=False, soft_wrap=True, markup=False)
+
+
+def error(message) -> None:
+    """The one error format of every command: ``error: file:line: key: message``."""
+    err.print(f"error: {message}", markup=False)
 
 
 def _load(path) -> list:
@@ -62,7 +69,7 @@ def cmd_validate(args) -> int:
         try:
             cases = _load(path)
         except WorkbenchError as exc:
-            err.print(f"[red]error[/red] {exc}", markup=True)
+            error(exc)
             bad += 1
             continue
         for k, case in enumerate(cases, 1):
@@ -80,7 +87,7 @@ def cmd_import_nbody(args) -> int:
 
     deck = import_deck(args.deck)
     for message in deck.messages():
-        err.print(f"error: {message}", markup=False)
+        error(message)
     for k, imported in enumerate(deck.cases, 1):
         target = _numbered(args.output, k)
         if target is None:
@@ -113,12 +120,12 @@ def cmd_export_nbody(args) -> int:
 def cmd_plugins(args) -> int:
     reg = default_registry()
     for kind, text in KINDS.items():
-        out.print(f"[bold]{kind}[/bold]: {text}", markup=True)
+        out.print(f"[bold]{escape(kind)}[/bold]: {escape(text)}", markup=True)
         for name in reg.names(kind):
             try:
                 cls = reg.get(kind, name)
             except WorkbenchError as exc:
-                out.print(f"  {name}: [red]broken[/red] ({exc})", markup=True)
+                out.print(f"  {escape(name)}: [red]broken[/red] ({escape(str(exc))})", markup=True)
                 continue
             out.print(f"  {name}: {getattr(cls, 'description', '')}")
             if args.describe:
@@ -261,7 +268,7 @@ def cmd_run(args) -> int:
     try:
         cases = _load(args.case)
     except WorkbenchError as exc:
-        err.print(f"error: {exc}", markup=False)
+        error(exc)
         return 2
     code = 0
     for k, case in enumerate(cases, 1):  # stacked cases of a deck run in turn, as in NBODY
@@ -272,16 +279,17 @@ def cmd_run(args) -> int:
 
 
 def _run_case(case, args, json_path, csv_path) -> int:
+    from . import result_report
     from .runners import run
 
     for option, path, _ in _outputs(json_path, csv_path, None):  # before the run, not after it
         try:
             check_writable(path)
         except WorkbenchError as exc:
-            err.print(f"error: {option} {exc}")
+            error(f"{option} {exc}")
             return 2
     stop = _StopRequest()
-    err.print(f"{case.name}  [{case.mode}]  {case.file}")
+    err.print(result_report.title(case))
     table = None
     live = None
 
@@ -311,7 +319,7 @@ def _run_case(case, args, json_path, csv_path) -> int:
         try:
             result = run(case, observer=observer, should_stop=lambda: stop.flag)
         except WorkbenchError as exc:
-            err.print(f"error: {exc}")
+            error(exc)
             return 2
         finally:
             if live is not None:
@@ -331,54 +339,21 @@ def _run_case(case, args, json_path, csv_path) -> int:
 
 
 def _print_result(args, case, result) -> None:
-    body = dict(case.forces[0].options).get("body", "sun")
+    from . import result_report
+
     if not args.quiet and args.full:
-        flights = [("FIRST TRAJECTORY", result.first_flight)]
-        flights += [(f"SOLUTION AT {report.parameters_text(p.parameters)}", p.flight) for p in result.points
-                     if p.printed and p.flight is not None and p.flight is not result.final_flight]
-        if result.final_flight is not None and result.final_flight is not result.first_flight:
-            flights.append(("CONVERGED TRAJECTORY" if result.converged else "BEST TRAJECTORY",
-                            result.final_flight))
-        for title, fl in flights:
-            if fl is None:
-                continue
-            out.print(f"\n{title}\n")
-            for line in report.full_output(fl, case.output_steps, body):
-                out.print(line)
-        if result.setup:
-            out.print("")
-            for line in report.setup_lines(result.setup):
-                out.print(line)
-    h = result.headline()
+        for line in result_report.output_lines(case, result):
+            out.print(line)
     out.print("")
-    out.print(f"status: {result.status}  ({result.message})")
-    for line in report.epoch_lines(result.final_flight):
+    for line in result_report.summary_lines(result):
         out.print(line)
-    out.print(f"runs: {result.runs}  trajectories: {result.trajectories}  "
-              f"wall: {result.wall_s:.3f} s  rhs evaluations: {result.rhs_evaluations}")
-    for name, value in result.solution.items():
-        out.print(f"  {name} = {report.g(report.shown(name, value))} {Q.get(name).unit}")
-    if result.criterion:
-        name = result.criterion["name"]
-        out.print(f"criterion: {name} = {report.g(report.shown(name, result.criterion['value']))}"
-                  f"{report.unit_suffix(name)}")
-    if result.points:
-        out.print("")
-        for line in report.points_table(result.points):
-            out.print(line, markup=False)
-    if h:
-        out.print(f"payload ratio: {h['payload_ratio']:.7f}  delta-v: {h['delta_v']:.3f} m/s  "
-                  f"final mass: {h['final_mass']:.5f} kg")
-    note = report.homotopy_note(result)
-    if note:
-        out.print(note)
 
 
 def cmd_tui(args) -> int:
     try:
         from .tui.app import main as tui_main
     except ImportError as exc:
-        err.print(f"error: the terminal UI is not available ({exc})")
+        error(f"the terminal UI is not available ({exc})")
         return 2
     return tui_main(args.paths)
 
@@ -434,7 +409,7 @@ def main(argv=None) -> int:
         err.print("aborted")
         return 130
     except WorkbenchError as exc:
-        err.print(f"error: {exc}")
+        error(exc)
         return 2
 
 

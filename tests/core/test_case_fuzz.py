@@ -136,5 +136,5 @@ def test_every_malformed_variant_gets_a_located_message_and_exit_2(folder, data)
         code = cli.main(["validate", str(bad)])
     message = err.getvalue()
     assert code == 2, raw.decode(errors="replace")
-    assert re.match(rf"error {re.escape(str(bad))}:\d+: \S", message), message
+    assert re.match(rf"error: {re.escape(str(bad))}:\d+: \S", message), message
     assert "Traceback" not in message and "please report" not in message, message

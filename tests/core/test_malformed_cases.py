@@ -160,7 +160,7 @@ def test_validate_checks_every_file(tmp_path, capsys):
     assert cli.main(["validate", *map(str, bad), str(START)]) == 2
     captured = capsys.readouterr()
     for path in bad:  # each file reported on its own line, located
-        assert re.search(rf"^error {re.escape(str(path))}:1: ", captured.err, re.M), captured.err
+        assert re.search(rf"^error: {re.escape(str(path))}:1: ", captured.err, re.M), captured.err
     assert f"{START}: ok (level1" in captured.out
     assert "Traceback" not in captured.err
 

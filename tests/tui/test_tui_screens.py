@@ -58,7 +58,7 @@ def _check_screens(shots):
     assert "Model" in edit and "integrator" in edit and "nbody-rk4" in edit and "error_test" in edit
     assert "✓ cases/example1_jupiter_rendezvous_start.yaml: ok" in edit
     runs = shots["runs"]
-    assert "RUN  flag  N  ERROR" in runs and "#1 converged" in runs and "trajectories 3 / 500" in runs
+    assert "RUN  flag  N  ERROR" in runs and "#1 converged" in runs and "#1 converged  ·  done" in runs
     rows = [line.split()[:3] for line in runs.splitlines() if re.match(r"^ [123] +N +2 ", line)]
     assert rows == [["1", "N", "2"], ["2", "N", "2"], ["3", "N", "2"]]  # RUN, flag, switches
     results = shots["results"]

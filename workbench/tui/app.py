@@ -18,7 +18,7 @@ from typing import Callable, Iterable
 from textual.app import App, ComposeResult, SystemCommand
 from textual.binding import Binding
 from textual.css.query import NoMatches
-from textual.widgets import DataTable, Footer, Static, TabbedContent, TabPane
+from textual.widgets import DataTable, Footer, Input, Static, TabbedContent, TabPane, TextArea
 
 from ..errors import WorkbenchError
 from ..registry import default_registry
@@ -27,7 +27,7 @@ from . import plotdata, store, yamledit
 from .export import MISSING, export, slug
 from .jobs import RunJob, execute
 from .messages import RunFinished, RunProgress
-from .modals import MODAL_CSS, ConfirmModal, ErrorModal, FormModal
+from .modals import MODAL_CSS, ConfirmModal, ErrorModal, FormModal, HelpModal
 from .panes.cases import CasesPane
 from .panes.editor import DocumentChanged, EditorPane
 from .panes.plots import PlotsPane
@@ -64,14 +64,17 @@ CaseForm Checkbox { width: 1fr; }
 CaseForm .frow Button { margin-left: 1; }
 CaseForm .-invalid { background: $error 40%; }
 
-#jobs { height: auto; max-height: 5; }
+#jobs { height: auto; min-height: 4; max-height: 35%; }
 #progress-row { height: auto; padding: 0 1; }
 #progress { width: auto; margin-right: 2; }
 #progress-label { width: 1fr; }
 #summary { height: 1fr; }
-#points-log { height: auto; max-height: 5; border-top: solid $primary-darken-2; }
+#summary { min-height: 5; }
+#points-log { height: auto; max-height: 25%; border-top: solid $primary-darken-2; }
 
 #result-head { padding: 0 1; }
+OutputPane { height: 1fr; }
+#full-output { height: 1fr; }
 #values, #history { height: auto; max-height: 14; }
 
 PlotsPane { grid-size: 2 2; grid-columns: 1fr 1fr; grid-rows: 1fr 1fr; }
@@ -114,7 +117,12 @@ class WorkbenchApp(App):
         Binding("ctrl+g", "cancel_run", "Cancel", priority=True),
         Binding("ctrl+s", "save", "Save", priority=True),
         Binding("ctrl+e", "export_plots", "Export"),
-        *[Binding(str(i + 1), f"show_tab('{tab}')", label, show=False) for i, (tab, label) in enumerate(TABS)],
+        Binding("f1", "help", "Help"),
+        Binding("question_mark", "help", "Help", show=False),
+        Binding("escape", "leave_input", "Leave field", show=False),
+        # the digits switch tabs wherever the focus is not in text entry (Esc leaves a field)
+        *[Binding(str(i + 1), f"show_tab('{tab}')", "Tabs" if i == 0 else label, show=i == 0,
+                  key_display="1-7" if i == 0 else None) for i, (tab, label) in enumerate(TABS)],
     ]
 
     def __init__(self, paths: Iterable = ("cases",), registry=None, runner: Callable | None = None,
@@ -175,6 +183,20 @@ class WorkbenchApp(App):
         message = str(exc) if isinstance(exc, (WorkbenchError, OSError)) else f"{type(exc).__name__}: {exc}"
         self.push_screen(ErrorModal(title, message))
 
+    def action_leave_input(self) -> None:
+        """Esc in a text field: the focus goes to the form (or pane) around it, where the
+        tab digits and the pane's keys work again; the text stays as typed."""
+        focused = self.focused
+        if isinstance(focused, (Input, TextArea)):
+            for node in focused.ancestors:
+                if getattr(node, "can_focus", False) and node.display:
+                    node.focus()
+                    return
+            self.set_focus(None)
+
+    def action_help(self) -> None:
+        self.push_screen(HelpModal(help_text()))
+
     def action_show_tab(self, tab: str) -> None:
         self.query_one("#main", TabbedContent).active = tab
         focus = {"cases": "#case-table", "edit": "#form", "runs": "#summary", "results": "#values",
@@ -194,8 +216,7 @@ class WorkbenchApp(App):
         queued = [j for j in self.jobs if j.status == "queued"]
         if running:
             j = running[0]
-            parts.append(f"running #{j.id}: {j.trajectories}/{j.maxnum} trajectories"
-                         + (f", tau {j.tau:.3g}" if j.tau is not None else ""))
+            parts.append(f"running #{j.id}: {j.progress().text}, {j.elapsed:.0f} s")
         if queued:
             parts.append(f"{len(queued)} queued")
         parts.append("Ctrl+P: all commands")
@@ -474,6 +495,33 @@ class WorkbenchApp(App):
         for job in self.jobs:  # a running level 1 stops at its next trajectory
             job.cancel()
         self.exit()
+
+
+def help_text() -> str:
+    """The keys of the app, by where they work (the help screen, F1)."""
+    return "\n".join([
+        "Everywhere",
+        "  1-7          show a tab (Cases, Edit, Runs, Results, Output, Plots, Plugins)",
+        "               (not while typing in a field: Esc leaves the field first)",
+        "  Tab, Shift+Tab  next, previous control",
+        "  Esc          leave a text field (the text stays); close a dialog",
+        "  Ctrl+R       run the open case          Ctrl+G  cancel the run (the best is kept)",
+        "  Ctrl+S       save the case              Ctrl+E  export the plots (PNG, SVG)",
+        "  Ctrl+P       command palette            F1, ?   this help",
+        "  Ctrl+Q       quit (asks if the case has unsaved changes)",
+        "",
+        "Cases",
+        "  Enter        open the case              n  new from a template",
+        "  c            copy the case              F2 rename",
+        "",
+        "Edit",
+        "  Ctrl+T       form / YAML editor         F8 go to the error line",
+        "  A field takes a value only if the case loads with it; otherwise the text stays",
+        "  in the field, marked, with the loader's message, and the case keeps its value.",
+        "",
+        "Runs",
+        "  Enter        show the picked run's summary and results",
+    ])
 
 
 def make_app(paths: Iterable = ("cases",), registry=None, runner: Callable | None = None,

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from textual.app import ComposeResult
 from textual.binding import Binding
-from textual.containers import Horizontal, Vertical
+from textual.containers import Horizontal, Vertical, VerticalScroll
 from textual.screen import ModalScreen
 from textual.widgets import Button, Input, Label, Select, Static
 
@@ -24,6 +24,8 @@ MODAL_CSS = """
 .modal Horizontal.buttons Button { margin-left: 1; }
 .modal Label.field { margin-top: 1; }
 ErrorModal > Vertical { border: thick $error; }
+#help { width: 90; max-width: 100%; height: auto; max-height: 100%; border: thick $primary;
+        background: $surface; padding: 0 1; }
 """
 
 
@@ -77,6 +79,21 @@ class ConfirmModal(_Modal):
 
     def on_button_pressed(self, event: Button.Pressed) -> None:
         self.dismiss(event.button.id == "yes")
+
+
+class HelpModal(_Modal):
+    """The keys, by where they work (F1 or ?); Esc, Enter or F1 closes it."""
+
+    BINDINGS = [Binding("escape,enter,f1,q", "dismiss_none", "Close")]
+
+    def __init__(self, text: str) -> None:
+        super().__init__()
+        self.text = text
+
+    def compose(self) -> ComposeResult:
+        with VerticalScroll(id="help"):
+            yield Static("Keys", classes="title", markup=False)
+            yield Static(self.text, markup=False, id="help-text")
 
 
 class FormModal(_Modal):

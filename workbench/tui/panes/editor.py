@@ -69,7 +69,7 @@ class CaseForm(VerticalScroll):
                 if a.choices:
                     widgets.append(Horizontal(
                         Select([(c, c) for c in a.choices], prompt="quantity…", id=f"{aid}-choice",
-                               compact=True, classes="fchoice"),
+                               compact=True, classes="fchoice", type_to_search=False),
                         Button(a.label, id=aid, compact=True), classes="frow"))
                 else:
                     widgets.append(Horizontal(Button(a.label, id=aid, compact=True), classes="frow"))
@@ -84,8 +84,9 @@ class CaseForm(VerticalScroll):
             w = Checkbox(value=f.value == "true", id=fid, compact=True)
         elif f.kind == "choice":
             options = list(f.choices) if f.value in f.choices or not f.value else [f.value, *f.choices]
+            # no type-to-search: a closed choice is not text entry, the tab digits stay tab keys
             w = Select([(c, c) for c in options], value=f.value or Select.NULL, id=fid, compact=True,
-                       allow_blank=not f.required, prompt=f.default or "(default)")
+                       allow_blank=not f.required, prompt=f.default or "(default)", type_to_search=False)
         else:
             w = Input(f.value, placeholder=f.default, id=fid, compact=True)
         w.tooltip = tip or None

@@ -3,6 +3,8 @@ data ``workbench plugins --describe`` prints, so a third-party plugin documents 
 
 from __future__ import annotations
 
+import re
+
 from textual.app import ComposeResult
 from textual.containers import Horizontal, VerticalScroll
 from textual.widgets import Static, Tree
@@ -16,20 +18,29 @@ def describe(registry, kind: str, name: str) -> str:
         cls = registry.get(kind, name)
     except WorkbenchError as exc:
         return f"{name} ({singular(kind)}): broken\n\n{exc}"
-    lines = [f"{name}  ({singular(kind)})", "", getattr(cls, "description", "") or "", ""]
+    lines = [f"{name}  ({singular(kind)})", "", plain(getattr(cls, "description", "") or ""), ""]
     options = getattr(cls, "options", ())
     lines.append("Options:" if options else "Options: none")
-    lines += [f"  {opt.describe()}" for opt in options]
+    lines += [f"  {plain(opt.describe())}" for opt in options]
     doc = (cls.__doc__ or "").strip()
     if doc:
         lines += ["", reflow(doc)]
     return "\n".join(lines)
 
 
+_LITERAL = re.compile(r"``(.+?)``")
+_ROLE = re.compile(r":(?:class|func|mod|meth|attr|data):`~?([^`]+)`")
+
+
+def plain(line: str) -> str:
+    """reStructuredText inline markup as plain text: ``x`` and :class:`y` read x and y."""
+    return _ROLE.sub(r"\1", _LITERAL.sub(r"\1", line))
+
+
 def reflow(doc: str) -> str:
     """A docstring as paragraphs the pane wraps itself; list items keep their own lines."""
     out: list[str] = []
-    for line in (x.strip() for x in doc.splitlines()):
+    for line in (plain(x.strip()) for x in doc.splitlines()):
         if not line:
             out.append("")
         elif out and out[-1] and not line.startswith(("* ", "- ")):

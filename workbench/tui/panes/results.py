@@ -6,38 +6,28 @@ from __future__ import annotations
 
 from rich.text import Text
 from textual.app import ComposeResult
-from textual.containers import VerticalScroll
+from textual.containers import Vertical, VerticalScroll
 from textual.widgets import DataTable, Log, Static
 
 from ... import quantities as Q
-from ... import report
+from ... import report, result_report
 from ..jobs import RunJob
 
 
 def _unit(name: str) -> str:
     try:
-        return Q.get(name).unit
+        unit = Q.get(name).unit
     except KeyError:
         return ""
+    return "" if unit == "1" else unit  # a ratio has no unit to print
 
 
 def headline_text(job: RunJob) -> str:
     r = job.result
     if r is None:
         return f"#{job.id} {job.case.name}: {job.status}\n{job.error or ''}".rstrip()
-    lines = [f"#{job.id} {r.case_name}  [{job.case.mode}]",
-             f"status: {r.status}  ({r.message})",
-             f"runs: {r.runs}  trajectories: {r.trajectories}  wall: {r.wall_s:.3f} s  "
-             f"rhs evaluations: {r.rhs_evaluations}"]
-    crit = getattr(r, "criterion", None)
-    if crit:
-        lines.append(f"criterion: {crit['name']} = {report.g(report.shown(crit['name'], crit['value']))} "
-                     f"{_unit(crit['name'])}  ·  points: {len(getattr(r, 'points', []))}")
-    h = r.headline()
-    if h:
-        lines.append(f"payload ratio: {h['payload_ratio']:.7f}  delta-v: {h['delta_v']:.3f} m/s  "
-                     f"final mass: {h['final_mass']:.5f} kg  mass ratio: {h['mass_ratio']:.7f}")
-    return "\n".join(lines)
+    return "\n".join([f"#{job.id} {result_report.title(job.case)}"]
+                     + result_report.summary_lines(r, solution=False, points=False))
 
 
 class ResultsPane(VerticalScroll):
@@ -79,8 +69,9 @@ class ResultsPane(VerticalScroll):
                                      f"{e.get('wall_s', 0):.2f}")))
 
 
-class OutputPane(VerticalScroll):
-    """The printed full output, line for line as ``workbench run`` prints it."""
+class OutputPane(Vertical):
+    """The printed full output, line for line as ``workbench run`` prints it (blank lines
+    between blocks kept; wide lines scroll sideways, never clipped)."""
 
     def compose(self) -> ComposeResult:
         yield Log(id="full-output", highlight=False)
@@ -97,18 +88,8 @@ class OutputPane(VerticalScroll):
 
 
 def full_output_lines(job: RunJob) -> list[str]:
-    r, case = job.result, job.case
-    body = dict(case.forces[0].options).get("body", "sun")
-    flights = [("FIRST TRAJECTORY", r.first_flight)]
-    if r.final_flight is not None and r.final_flight is not r.first_flight:
-        flights.append(("CONVERGED TRAJECTORY" if r.converged else "BEST TRAJECTORY", r.final_flight))
+    r = job.result
     lines: list[str] = []
-    if getattr(r, "points", None) and hasattr(report, "points_table"):
+    if r.points:
         lines += ["SOLUTIONS (sweep or level-2 points)", ""] + report.points_table(r.points) + [""]
-    for title, fl in flights:
-        if fl is None:
-            continue
-        lines += [title, ""] + report.full_output(fl, case.output_steps, body)
-    if r.setup:
-        lines += [""] + report.setup_lines(r.setup)
-    return lines
+    return lines + result_report.output_lines(job.case, r)[1:]

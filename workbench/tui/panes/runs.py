@@ -34,11 +34,14 @@ class RunsPane(Vertical):
 
     def on_mount(self) -> None:
         self.query_one("#points-log", Log).display = False
+        self.set_interval(0.5, self._tick)
 
     # -- queue ---------------------------------------------------------------------
     def add_job(self, job: RunJob) -> None:
-        self.query_one("#jobs", DataTable).add_row(*map(Text, self._job_cells(job)), key=str(job.id))
+        table = self.query_one("#jobs", DataTable)
+        table.add_row(*map(Text, self._job_cells(job)), key=str(job.id))
         if not self.pinned:
+            table.move_cursor(row=table.row_count - 1)  # the newest job in view
             self.show_job(job)
 
     def update_job(self, job: RunJob) -> None:
@@ -52,8 +55,7 @@ class RunsPane(Vertical):
     def _job_cells(job: RunJob):
         tau = f"{job.tau:.3g}" if job.tau is not None else ""
         wall = f"{job.elapsed:.2f}" if job.started else ""
-        done, total, what = job.progress()
-        return (str(job.id), job.status, f"{done} / {total} {what[:4]}.", tau, wall, job.case.name)
+        return (str(job.id), job.status, job.progress().text, tau, wall, job.case.name)
 
     # -- the shown job ---------------------------------------------------------------
     def show_job(self, job: RunJob) -> None:
@@ -100,17 +102,32 @@ class RunsPane(Vertical):
             log.write_line(getattr(item, "text", str(item)))
 
     def _progress(self, job: RunJob) -> None:
-        done, total, what = job.progress()
-        self.query_one(ProgressBar).update(total=total, progress=min(done, total))
-        tau = f"  ·  tau {job.tau:.4g}" if job.tau is not None else ""
+        p = job.progress()
+        bar = self.query_one(ProgressBar)
+        if p.fraction is None:
+            bar.update(total=None)  # indeterminate: nothing known to measure against
+        else:
+            bar.update(total=1000, progress=round(1000 * p.fraction))
+        tau = f"  ·  tau {job.tau:.4g}" if job.tau is not None and "tau" not in p.text else ""
         runs = f"  ·  {len(job.records)} runs" if job.records else ""
-        limit = " (MAXNUM)" if what == "trajectories" else ""
-        text = f"#{job.id} {job.status}  ·  {what} {done} / {total}{limit}{runs}{tau}  ·  {job.elapsed:.1f} s"
+        text = f"#{job.id} {job.status}  ·  {p.text}{runs}{tau}  ·  {job.elapsed:.1f} s"
         if job.done and job.result is not None:
             text += f"\n{job.result.message}"
         elif job.error:
             text += f"\n{job.error}"
         self.query_one("#progress-label", Static).update(text)
+
+    def _tick(self) -> None:
+        """The clock of a running job ticks, records or not (the first compile takes long)."""
+        running = self.running
+        for job in running:
+            self.update_job(job)
+        if running and hasattr(self.app, "_status"):
+            self.app._status()
+
+    @property
+    def running(self) -> list[RunJob]:
+        return [j for j in getattr(self.app, "jobs", ()) if j.status == "running"]
 
     def on_data_table_row_selected(self, event: DataTable.RowSelected) -> None:
         if event.data_table.id == "jobs":
