@@ -200,9 +200,9 @@ class WorkbenchApp(App):
     def action_show_tab(self, tab: str) -> None:
         self.query_one("#main", TabbedContent).active = tab
         focus = {"cases": "#case-table", "edit": "#form", "runs": "#summary", "results": "#values",
-                 "output": "#full-output", "plugins": "#plugin-tree"}.get(tab)
+                 "output": "#full-output", "plots": "#plots-pane", "plugins": "#plugin-tree"}.get(tab)
         # move the focus into the shown tab: a focused widget left in a hidden tab pulls
-        # its tab back to the front (the plots have nothing to focus: the tab bar takes it)
+        # its tab back to the front
         self.query_one(focus or "#main > ContentTabs").focus()
 
     def _status(self) -> None:
@@ -418,7 +418,7 @@ class WorkbenchApp(App):
         self.result_job = job
         self.query_one("#results-pane", ResultsPane).show(job, self.history.for_case(job.path) if job.path else [])
         self.query_one("#output-pane", OutputPane).show(job)
-        self.query_one("#plots-pane", PlotsPane).show(plotdata.specs(job.case, job.result) if job.result else [])
+        self.query_one("#plots-pane", PlotsPane).show_result(job.case, job.result)
 
     def select_job(self, job_id: int) -> None:
         job = next(j for j in self.jobs if j.id == job_id)
@@ -455,7 +455,8 @@ class WorkbenchApp(App):
     def _export(self, job: RunJob, folder: str, fmt: str) -> list[Path] | None:
         stem = slug(job.path.stem if job.path else job.case.name)
         try:
-            paths = export(plotdata.specs(job.case, job.result), folder, stem, fmt)
+            shown = self.query_one("#plots-pane", PlotsPane).points
+            paths = export(plotdata.specs(job.case, job.result, shown), folder, stem, fmt)
         except WorkbenchError as exc:
             title = "matplotlib is not installed" if str(exc) == MISSING else "Export failed"
             self.push_screen(ErrorModal(title, str(exc)))

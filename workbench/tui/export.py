@@ -17,7 +17,7 @@ from ..outfiles import write_atomic
 FORMATS = ("png", "svg")
 MISSING = ("plot export needs matplotlib, which is not installed: "
            "pip install 'trajectory-workbench[plots]' (or pip install matplotlib)")
-_STYLES = {"line": "-", "dashed": "--", "dotted": ":", "step": "-"}
+_STYLES = {"line": "-", "dashed": "--", "dotted": ":", "step": "-", "thin": "-"}
 
 
 def slug(text: str) -> str:
@@ -47,6 +47,8 @@ def export(specs, folder, stem: str, fmt: str = "png") -> list[Path]:
                 right = right or ax.twinx()
                 target = right
             kw = dict(label=s.label, linestyle=_STYLES.get(s.style, "-"), linewidth=1.2)
+            if s.style == "thin":  # a sweep's other points: light, behind the final trajectory
+                kw.update(linewidth=0.6, alpha=0.5)
             if s.style == "step":
                 target.step(s.x, s.y, where="post", alpha=0.6, **kw)
             else:
@@ -59,8 +61,9 @@ def export(specs, folder, stem: str, fmt: str = "png") -> list[Path]:
             right.set_ylabel(spec.ylabel_right)
             right.set_ylim(-0.1, 1.6)
         handles = [h for a in (ax, right) if a is not None for h in a.get_legend_handles_labels()[0]]
-        if handles:
-            ax.legend(handles=handles, fontsize="small", loc="best")
+        if handles:  # beside the axes, so it never covers a curve
+            ax.legend(handles=handles, fontsize="small", loc="upper left", bbox_to_anchor=(1.02 if right is None
+                                                                                       else 1.12, 1.0))
         path = folder / f"{stem}-{spec.name}.{fmt}"
         image = io.BytesIO()
         fig.savefig(image, format=fmt, dpi=120, bbox_inches="tight")

@@ -5,15 +5,36 @@ The curves come from :mod:`workbench.tui.plotdata`, as the PNG/SVG export's do."
 from __future__ import annotations
 
 from textual.app import ComposeResult
+from textual.binding import Binding
 from textual.containers import Grid
 from textual_plotext import PlotextPlot
 
 from .. import plotdata
 
-_COLORS = {"line": "cyan", "dashed": "orange", "dotted": "gray", "step": "green"}
+_COLORS = {"line": "cyan", "dashed": "orange", "dotted": "gray", "step": "green", "thin": "blue"}
 
 
-class PlotsPane(Grid):
+class PlotsPane(Grid, can_focus=True):
+    """The three plots; ``a`` switches a sweep's plots between the final trajectory and
+    every solved point (each with its own target radius)."""
+
+    BINDINGS = [Binding("a", "toggle_points", "All points / final")]
+
+    def __init__(self, **kw) -> None:
+        super().__init__(**kw)
+        self.case = self.result = None
+        self.points = "final"
+        self.specs: list[plotdata.PlotSpec] = []
+
+    def show_result(self, case, result) -> None:
+        self.case, self.result = case, result
+        self.show(plotdata.specs(case, result, self.points) if result is not None else [])
+
+    def action_toggle_points(self) -> None:
+        self.points = "all" if self.points == "final" else "final"
+        self.show_result(self.case, self.result)
+        self.app.notify(f"Plots: {'every solved point' if self.points == 'all' else 'the final trajectory'}")
+
     def compose(self) -> ComposeResult:
         yield PlotextPlot(id="plot-trajectory")
         yield PlotextPlot(id="plot-kappa")
@@ -23,6 +44,7 @@ class PlotsPane(Grid):
         self.show([])
 
     def show(self, specs: list[plotdata.PlotSpec]) -> None:
+        self.specs = specs
         by_name = {s.name: s for s in specs}
         for name in ("trajectory", "kappa", "mass"):
             widget = self.query_one(f"#plot-{name}", PlotextPlot)
