@@ -22,6 +22,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.live import Live
 from rich.table import Table
+from rich.text import Text
 
 from . import __version__
 from . import quantities as Q
@@ -139,13 +140,18 @@ def cmd_plugins(args) -> int:
 
 
 def cmd_quantities(args) -> int:
-    table = Table(title="quantities", show_lines=False)
-    for col in ("name", "kind", "unit", "NBODY", "description"):
-        table.add_column(col)
-    for q in Q.all_quantities():
-        if args.kind and q.kind != args.kind:
-            continue
-        table.add_row(q.name, q.kind, q.unit, q.nbody, q.description)
+    """The catalogue as a table: names, kinds and units whole (never cut), the NBODY
+    location and the description wrapped to the terminal's width."""
+    from . import quantities as Q
+
+    shown = [q for q in Q.all_quantities() if not args.kind or q.kind == args.kind]
+    table = Table(title="quantities", show_lines=False, box=None, pad_edge=False, collapse_padding=True)
+    for col, key in (("name", "name"), ("kind", "kind"), ("unit", "unit")):
+        table.add_column(col, no_wrap=True, min_width=max([len(col), *(len(getattr(q, key)) for q in shown)]))
+    table.add_column("NBODY", overflow="fold", ratio=1)
+    table.add_column("description", overflow="fold", ratio=3)
+    for q in shown:
+        table.add_row(*map(Text, (q.name, q.kind, q.unit, q.nbody, q.description)))  # "stage[1]" is no markup
     out.print(table)
     al = Q.aliases()
     if al:
@@ -187,11 +193,28 @@ def cmd_ephemeris(args) -> int:
     return 0
 
 
-def _summary_table(first) -> Table:
-    t = Table(title="one-line summary", box=None, pad_edge=False)
-    for h in report.summary_header(first):
-        t.add_column(h, justify="right")
+def _summary_table(first, width: int) -> Table | None:
+    """The live one-line-summary table: headers wrapped at spaces (``name`` over
+    ``[unit]``), every column at least as wide as the first record's cell, numbers never
+    wrapped; a later, wider number that does not fit is cut with an ellipsis (marked).
+    None when even the first record does not fit ``width`` columns: the records are then
+    printed as plain lines, which the terminal wraps, so no number is cut."""
+    headers = [_header_lines(h) for h in report.summary_header(first)]
+    widths = [max(max(map(len, h.splitlines())), len(c)) for h, c in zip(headers, report.summary_row(first))]
+    if sum(widths) + len(widths) - 1 > width:  # one blank between columns
+        return None
+    t = Table(title="one-line summary", box=None, pad_edge=False, padding=(0, 1), collapse_padding=True)
+    for h, w in zip(headers, widths):
+        t.add_column(Text(h), justify="right", min_width=w, no_wrap=True, overflow="ellipsis")  # not markup
     return t
+
+
+def _header_lines(h: str) -> str:
+    """``costate.lambda_v.x [kg s/m]`` as ``costate.`` / ``lambda_v.x`` / ``[kg s/m]``."""
+    name, _, unit = h.partition(" [")
+    head, dot, rest = name.partition(".")
+    lines = [head + dot, rest] if dot and len(name) > 10 else [name]
+    return "\n".join(lines + ([f"[{unit}"] if unit else []))
 
 
 # signals that stop a run as Ctrl-C does: a terminal closed (SIGHUP), a batch system's or
@@ -305,14 +328,16 @@ def _run_case(case, args, json_path, csv_path) -> int:
             out.print(report.yields_line(rec) if isinstance(rec, SweepPoint) else rec.text, markup=False)
             return
         if table is None:
-            table = _summary_table(rec)
-            if out.is_terminal and not points_mode:
+            table = _summary_table(rec, out.width) if out.is_terminal and not points_mode else None
+            if table is not None:
                 live = Live(table, console=out, refresh_per_second=8, transient=False)
                 live.start()
             else:
+                table = False
                 out.print("  ".join(report.summary_header(rec)), markup=False)
-        table.add_row(*report.summary_row(rec))
-        if live is None:
+        if live is not None:
+            table.add_row(*map(Text, report.summary_row(rec)))
+        else:
             out.print("  ".join(report.summary_row(rec)))
 
     with stop:

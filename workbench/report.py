@@ -324,7 +324,7 @@ def summary_row(rec) -> list[str]:
 
 
 def summary_header(rec) -> list[str]:
-    return ["RUN", "", "N", "ERROR", "TIME"] + [f"{k} [{Q.get(k).unit}]" for k in rec.x] + \
+    return ["RUN", "flag", "N", "ERROR", "TIME"] + [f"{k} [{Q.get(k).unit}]" for k in rec.x] + \
         [f"{k} [{Q.get(k).unit}]" for k in rec.y]
 
 
