@@ -24,7 +24,7 @@ from rich.live import Live
 from rich.table import Table
 from rich.text import Text
 
-from . import __version__
+from . import __version__, plotcmd
 from . import quantities as Q
 from . import report
 from .errors import WorkbenchError
@@ -287,6 +287,15 @@ def _write_outputs(json_path, csv_path, result) -> tuple[list[str], bool]:
     return notes, ok
 
 
+def _write_plots(case, result, folder) -> list[str]:
+    """``--plots DIR``: the figures, or why not (the results are written already)."""
+    try:
+        paths = plotcmd.write_result_plots(case, result, folder)
+    except (WorkbenchError, OSError) as exc:
+        return [f"error: --plots {exc}"]
+    return [f"plots written to {folder}: " + ", ".join(p.name for p in paths)]
+
+
 def cmd_run(args) -> int:
     try:
         cases = _load(args.case)
@@ -353,6 +362,8 @@ def _run_case(case, args, json_path, csv_path) -> int:
             result.status = "cancelled"
         # the files first: a report that cannot be printed (a closed pipe) loses nothing
         notes, written = _write_outputs(json_path, csv_path, result)
+        if getattr(args, "plots", None):
+            notes += _write_plots(case, result, args.plots)
         _print_result(args, case, result)
         for note in notes:
             err.print(note)
@@ -394,6 +405,7 @@ def main(argv=None) -> int:
     p.add_argument("--quiet", action="store_true", help="only the closing summary")
     p.add_argument("--no-full", dest="full", action="store_false",
                    help="skip the full-output blocks of the first and converged trajectories")
+    p.add_argument("--plots", metavar="DIR", help="write the figures (PNG, matplotlib) into DIR, as `workbench plot`")
     p.set_defaults(fn=cmd_run)
     p = sub.add_parser("validate", help="check case files and NBODY decks")
     p.add_argument("cases", nargs="+")
@@ -424,6 +436,7 @@ def main(argv=None) -> int:
     p.add_argument("case")
     p.add_argument("-o", "--output", metavar="DECK.nml", help="write here; default stdout")
     p.set_defaults(fn=cmd_export_nbody)
+    plotcmd.add_parser(sub)
     p = sub.add_parser("tui", help="open the terminal UI")
     p.add_argument("paths", nargs="*", default=[str(Path("cases"))])
     p.set_defaults(fn=cmd_tui)

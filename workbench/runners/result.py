@@ -232,6 +232,10 @@ class Result:
             out["start"] = dict(self.start)
         if self.points or self.mode in ("sweep", "level2"):
             out["points"] = [p.to_json() for p in self.points]
+        if self.final_flight is not None:  # the figures' data, for ``workbench plot RESULT.json``
+            from ..plots import to_json as plots_json
+
+            out["plots"] = plots_json(None, self)
         out["timing"] = {"wall_s": self.wall_s, "trajectories": self.trajectories,
                          "rhs_evaluations": self.rhs_evaluations, "steps": self.steps}
         return out

@@ -51,8 +51,19 @@ def export(specs, folder, stem: str, fmt: str = "png") -> list[Path]:
                 kw.update(linewidth=0.6, alpha=0.5)
             if s.style == "step":
                 target.step(s.x, s.y, where="post", alpha=0.6, **kw)
+            elif s.style == "marker":
+                target.plot(s.x, s.y, "k.", label=s.label, markersize=4)
+            elif s.style == "marker-line":
+                target.plot(s.x, s.y, "o-", label=s.label, markersize=4, linewidth=1.2)
             else:
                 target.plot(s.x, s.y, **kw)
+        contour = getattr(spec, "contour", None)
+        if contour is not None:  # a 2-D grid: the criterion over the scattered (or gridded) points
+            x, y, z, label = contour
+            ok = [i for i in range(len(z)) if z[i] == z[i]]
+            if len(ok) >= 3 and len(set(x[ok])) > 1 and len(set(y[ok])) > 1:
+                filled = ax.tricontourf(x[ok], y[ok], z[ok], levels=12, cmap="viridis")
+                fig.colorbar(filled, ax=ax, label=label)
         ax.set(title=spec.title, xlabel=spec.xlabel, ylabel=spec.ylabel)
         ax.grid(True, alpha=0.3)
         if spec.equal:
