@@ -153,9 +153,19 @@ def test_execute_turns_failures_into_messages():
 
 
 def test_templates_are_valid_and_plot_data():
+    kinds = {}
     for name in templates.TEMPLATES:
         case = loads_case(templates.render(name, "A: name with a colon"))
         assert case.name == "A: name with a colon"
+        e = case.electric
+        kinds[name] = (case.mode, case.sweep.scheme if case.sweep else None,
+                       e is not None and e.launch and e.capture, case.initial_form == "earth-fixed")
+    # one per kind of case the bundled examples show
+    assert {k[:2] for k in kinds.values()} >= {("level1", None), ("trajectory", None), ("level2", None),
+                                              ("sweep", "manual"), ("sweep", "automatic"),
+                                              ("sweep", "multidimensional"), ("sweep", "grid")}
+    assert any(electric for _, _, electric, _ in kinds.values())  # electric, with launch and capture
+    assert any(launch for *_, launch in kinds.values())  # a launch vehicle
     case = loads_case(templates.render("single trajectory (optimal steering)", "t"))
     from workbench.runners import run
 
