@@ -24,9 +24,9 @@ from rich.live import Live
 from rich.table import Table
 from rich.text import Text
 
+# the quantity catalogue, the report formats and the runners load their plugins and
+# numba kernels: imported where a command needs them, so `--help` starts at once
 from . import __version__, plotcmd
-from . import quantities as Q
-from . import report
 from .errors import WorkbenchError
 from .outfiles import check_writable, write_with_fallback
 from .registry import KINDS, default_registry
@@ -199,6 +199,8 @@ def _summary_table(first, width: int) -> Table | None:
     wrapped; a later, wider number that does not fit is cut with an ellipsis (marked).
     None when even the first record does not fit ``width`` columns: the records are then
     printed as plain lines, which the terminal wraps, so no number is cut."""
+    from . import report
+
     headers = [_header_lines(h) for h in report.summary_header(first)]
     widths = [max(max(map(len, h.splitlines())), len(c)) for h, c in zip(headers, report.summary_row(first))]
     if sum(widths) + len(widths) - 1 > width:  # one blank between columns
@@ -311,7 +313,7 @@ def cmd_run(args) -> int:
 
 
 def _run_case(case, args, json_path, csv_path) -> int:
-    from . import result_report
+    from . import report, result_report
     from .runners import run
 
     for option, path, _ in _outputs(json_path, csv_path, None):  # before the run, not after it
