@@ -13,8 +13,16 @@ NAME = "example1_jupiter_rendezvous_start.yaml"
 
 
 def _names(app):
+    """The case names the browser lists (a name cut to fit ends in an ellipsis)."""
     table = app.query_one("#case-table", DataTable)
-    return [str(table.get_row_at(i)[3]) for i in range(table.row_count)]
+    names = []
+    for i in range(table.row_count):
+        cell = str(table.get_row_at(i)[3])
+        key = table.coordinate_to_cell_key((i, 0)).row_key.value
+        name = app.cases._entries[key].name
+        assert cell == name or (cell.endswith("…") and name.startswith(cell[:-1])), (cell, name)
+        names.append(name)
+    return names
 
 
 async def _answer(pilot, values: dict[int, str]):

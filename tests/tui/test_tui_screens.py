@@ -50,7 +50,9 @@ def test_main_screens(case_dir, tui):
 
 def _check_screens(shots):
     cases = shots["cases"]
-    assert "example1_jupiter_rendezvous_start.yaml  level 1" in cases  # file, kind
+    # file (whole, or cut with a mark to leave the name its room), kind
+    assert re.search(r"example1_jupiter_rendezvous_start\.yaml  level 1|example1_jupiter_\S+…\s+level 1", cases)
+    assert re.search(r"level 1 +converged 0.62853, 3 runs +NBODY Ex", cases)  # the name column is there
     assert "\n NBODY Example 1, start problem" in cases  # the highlighted case's name, in the detail
     assert "⏎ Open" in cases and "n New" in cases and "^r Run" in cases
     assert "converged 0.62853, 3 runs" in cases  # the last result of the case

@@ -114,9 +114,10 @@ class WorkbenchApp(App):
     CSS = CSS
     BINDINGS = [
         Binding("ctrl+r", "run", "Run", priority=True),
-        Binding("ctrl+g", "cancel_run", "Cancel", priority=True),
+        # Cancel and Export work everywhere; the footer lists them in Runs and Plots (80 columns)
+        Binding("ctrl+g", "cancel_run", "Cancel", priority=True, show=False),
         Binding("ctrl+s", "save", "Save", priority=True),
-        Binding("ctrl+e", "export_plots", "Export"),
+        Binding("ctrl+e", "export_plots", "Export", show=False),
         Binding("f1", "help", "Help"),
         Binding("question_mark", "help", "Help", show=False),
         Binding("escape", "leave_input", "Leave field", show=False),
@@ -154,7 +155,7 @@ class WorkbenchApp(App):
             with TabPane("7 Plugins", id="plugins"):
                 yield PluginsPane(self.registry, id="plugins-pane")
         yield Static("", id="status", markup=False)
-        yield Footer()
+        yield Footer(compact=True)
 
     def on_mount(self) -> None:
         self.rescan()
@@ -219,7 +220,7 @@ class WorkbenchApp(App):
             parts.append(f"running #{j.id}: {j.progress().text}, {j.elapsed:.0f} s")
         if queued:
             parts.append(f"{len(queued)} queued")
-        parts.append("Ctrl+P: all commands")
+        parts.append("F1 keys · Ctrl+P commands")
         self.query_one("#status", Static).update("  ·  ".join(parts))
 
     def on_document_changed(self, event: DocumentChanged) -> None:

@@ -13,6 +13,26 @@ from textual.widgets import DataTable, Static
 from ..store import CaseEntry, short_result
 
 
+HEADERS = ("File", "Kind", "Last result", "Name")
+
+
+def clip(text: str, width: int) -> str:
+    """``text`` cut to ``width`` characters, the cut marked with an ellipsis."""
+    return text if len(text) <= width else text[:max(0, width - 1)] + "…"
+
+
+def fit_widths(rows, header_widths, total: int) -> list[int]:
+    """Column widths that fit ``total`` characters (two between columns): kind and last
+    result whole, the file and the name shortened (marked) when space runs out, the
+    name keeping at least a third of what is left."""
+    need = [max([h, *(len(r[i]) for r in rows)]) for i, h in enumerate(header_widths)]
+    room = total - 2 * (len(need) - 1) - need[1] - need[2]
+    if need[0] + need[3] <= room:
+        return need
+    name = max(min(need[3], room // 3), min(need[3], room - need[0]), 8)
+    return [max(8, room - name), need[1], need[2], name]
+
+
 class CaseTable(DataTable):
     # the table's own Enter selects the row; named here so the footer says what it does
     BINDINGS = [Binding("enter", "select_cursor", "Open")]
@@ -27,18 +47,22 @@ class CasesPane(Vertical):
 
     def compose(self) -> ComposeResult:
         table = CaseTable(id="case-table", cursor_type="row", zebra_stripes=True)
-        table.add_columns("File", "Kind", "Last result", "Name")
+        table.add_columns(*HEADERS)
         yield table
         yield Static("", id="case-detail", markup=False)
 
     def show(self, entries: list[CaseEntry], history, select: Path | None = None) -> None:
         table = self.query_one(DataTable)
         current = self.selected_path() if select is None else select
-        table.clear()
+        table.clear(columns=True)  # columns too: their widths follow the cut cells
+        table.add_columns(*HEADERS)
         self._entries = {str(e.path): e for e in entries}
-        for e in entries:
-            cells = (e.rel or e.path.name, e.kind, short_result(history.last(e.path)), e.name)
-            table.add_row(*map(Text, cells), key=str(e.path))  # Text: names are not markup
+        self._shown = (entries, history)
+        rows = [(e.rel or e.path.name, e.kind, short_result(history.last(e.path)), e.name) for e in entries]
+        widths = fit_widths(rows, (len(h) for h in HEADERS), (self.size.width or self.app.size.width) - 2)
+        for e, cells in zip(entries, rows):
+            cut = [clip(c, w) for c, w in zip(cells, widths)]
+            table.add_row(*map(Text, cut), key=str(e.path))  # Text: names are not markup
         if current is not None and str(current) in self._entries:
             table.move_cursor(row=table.get_row_index(str(current)))
         self._detail()
@@ -53,6 +77,10 @@ class CasesPane(Vertical):
     def selected_entry(self) -> CaseEntry | None:
         path = self.selected_path()
         return getattr(self, "_entries", {}).get(str(path)) if path else None
+
+    def on_resize(self) -> None:
+        if getattr(self, "_shown", None):
+            self.show(*self._shown)
 
     def on_data_table_row_highlighted(self, event: DataTable.RowHighlighted) -> None:
         self._detail()

@@ -18,7 +18,8 @@ class PlotsPane(Grid, can_focus=True):
     """The three plots; ``a`` switches a sweep's plots between the final trajectory and
     every solved point (each with its own target radius)."""
 
-    BINDINGS = [Binding("a", "toggle_points", "All points / final")]
+    BINDINGS = [Binding("a", "toggle_points", "All points / final"),
+                Binding("ctrl+e", "app.export_plots", "Export")]  # the app's key, listed here
 
     def __init__(self, **kw) -> None:
         super().__init__(**kw)
@@ -43,22 +44,26 @@ class PlotsPane(Grid, can_focus=True):
     def on_mount(self) -> None:
         self.show([])
 
+    def on_resize(self) -> None:
+        self.show(self.specs)  # the legend depends on the plots' size
+
     def show(self, specs: list[plotdata.PlotSpec]) -> None:
         self.specs = specs
         by_name = {s.name: s for s in specs}
         for name in ("trajectory", "kappa", "mass"):
             widget = self.query_one(f"#plot-{name}", PlotextPlot)
-            draw(widget.plt, by_name.get(name), name)
+            # a legend covers the curves of a small plot: there the title names the lines
+            draw(widget.plt, by_name.get(name), name, legend=widget.size.width >= 70)
             widget.refresh()
 
 
-def draw(plt, spec, name: str) -> None:
+def draw(plt, spec, name: str, legend: bool = True) -> None:
     plt.clear_data()
     plt.clear_figure()
     if spec is None or not spec.series:
         plt.title(f"{name}: no result yet (Ctrl+R runs the open case)")
         return
-    plt.title(spec.title)
+    plt.title(spec.title)  # (small plots have no legend: it would cover the curves)
     plt.xlabel(spec.xlabel)
     plt.ylabel(spec.ylabel)
     for s in spec.series:
@@ -67,6 +72,6 @@ def draw(plt, spec, name: str) -> None:
         # plotext draws every point: thin the first and dotted guides to keep them light
         step = 3 if s.style in ("dotted", "dashed") else 1
         plt.plot(list(s.x[::step]), list(s.y[::step]), marker="braille", color=color,
-                 label=s.label, yside=side)
+                 label=s.label if legend else None, yside=side)
     if spec.ylabel_right:
         plt.ylim(-0.1, 1.6, yside="right")

@@ -83,7 +83,8 @@ class OutputPane(Vertical):
             self.lines = ["No full output yet: run a case (Ctrl+R)."]
         else:
             self.lines = full_output_lines(job)
-        log.write_lines(self.lines)
+        # Log drops "" (it splits each line again): "\n" keeps the blank lines between blocks
+        log.write_lines([line or "\n" for line in self.lines])
         log.scroll_home(animate=False)
 
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from rich.text import Text
 from textual.app import ComposeResult
+from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
 from textual.widgets import DataTable, Log, ProgressBar, Static
 
@@ -17,6 +18,7 @@ from ..jobs import RunJob
 
 
 class RunsPane(Vertical):
+    BINDINGS = [Binding("ctrl+g", "app.cancel_run", "Cancel")]  # the app's key, listed here
     def __init__(self, **kw) -> None:
         super().__init__(**kw)
         self.shown: RunJob | None = None  # the job whose summary is in the table
