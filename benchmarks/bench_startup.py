@@ -1,0 +1,74 @@
+"""Start-up time of the commands, warm (kernels compiled and cached, files in the page cache).
+
+Prints, measured in this run, the median wall time of a fresh process for each of:
+
+* ``workbench --help``, ``validate`` (Example 1), ``plugins``, ``quantities``: commands that
+  fly nothing (the issue's target: at most 0.3 s each);
+* opening the TUI on ``cases/`` until its first screen is drawn, headless (target 0.3 s);
+* ``workbench run`` of NBODY Example 1's start problem, everything included (target 0.5 s);
+
+and next to each the time of ``python -c pass`` and of ``import numba``, so the figures
+read as ratios on this machine: what the interpreter itself costs, and what loading
+numba alone would cost if a command pulled it in. Usage: python benchmarks/bench_startup.py [repeats]
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE1 = ROOT / "cases" / "nbody" / "example1_jupiter_rendezvous_start.yaml"
+TUI = """
+import asyncio
+from workbench.tui.app import make_app
+async def main():
+    app = make_app(["cases"], history_path=None)
+    async with app.run_test(size=(120, 35)) as pilot:
+        await pilot.pause()
+asyncio.run(main())
+"""
+
+COMMANDS = {
+    "python -c pass": [sys.executable, "-c", "pass"],
+    "import numba": [sys.executable, "-c", "import numba"],
+    "workbench --help": [sys.executable, "-m", "workbench", "--help"],
+    "workbench validate EXAMPLE1": [sys.executable, "-m", "workbench", "validate", str(EXAMPLE1)],
+    "workbench plugins": [sys.executable, "-m", "workbench", "plugins"],
+    "workbench quantities": [sys.executable, "-m", "workbench", "quantities"],
+    "TUI first screen": [sys.executable, "-c", TUI],
+    "workbench run EXAMPLE1": [sys.executable, "-m", "workbench", "run", str(EXAMPLE1), "--quiet"],
+}
+TARGETS = {"workbench --help": 0.3, "workbench validate EXAMPLE1": 0.3, "workbench plugins": 0.3,
+           "workbench quantities": 0.3, "TUI first screen": 0.3, "workbench run EXAMPLE1": 0.5}
+
+
+def wall(cmd) -> float:
+    t = time.perf_counter()
+    subprocess.run(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True,
+                   env=dict(os.environ, COLUMNS="120"))
+    return time.perf_counter() - t
+
+
+def main(repeats: int = 5) -> None:
+    for cmd in COMMANDS.values():  # warm: compile and cache everything once
+        wall(cmd)
+    times = {name: [] for name in COMMANDS}
+    for _ in range(repeats):  # interleaved, so every command sees the same machine load
+        for name, cmd in COMMANDS.items():
+            times[name].append(wall(cmd))
+    base = statistics.median(times["python -c pass"])
+    print(f"{'command':32s} {'median s':>9s} {'x python':>9s} {'target s':>9s}")
+    for name, ts in times.items():
+        med = statistics.median(ts)
+        target = TARGETS.get(name)
+        mark = "" if target is None else ("  ok" if med <= target else "  over")
+        print(f"{name:32s} {med:9.3f} {med / base:9.1f} {target if target else '':>9}{mark}")
+
+
+if __name__ == "__main__":
+    main(int(sys.argv[1]) if len(sys.argv) > 1 else 5)
