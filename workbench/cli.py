@@ -45,10 +45,12 @@ def _load(path) -> list:
     """The cases of a case file, or of an NBODY deck imported in memory (a deck with items
     that do not convert is bad input: every item is in the message)."""
     from .case import load_case
-    from .nbody_deck import import_deck, is_deck
+    from .nbody_deck import is_deck
 
     if not is_deck(path):
         return [load_case(path)]
+    from .nbody_deck import import_deck
+
     deck = import_deck(path)
     if deck.problems:
         raise WorkbenchError("the deck does not convert completely (`workbench import-nbody` writes what does):\n"

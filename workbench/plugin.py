@@ -58,8 +58,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Callable, ClassVar, Mapping, Sequence
 
-from numba import njit
-
+from .kernels.jit import njit  # deferred: numba loads when the first flight needs a kernel
 from .kernels.layout import (C_F, C_MDOT, C_SURFACE, C_THRUST, C_U, N_C, D_HEADER, D_REVS, EV_COUNTER, EV_RECORD, EV_STOP, EV_SWITCH, IC, ILC, ILM,
                              ILR, ILV, IM, IMD, IR, IV, NQ, NY, NZ, P_HEADER, P_MU, P_OMEGA, P_RADIUS, Z_U)
 from .options import Option

@@ -8,7 +8,6 @@ NBODY compatibility is not asked for; ``nbody-rk4`` reproduces the manual's runs
 
 from __future__ import annotations
 
-from workbench.kernels import erk, rk4_nbody
 from workbench.kernels import tableaus as T
 from workbench.options import Option
 
@@ -43,6 +42,8 @@ class NbodyRK4:
         self.sens = int(error_test == "all")
 
     def integrate(self, seg):
+        from workbench.kernels import rk4_nbody  # the compiled loop: loaded by the first flight
+
         return rk4_nbody.integrate(*seg.args(), self.sens, self.eref, self.erlimt, self.max_steps,
                                    seg.print_dt, seg.t_print, *seg.buffers())
 
@@ -65,6 +66,8 @@ class _EmbeddedRK:
 
     def integrate(self, seg):
         A, c, b, e5, e3, expo = self.tableau
+        from workbench.kernels import erk  # the compiled loop: loaded by the first flight
+
         return erk.integrate(*seg.args(), self.sens, A, c, b, e5, e3, expo, self.rtol, self.atol,
                              self.max_steps, seg.print_dt, seg.t_print, *seg.buffers())
 

@@ -2,10 +2,31 @@
 
 from __future__ import annotations
 
-from workbench.runners.level1 import run_level1
-from workbench.runners.level2 import run_level2
-from workbench.runners.run import run_trajectory
-from workbench.runners.sweep import run_sweep
+
+# the runners (and the engine and kernels under them) load when a run needs them, not
+# when the loader reads this plugin's options: `workbench validate` stays quick
+def run_level1(*args, **kw):
+    from workbench.runners.level1 import run_level1 as real
+
+    return real(*args, **kw)
+
+
+def run_level2(*args, **kw):
+    from workbench.runners.level2 import run_level2 as real
+
+    return real(*args, **kw)
+
+
+def run_trajectory(*args, **kw):
+    from workbench.runners.run import run_trajectory as real
+
+    return real(*args, **kw)
+
+
+def run_sweep(*args, **kw):
+    from workbench.runners.sweep import run_sweep as real
+
+    return real(*args, **kw)
 
 
 class TrajectoryMode:

@@ -5,8 +5,20 @@ from __future__ import annotations
 import numpy as np
 
 from workbench.options import Option
-from workbench.runners.level1 import SolverOutcome
-from workbench.runners.univariate import univariate_cycle
+
+
+# the runners (and the engine and kernels under them) load when a run needs them, not
+# when the loader reads this plugin's options: `workbench validate` stays quick
+def SolverOutcome(*args, **kw):
+    from workbench.runners.level1 import SolverOutcome as real
+
+    return real(*args, **kw)
+
+
+def univariate_cycle(*args, **kw):
+    from workbench.runners.univariate import univariate_cycle as real
+
+    return real(*args, **kw)
 
 
 class NbodyHybrid:

@@ -32,7 +32,14 @@ import math
 import numpy as np
 
 from workbench.options import Option
-from workbench.runners.level1 import SolverOutcome
+
+
+# the runners (and the engine and kernels under them) load when a run needs them, not
+# when the loader reads this plugin's options: `workbench validate` stays quick
+def SolverOutcome(*args, **kw):
+    from workbench.runners.level1 import SolverOutcome as real
+
+    return real(*args, **kw)
 
 
 def trust_region_step(J: np.ndarray, r: np.ndarray, radius: float, rcond: float = 1e-12):

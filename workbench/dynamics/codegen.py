@@ -44,6 +44,11 @@ from pathlib import Path
 from ..kernels.layout import (C_F, C_MDOT, C_SURFACE, C_THRUST, C_U, D_REVS, IC, ILC, ILM, ILR, ILV, IM,
                               IMD, IR, IV, N_C, NY)
 from .structure import Placed, Structure
+from ..kernels import jit
+
+# generated modules import the plugins' kernels by name and are compiled by numba: the
+# deferred kernels (workbench.kernels.jit) become dispatchers before any is generated
+jit.materialize()
 
 _KERNELS_DIR = Path(__file__).resolve().parents[1] / "kernels"
 
@@ -83,7 +88,7 @@ class _Refs:
     def __call__(self, fn) -> str:
         py = getattr(fn, "py_func", fn)
         mod, name = py.__module__, py.__name__
-        if getattr(importlib.import_module(mod), name, None) is not fn:
+        if jit.resolve(getattr(importlib.import_module(mod), name, None)) is not jit.resolve(fn):
             raise TypeError(f"kernel {mod}.{name} must be a module-level function of an importable module")
         key = (mod, name)
         if key not in self.alias:

@@ -21,12 +21,15 @@ from ..case.model import Case
 from ..constants import G0
 from ..dynamics.compose import Composer, StageView
 from ..errors import WorkbenchError
+from ..kernels import jit
 from ..kernels import layout as L
 from ..kernels.events import record as write_record
 from ..kernels.layout import IC, ILC, ILM, ILR, ILV, IM, IMD, IR, IV, NY
 from ..registry import Registry, default_registry
 from . import earth_fixed, electric_vehicle, vehicle_mass
 from .segment import STATUS_TEXT, RecordBuffer, Segment
+
+jit.materialize()  # a flight compiles (or loads from the cache) the deferred kernels first
 
 @dataclass
 class StageSummary:

@@ -59,7 +59,7 @@ This module imports nothing from the rest of the project (layer 1, kernels).
 import math
 
 import numpy as np
-from numba import njit
+from .jit import njit  # deferred: compiled when the first flight needs it
 
 # --- constants of the 1962 standard (SI) ---------------------------------------------
 G0 = 9.80665  # m/s^2, standard gravity
@@ -125,9 +125,11 @@ def _upper_log_ratio(tb, lb, zb, z):
 def _base_tables():
     """Base T_M (K) and p (Pa) of every layer, by marching the formulas up from sea level.
 
-    Computed once at import with the same functions the kernel uses, so T, p and rho
-    are continuous at every layer boundary by construction.
+    Computed once at import with the same functions the kernel uses (their Python
+    source: the kernels compile when a flight needs them), so T, p and rho are continuous
+    at every layer boundary by construction.
     """
+    low, up = _low_log_ratio.py_func, _upper_log_ratio.py_func
     n_low, n_up = len(_H_LOW), len(_Z_UP)
     t_low, p_low = np.empty(n_low), np.empty(n_low)
     t_low[0], p_low[0] = T0, P0
@@ -135,22 +137,22 @@ def _base_tables():
         dh = _H_LOW[i] - _H_LOW[i - 1]
         t_low[i] = t_low[i - 1] + _L_LOW[i - 1] * dh
         p_low[i] = p_low[i - 1] * math.exp(
-            _low_log_ratio(t_low[i - 1], _L_LOW[i - 1], _H_LOW[i - 1], _H_LOW[i]))
+            low(t_low[i - 1], _L_LOW[i - 1], _H_LOW[i - 1], _H_LOW[i]))
     t_up, p_up = np.empty(n_up), np.empty(n_up)
     h90 = R0 * Z_90 / (R0 + Z_90)  # 88 743 m', top of the last (isothermal) lower layer
     t_up[0] = t_low[-1] + _L_LOW[-1] * (h90 - _H_LOW[-1])
-    p_up[0] = p_low[-1] * math.exp(_low_log_ratio(t_low[-1], _L_LOW[-1], _H_LOW[-1], h90))
+    p_up[0] = p_low[-1] * math.exp(low(t_low[-1], _L_LOW[-1], _H_LOW[-1], h90))
     for i in range(1, n_up):
         t_up[i] = t_up[i - 1] + _L_UP[i - 1] * (_Z_UP[i] - _Z_UP[i - 1])
         p_up[i] = p_up[i - 1] * math.exp(
-            _upper_log_ratio(t_up[i - 1], _L_UP[i - 1], _Z_UP[i - 1], _Z_UP[i]))
+            up(t_up[i - 1], _L_UP[i - 1], _Z_UP[i - 1], _Z_UP[i]))
     return t_low, p_low, t_up, p_up
 
 
 _T_LOW, _P_LOW, _T_UP, _P_UP = _base_tables()
 # Values at the top of the standard, used above 700 km.
 _T_TOP = _T_UP[-1] + _L_UP[-1] * (Z_MAX - _Z_UP[-1])  # 2700.65 K
-_P_TOP = _P_UP[-1] * math.exp(_upper_log_ratio(_T_UP[-1], _L_UP[-1], _Z_UP[-1], Z_MAX))
+_P_TOP = _P_UP[-1] * math.exp(_upper_log_ratio.py_func(_T_UP[-1], _L_UP[-1], _Z_UP[-1], Z_MAX))
 
 
 @njit(cache=True)

@@ -24,7 +24,7 @@ Only numpy/numba/math are imported; nothing from the rest of the project.
 import math
 from typing import NamedTuple
 
-from numba import njit
+from .jit import njit  # deferred: compiled when the first flight needs it
 
 #: Astronomical unit, m (Table I).
 AU = 1.495978730e11

@@ -27,7 +27,7 @@ derivative of the elements along the Cartesian flow).
 
 import math
 
-from numba import njit
+from .jit import njit  # deferred: compiled when the first flight needs it
 
 TWO_PI = 2.0 * math.pi
 

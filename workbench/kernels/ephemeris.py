@@ -35,7 +35,7 @@ Algorithms*, eq. (21.5)).
 
 import math
 
-from numba import njit
+from .jit import njit  # deferred: compiled when the first flight needs it
 
 MODEL_CHEBYSHEV = 1
 MODEL_ELEMENTS = 2

@@ -8,7 +8,7 @@ perturbed by nothing."""
 
 import math
 
-from numba import njit
+from .jit import njit  # deferred: compiled when the first flight needs it
 
 # first slot and length of the vector each state slot belongs to (kernels.layout)
 _GROUP = (0, 0, 0, 3, 3, 3, 6, 7, 7, 7, 10, 10, 10, 13, 14, 15, 16)

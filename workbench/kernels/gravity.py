@@ -8,7 +8,7 @@ D = R - R_body (the central body: R_body = 0).
 
 import math
 
-from numba import njit
+from .jit import njit  # deferred: compiled when the first flight needs it
 
 
 @njit(cache=True, error_model="numpy")

@@ -37,7 +37,7 @@ This module imports nothing from the rest of the project.
 import math
 
 import numpy as np
-from numba import njit
+from .jit import njit  # deferred: compiled when the first flight needs it
 
 # --- Table I (TN D-7543, L3132-L3157) and derived constants ---------------------------
 AE = 6378160.0  # m, equatorial Earth radius a_e

@@ -17,8 +17,18 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from .exporter import DeckExport, export_case
-from .importer import DeckImport, ImportedCase, import_deck, import_text
+# the importer and exporter (f90nml, the variable tables) load on first use: a case file
+# that is YAML needs only is_deck
+_LAZY = {"DeckExport": "exporter", "export_case": "exporter", "DeckImport": "importer",
+         "ImportedCase": "importer", "import_deck": "importer", "import_text": "importer"}
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 DECK_SUFFIXES = (".nml", ".deck", ".nbody")
 CASE_SUFFIXES = (".yaml", ".yml")

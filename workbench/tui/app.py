@@ -22,7 +22,6 @@ from textual.widgets import DataTable, Footer, Input, Static, TabbedContent, Tab
 
 from ..errors import WorkbenchError
 from ..registry import default_registry
-from ..runners import run as run_case
 from . import plotdata, store, yamledit
 from .export import MISSING, export, slug
 from .jobs import RunJob, execute
@@ -83,6 +82,14 @@ PlotsPane { grid-size: 2 2; grid-columns: 1fr 1fr; grid-rows: 1fr 1fr; }
 #plugin-tree { width: 30; }
 #plugin-detail { width: 1fr; padding: 0 1; }
 """
+
+
+def run_case(case, registry=None, observer=None, should_stop=None):
+    """``workbench.runners.run``, imported by the first run: the engine and its compiled
+    kernels load then, not when the app opens."""
+    from ..runners import run
+
+    return run(case, registry, observer, should_stop)
 
 
 def guarded(title: str):

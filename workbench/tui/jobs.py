@@ -17,7 +17,6 @@ from typing import Callable
 
 from ..case.model import Case
 from ..errors import WorkbenchError
-from ..runners.result import RunRecord
 
 
 # set once any run of this process has reported its first trajectory: the kernels are
@@ -136,6 +135,8 @@ class RunJob:
 def execute(job: RunJob, runner: Callable, registry=None,
             on_record: Callable | None = None) -> RunJob:
     """Run the job's case in this thread; never raises."""
+    from ..runners.result import RunRecord  # with the engine: loaded by the first run
+
     job.status, job.started = "running", time.perf_counter()
 
     def observer(item):

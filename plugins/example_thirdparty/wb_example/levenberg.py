@@ -14,7 +14,15 @@ from __future__ import annotations
 import numpy as np
 
 from workbench.options import Option
-from workbench.runners.level1 import SolverOutcome
+
+
+def SolverOutcome(*args, **kw):
+    """:class:`workbench.runners.level1.SolverOutcome`, imported when a solve runs: the
+    runners load the engine and its compiled kernels, which reading this plugin's options
+    (``workbench validate``, ``workbench plugins``) does not need."""
+    from workbench.runners.level1 import SolverOutcome as outcome
+
+    return outcome(*args, **kw)
 
 
 class LevenbergMarquardt:

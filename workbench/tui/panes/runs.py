@@ -13,7 +13,6 @@ from textual.containers import Horizontal, Vertical
 from textual.widgets import DataTable, Log, ProgressBar, Static
 
 from ... import report
-from ...runners.result import RunRecord
 from ..jobs import RunJob
 
 
@@ -78,6 +77,8 @@ class RunsPane(Vertical):
             self.show_job(job)
             return
         if job is self.shown:
+            from ...runners.result import RunRecord  # loaded by then: the run reported this record
+
             if isinstance(rec, RunRecord):
                 self._add_record(rec)
             else:
