@@ -93,7 +93,7 @@ class GatedRunner:
 
 
 def test_compiling_state_ticks_then_done(case_dir, tui, monkeypatch):
-    monkeypatch.setattr(jobs, "FIRST_RECORD", threading.Event())  # as in a fresh session
+    monkeypatch.setattr(jobs, "FIRST_RECORD", threading.Event())  # as in a freshly started app
     runner = GatedRunner()
     app = make_app([case_dir], history_path=None, runner=runner)
 
