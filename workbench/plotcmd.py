@@ -24,7 +24,12 @@ def write_result_plots(case, result, folder, fmt: str = "png", show: str = "fina
     from . import plots
     from .tui.export import export
 
-    return export(plots.specs(case, result, show), folder, _stem(case.file or case.name), fmt)
+    return export(_drawn(plots.specs(case, result, show)), folder, _stem(case.file or case.name), fmt)
+
+
+def _drawn(specs):
+    """The figures with something to draw (a grid's points carry no trajectories)."""
+    return [s for s in specs if s.series or s.contour is not None]
 
 
 def write_json_plots(path, folder=None, fmt: str = "png", show: str = "final") -> list[Path]:
@@ -41,7 +46,7 @@ def write_json_plots(path, folder=None, fmt: str = "png", show: str = "final") -
     if not isinstance(data, dict) or not isinstance(data.get("plots"), dict):
         raise WorkbenchError(f"{path}: plots: no plot data in this file (a results JSON of `workbench run "
                              f"--json` has it from this version on; a run that flew no trajectory has none)")
-    return export(plots.specs_from_json(data["plots"], show), folder or Path(path).parent, _stem(path), fmt)
+    return export(_drawn(plots.specs_from_json(data["plots"], show)), folder or Path(path).parent, _stem(path), fmt)
 
 
 def add_parser(sub) -> None:

@@ -45,3 +45,25 @@ def test_plot_of_a_file_without_plot_data_says_so(tmp_path):
     bad.write_text('{"status": "converged"}')
     code, err = _main(["plot", str(bad)])
     assert code == 2 and err.startswith(f"error: {bad}: plots: no plot data")
+
+
+def test_a_two_dimensional_grid_gets_a_contour_map(tmp_path):
+    from workbench.case import loads_case
+    from workbench.plots import specs
+    from workbench.runners import run
+    from workbench.tui.templates import render
+
+    text = render("grid of independent points (Example 1)", "grid")
+    case = loads_case(text, str(tmp_path / "grid.yaml"))
+    result = run(case)
+    assert result.converged and len(result.points) == 9
+    grid = next(s for s in specs(case, result) if s.name == "criterion-map")
+    x, y, z, label = grid.contour
+    # the axes in display units (Isp in s, the travel angle in deg), the criterion per point
+    assert sorted(set(x)) == [4500.0, 5000.0, 5500.0] and sorted(set(y)) == [137.0, 138.0, 139.0]
+    assert list(z) == [p.payload_ratio for p in result.points] and label == "payload_ratio"
+    (tmp_path / "grid.yaml").write_text(text)
+    out = tmp_path / "grid.json"
+    assert _main(["run", str(tmp_path / "grid.yaml"), "--quiet", "--json", str(out)])[0] == 0
+    assert _main(["plot", str(out)])[0] == 0
+    assert (tmp_path / "grid-criterion-map.png").read_bytes()[:8] == PNG

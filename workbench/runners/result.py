@@ -232,7 +232,7 @@ class Result:
             out["start"] = dict(self.start)
         if self.points or self.mode in ("sweep", "level2"):
             out["points"] = [p.to_json() for p in self.points]
-        if self.final_flight is not None:  # the figures' data, for ``workbench plot RESULT.json``
+        if self.final_flight is not None or self.points:  # the figures' data, for ``workbench plot``
             from ..plots import to_json as plots_json
 
             out["plots"] = plots_json(None, self)

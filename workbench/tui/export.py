@@ -52,7 +52,7 @@ def export(specs, folder, stem: str, fmt: str = "png") -> list[Path]:
             if s.style == "step":
                 target.step(s.x, s.y, where="post", alpha=0.6, **kw)
             elif s.style == "marker":
-                target.plot(s.x, s.y, "k.", label=s.label, markersize=4)
+                target.plot(s.x, s.y, "k.", label=s.label, markersize=5, zorder=3)  # above a contour map
             elif s.style == "marker-line":
                 target.plot(s.x, s.y, "o-", label=s.label, markersize=4, linewidth=1.2)
             else:
@@ -72,7 +72,7 @@ def export(specs, folder, stem: str, fmt: str = "png") -> list[Path]:
             right.set_ylabel(spec.ylabel_right)
             right.set_ylim(-0.1, 1.6)
         handles = [h for a in (ax, right) if a is not None for h in a.get_legend_handles_labels()[0]]
-        if handles:  # beside the axes, so it never covers a curve
+        if handles and contour is None:  # beside the axes, so it never covers a curve
             ax.legend(handles=handles, fontsize="small", loc="upper left", bbox_to_anchor=(1.02 if right is None
                                                                                        else 1.12, 1.0))
         path = folder / f"{stem}-{spec.name}.{fmt}"
