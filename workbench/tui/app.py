@@ -18,16 +18,15 @@ from typing import Callable, Iterable
 from textual.app import App, ComposeResult, SystemCommand
 from textual.binding import Binding
 from textual.css.query import NoMatches
-from textual.widgets import DataTable, Footer, Static, TabbedContent, TabPane
+from textual.widgets import DataTable, Footer, Input, Static, TabbedContent, TabPane, TextArea
 
 from ..errors import WorkbenchError
 from ..registry import default_registry
-from ..runners import run as run_case
 from . import plotdata, store, yamledit
 from .export import MISSING, export, slug
 from .jobs import RunJob, execute
 from .messages import RunFinished, RunProgress
-from .modals import MODAL_CSS, ConfirmModal, ErrorModal, FormModal
+from .modals import MODAL_CSS, ConfirmModal, ErrorModal, FormModal, HelpModal
 from .panes.cases import CasesPane
 from .panes.editor import DocumentChanged, EditorPane
 from .panes.plots import PlotsPane
@@ -64,14 +63,17 @@ CaseForm Checkbox { width: 1fr; }
 CaseForm .frow Button { margin-left: 1; }
 CaseForm .-invalid { background: $error 40%; }
 
-#jobs { height: auto; max-height: 5; }
+#jobs { height: auto; min-height: 4; max-height: 35%; }
 #progress-row { height: auto; padding: 0 1; }
 #progress { width: auto; margin-right: 2; }
 #progress-label { width: 1fr; }
 #summary { height: 1fr; }
-#points-log { height: auto; max-height: 5; border-top: solid $primary-darken-2; }
+#summary { min-height: 5; }
+#points-log { height: auto; max-height: 25%; border-top: solid $primary-darken-2; }
 
 #result-head { padding: 0 1; }
+OutputPane { height: 1fr; }
+#full-output { height: 1fr; }
 #values, #history { height: auto; max-height: 14; }
 
 PlotsPane { grid-size: 2 2; grid-columns: 1fr 1fr; grid-rows: 1fr 1fr; }
@@ -80,6 +82,14 @@ PlotsPane { grid-size: 2 2; grid-columns: 1fr 1fr; grid-rows: 1fr 1fr; }
 #plugin-tree { width: 30; }
 #plugin-detail { width: 1fr; padding: 0 1; }
 """
+
+
+def run_case(case, registry=None, observer=None, should_stop=None):
+    """``workbench.runners.run``, imported by the first run: the engine and its compiled
+    kernels load then, not when the app opens."""
+    from ..runners import run
+
+    return run(case, registry, observer, should_stop)
 
 
 def guarded(title: str):
@@ -111,10 +121,16 @@ class WorkbenchApp(App):
     CSS = CSS
     BINDINGS = [
         Binding("ctrl+r", "run", "Run", priority=True),
-        Binding("ctrl+g", "cancel_run", "Cancel", priority=True),
+        # Cancel and Export work everywhere; the footer lists them in Runs and Plots (80 columns)
+        Binding("ctrl+g", "cancel_run", "Cancel", priority=True, show=False),
         Binding("ctrl+s", "save", "Save", priority=True),
-        Binding("ctrl+e", "export_plots", "Export"),
-        *[Binding(str(i + 1), f"show_tab('{tab}')", label, show=False) for i, (tab, label) in enumerate(TABS)],
+        Binding("ctrl+e", "export_plots", "Export", show=False),
+        Binding("f1", "help", "Help"),
+        Binding("question_mark", "help", "Help", show=False),
+        Binding("escape", "leave_input", "Leave field", show=False),
+        # the digits switch tabs wherever the focus is not in text entry (Esc leaves a field)
+        *[Binding(str(i + 1), f"show_tab('{tab}')", "Tabs" if i == 0 else label, show=i == 0,
+                  key_display="1-7" if i == 0 else None) for i, (tab, label) in enumerate(TABS)],
     ]
 
     def __init__(self, paths: Iterable = ("cases",), registry=None, runner: Callable | None = None,
@@ -146,7 +162,7 @@ class WorkbenchApp(App):
             with TabPane("7 Plugins", id="plugins"):
                 yield PluginsPane(self.registry, id="plugins-pane")
         yield Static("", id="status", markup=False)
-        yield Footer()
+        yield Footer(compact=True)
 
     def on_mount(self) -> None:
         self.rescan()
@@ -175,12 +191,26 @@ class WorkbenchApp(App):
         message = str(exc) if isinstance(exc, (WorkbenchError, OSError)) else f"{type(exc).__name__}: {exc}"
         self.push_screen(ErrorModal(title, message))
 
+    def action_leave_input(self) -> None:
+        """Esc in a text field: the focus goes to the form (or pane) around it, where the
+        tab digits and the pane's keys work again; the text stays as typed."""
+        focused = self.focused
+        if isinstance(focused, (Input, TextArea)):
+            for node in focused.ancestors:
+                if getattr(node, "can_focus", False) and node.display:
+                    node.focus()
+                    return
+            self.set_focus(None)
+
+    def action_help(self) -> None:
+        self.push_screen(HelpModal(help_text()))
+
     def action_show_tab(self, tab: str) -> None:
         self.query_one("#main", TabbedContent).active = tab
         focus = {"cases": "#case-table", "edit": "#form", "runs": "#summary", "results": "#values",
-                 "output": "#full-output", "plugins": "#plugin-tree"}.get(tab)
+                 "output": "#full-output", "plots": "#plots-pane", "plugins": "#plugin-tree"}.get(tab)
         # move the focus into the shown tab: a focused widget left in a hidden tab pulls
-        # its tab back to the front (the plots have nothing to focus: the tab bar takes it)
+        # its tab back to the front
         self.query_one(focus or "#main > ContentTabs").focus()
 
     def _status(self) -> None:
@@ -194,11 +224,10 @@ class WorkbenchApp(App):
         queued = [j for j in self.jobs if j.status == "queued"]
         if running:
             j = running[0]
-            parts.append(f"running #{j.id}: {j.trajectories}/{j.maxnum} trajectories"
-                         + (f", tau {j.tau:.3g}" if j.tau is not None else ""))
+            parts.append(f"running #{j.id}: {j.progress().text}, {j.elapsed:.0f} s")
         if queued:
             parts.append(f"{len(queued)} queued")
-        parts.append("Ctrl+P: all commands")
+        parts.append("F1 keys · Ctrl+P commands")
         self.query_one("#status", Static).update("  ·  ".join(parts))
 
     def on_document_changed(self, event: DocumentChanged) -> None:
@@ -284,7 +313,7 @@ class WorkbenchApp(App):
 
         def done(answer):
             if answer:
-                new_text, _ = yamledit.set_value(text, ("name",), yamledit.scalar(answer["Case name"] or name))
+                new_text, _ = yamledit.set_scalar(text, ("name",), answer["Case name"] or name)
                 self._write_new(path.parent / answer["File name"], new_text)
 
         self.push_screen(FormModal(f"Copy {path}", [("File name", f"{path.stem}_copy{path.suffix}"),
@@ -303,14 +332,14 @@ class WorkbenchApp(App):
             raise WorkbenchError(f"{new} exists already: choose another file name")
         text = path.read_text()
         if answer["Case name"] and answer["Case name"] != name:
-            text, _ = yamledit.set_value(text, ("name",), yamledit.scalar(answer["Case name"]))
+            text, _ = yamledit.set_scalar(text, ("name",), answer["Case name"])
         path.rename(new)
         new.write_text(text)
         self.history.rename(path, new)
         ed = self.editor
         if ed.path == path:  # keep unsaved edits; take the new name into them
             ed.path = new
-            edited, _ = yamledit.set_value(ed.text, ("name",), yamledit.scalar(answer["Case name"] or name))
+            edited, _ = yamledit.set_scalar(ed.text, ("name",), answer["Case name"] or name)
             ed.saved = text
             ed._set_text(edited if ed.modified else text)
         self.rescan(select=new)
@@ -397,7 +426,7 @@ class WorkbenchApp(App):
         self.result_job = job
         self.query_one("#results-pane", ResultsPane).show(job, self.history.for_case(job.path) if job.path else [])
         self.query_one("#output-pane", OutputPane).show(job)
-        self.query_one("#plots-pane", PlotsPane).show(plotdata.specs(job.case, job.result) if job.result else [])
+        self.query_one("#plots-pane", PlotsPane).show_result(job.case, job.result)
 
     def select_job(self, job_id: int) -> None:
         job = next(j for j in self.jobs if j.id == job_id)
@@ -434,7 +463,8 @@ class WorkbenchApp(App):
     def _export(self, job: RunJob, folder: str, fmt: str) -> list[Path] | None:
         stem = slug(job.path.stem if job.path else job.case.name)
         try:
-            paths = export(plotdata.specs(job.case, job.result), folder, stem, fmt)
+            shown = self.query_one("#plots-pane", PlotsPane).points
+            paths = export(plotdata.specs(job.case, job.result, shown), folder, stem, fmt)
         except WorkbenchError as exc:
             title = "matplotlib is not installed" if str(exc) == MISSING else "Export failed"
             self.push_screen(ErrorModal(title, str(exc)))
@@ -474,6 +504,33 @@ class WorkbenchApp(App):
         for job in self.jobs:  # a running level 1 stops at its next trajectory
             job.cancel()
         self.exit()
+
+
+def help_text() -> str:
+    """The keys of the app, by where they work (the help screen, F1)."""
+    return "\n".join([
+        "Everywhere",
+        "  1-7          show a tab (Cases, Edit, Runs, Results, Output, Plots, Plugins)",
+        "               (not while typing in a field: Esc leaves the field first)",
+        "  Tab, Shift+Tab  next, previous control",
+        "  Esc          leave a text field (the text stays); close a dialog",
+        "  Ctrl+R       run the open case          Ctrl+G  cancel the run (the best is kept)",
+        "  Ctrl+S       save the case              Ctrl+E  export the plots (PNG, SVG)",
+        "  Ctrl+P       command palette            F1, ?   this help",
+        "  Ctrl+Q       quit (asks if the case has unsaved changes)",
+        "",
+        "Cases",
+        "  Enter        open the case              n  new from a template",
+        "  c            copy the case              F2 rename",
+        "",
+        "Edit",
+        "  Ctrl+T       form / YAML editor         F8 go to the error line",
+        "  A field takes a value only if the case loads with it; otherwise the text stays",
+        "  in the field, marked, with the loader's message, and the case keeps its value.",
+        "",
+        "Runs",
+        "  Enter        show the picked run's summary and results",
+    ])
 
 
 def make_app(paths: Iterable = ("cases",), registry=None, runner: Callable | None = None,
