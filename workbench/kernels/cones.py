@@ -14,7 +14,7 @@ can locate its zero). Beyond the umbra's apex the expression stays positive: no 
 
 import math
 
-from numba import njit
+from .jit import njit  # deferred: compiled when the first flight needs it
 
 
 @njit(cache=True, error_model="numpy")

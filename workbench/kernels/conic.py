@@ -25,7 +25,7 @@ round trip holds through them.
 
 import math
 
-from numba import njit
+from .jit import njit  # deferred: compiled when the first flight needs it
 
 TWO_PI = 2.0 * math.pi
 CIRCULAR = 1e-11  # e below which omega is undefined (set 0)

@@ -32,7 +32,7 @@ MJD 33282.5 = 1950 Jan 1 0h (l. 5343).
 import math
 
 import numpy as np
-from numba import njit
+from .jit import njit  # deferred: compiled when the first flight needs it
 
 DEG = math.pi / 180.0
 ARCSEC = DEG / 3600.0

@@ -25,7 +25,7 @@ Coefficient arrays C[n, m], S[n, m] (n, m <= N) are read from the parameter vect
 import math
 
 import numpy as np
-from numba import njit
+from .jit import njit  # deferred: compiled when the first flight needs it
 
 
 @njit(cache=True)

@@ -26,7 +26,7 @@ segment's own side there.
 """
 
 import numpy as np
-from numba import njit
+from .jit import njit  # deferred: compiled when the first flight needs it
 
 from . import multistep_coefficients as MC
 from .tableaus import SARAFYAN_A, SARAFYAN_B, SARAFYAN_C

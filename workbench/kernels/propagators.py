@@ -26,7 +26,7 @@ point mass).
 import math
 
 import numpy as np
-from numba import njit
+from .jit import njit  # deferred: compiled when the first flight needs it
 
 from . import conic
 from . import elements as EL

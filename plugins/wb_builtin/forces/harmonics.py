@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from workbench import frames as _frames
 from workbench import gravity_fields as gf
 from workbench.kernels import harmonics as H
 from workbench.kernels.frames import BODY_FRAMES, body_matrix
@@ -31,7 +30,6 @@ from workbench.plugin import P_MU, ForceKernels, ForceTerm, Option, kernel
 
 HEAD = 16
 FRAMES = ("icrf", "ecliptic", "eme1950")
-_ECLIPTIC_TO_ICRF = np.array(_frames._k.rot1(-84381.448 * _frames.ARCSEC))
 
 
 @kernel
@@ -104,11 +102,15 @@ class SphericalHarmonics(ForceTerm):
         self.data = base.truncated(self.degree, self.order)
 
     def _frame_matrix(self, frame: str) -> np.ndarray:
+        # workbench.frames computes its rotations with compiled kernels at import: loaded
+        # here, when a flight is built, so listing and validating plugins loads no numba
+        from workbench import frames as _frames
+
         if frame == "eme1950":
             return np.eye(3)
         if frame == "icrf":
             return _frames.ICRF_TO_EME1950
-        return _frames.ICRF_TO_EME1950 @ _ECLIPTIC_TO_ICRF
+        return _frames.ICRF_TO_EME1950 @ np.array(_frames._k.rot1(-84381.448 * _frames.ARCSEC))  # ecliptic -> ICRF
 
     def block(self, values, epoch: float, frame: str) -> list[float]:
         body = values["body_frame"] or self.data.body
