@@ -189,6 +189,9 @@ class Result:
     epochs: dict = field(default_factory=dict)
     origin_shifts: list[dict] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
+    block: dict = field(default_factory=dict)  # an analysis mode's own results (JSON: under the mode's name)
+    exports: list[dict] = field(default_factory=list)  # the files output.export wrote
+    plots: dict = field(default_factory=dict)  # what workbench plot draws (SI)
     raw: Any = field(repr=False, default=None)
 
     @classmethod
@@ -217,7 +220,8 @@ class Result:
                    criterion_name=crit.get("name", ""), sweep=dict(r.sweep),
                    points=[Point.of(p) for p in r.points], start=dict(r.start),
                    epochs=data.get("epochs", {}), origin_shifts=data.get("origin_shifts", []),
-                   notes=data.get("notes", []), raw=r)
+                   notes=data.get("notes", []), block=dict(data.get(r.mode, {})) if r.block else {},
+                   exports=list(data.get("exports", [])), plots=data.get("plots", {}), raw=r)
 
     def to_json(self) -> dict:
         """The JSON results contract (display units, as ``workbench run --json`` writes)."""

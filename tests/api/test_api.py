@@ -108,7 +108,9 @@ def test_every_key_of_the_contract_is_a_field(result, example1_grid_text):
     names = {f.name for f in fields(wb.Result)}
     grid = wb.run(wb.load_case(example1_grid_text(1)))
     for r in (result, grid):
-        assert set(r.to_json()) <= names, set(r.to_json()) - names
+        # an analysis mode's block is written under the mode's name: Result.block
+        keys = set(r.to_json()) - ({r.mode} if r.block else set())
+        assert keys <= names, keys - names
     assert [p.grid_index for p in grid.points[:2]] == [(0, 0), (0, 1)]
     assert grid.points[6].payload_ratio.to("1") == pytest.approx(0.6285279, abs=5e-5)  # l. 1748
 

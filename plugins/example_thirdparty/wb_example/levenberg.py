@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from workbench import plugin as wb
+import workbench.plugin as wb
 from workbench.plugin import Option
 
 plugin_api = "1.0"  # the workbench.plugin version this is written for (the registry checks it)
