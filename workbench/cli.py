@@ -19,28 +19,38 @@ import sys
 from pathlib import Path
 
 from rich.console import Console
+from rich.markup import escape
 from rich.live import Live
 from rich.table import Table
+from rich.text import Text
 
-from . import __version__
-from . import quantities as Q
-from . import report
+# the quantity catalogue, the report formats and the runners load their plugins and
+# numba kernels: imported where a command needs them, so `--help` starts at once
+from . import __version__, plotcmd
 from .errors import WorkbenchError
 from .outfiles import check_writable, write_with_fallback
 from .registry import KINDS, default_registry
 
-out = Console(highlight=False, soft_wrap=True)
-err = Console(stderr=True, highlight=False, soft_wrap=True)
+# markup off: case names, titles ("[level1]") and loader messages ("[kg s/m]") are text
+out = Console(highlight=False, soft_wrap=True, markup=False)
+err = Console(stderr=True, highlight=False, soft_wrap=True, markup=False)
+
+
+def error(message) -> None:
+    """The one error format of every command: ``error: file:line: key: message``."""
+    err.print(f"error: {message}", markup=False)
 
 
 def _load(path) -> list:
     """The cases of a case file, or of an NBODY deck imported in memory (a deck with items
     that do not convert is bad input: every item is in the message)."""
     from .case import load_case
-    from .nbody_deck import import_deck, is_deck
+    from .nbody_deck import is_deck
 
     if not is_deck(path):
         return [load_case(path)]
+    from .nbody_deck import import_deck
+
     deck = import_deck(path)
     if deck.problems:
         raise WorkbenchError("the deck does not convert completely (`workbench import-nbody` writes what does):\n"
@@ -73,7 +83,7 @@ def cmd_validate(args) -> int:
         try:
             cases = _load(path)
         except WorkbenchError as exc:
-            err.print(f"[red]error[/red] {exc}", markup=True)
+            error(exc)
             bad += 1
             continue
         for k, case in enumerate(cases, 1):
@@ -91,7 +101,7 @@ def cmd_import_nbody(args) -> int:
 
     deck = import_deck(args.deck)
     for message in deck.messages():
-        err.print(f"error: {message}", markup=False)
+        error(message)
     for k, imported in enumerate(deck.cases, 1):
         target = _numbered(args.output, k)
         if target is None:
@@ -126,12 +136,12 @@ def cmd_plugins(args) -> int:
 
     reg = default_registry()
     for kind, text in KINDS.items():
-        out.print(f"[bold]{kind}[/bold]: {text}", markup=True)
+        out.print(f"[bold]{escape(kind)}[/bold]: {escape(text)}", markup=True)
         for name in reg.names(kind):
             try:
                 cls = reg.get(kind, name)
             except WorkbenchError as exc:
-                out.print(f"  {name}: [red]broken[/red] ({exc})", markup=True)
+                out.print(f"  {escape(name)}: [red]broken[/red] ({escape(str(exc))})", markup=True)
                 continue
             decls = cls if isinstance(cls, (tuple, list)) else (cls if isinstance(cls, Section) else
                                                                 getattr(cls, "section", None),)
@@ -156,13 +166,18 @@ def cmd_plugins(args) -> int:
 
 
 def cmd_quantities(args) -> int:
-    table = Table(title="quantities", show_lines=False)
-    for col in ("name", "kind", "unit", "NBODY", "description"):
-        table.add_column(col)
-    for q in Q.all_quantities():
-        if args.kind and q.kind != args.kind:
-            continue
-        table.add_row(q.name, q.kind, q.unit, q.nbody, q.description)
+    """The catalogue as a table: names, kinds and units whole (never cut), the NBODY
+    location and the description wrapped to the terminal's width."""
+    from . import quantities as Q
+
+    shown = [q for q in Q.all_quantities() if not args.kind or q.kind == args.kind]
+    table = Table(title="quantities", show_lines=False, box=None, pad_edge=False, collapse_padding=True)
+    for col, key in (("name", "name"), ("kind", "kind"), ("unit", "unit")):
+        table.add_column(col, no_wrap=True, min_width=max([len(col), *(len(getattr(q, key)) for q in shown)]))
+    table.add_column("NBODY", overflow="fold", ratio=1)
+    table.add_column("description", overflow="fold", ratio=3)
+    for q in shown:
+        table.add_row(*map(Text, (q.name, q.kind, q.unit, q.nbody, q.description)))  # "stage[1]" is no markup
     out.print(table)
     al = Q.aliases()
     if al:
@@ -204,11 +219,30 @@ def cmd_ephemeris(args) -> int:
     return 0
 
 
-def _summary_table(first) -> Table:
-    t = Table(title="one-line summary", box=None, pad_edge=False)
-    for h in report.summary_header(first):
-        t.add_column(h, justify="right")
+def _summary_table(first, width: int) -> Table | None:
+    """The live one-line-summary table: headers wrapped at spaces (``name`` over
+    ``[unit]``), every column at least as wide as the first record's cell, numbers never
+    wrapped; a later, wider number that does not fit is cut with an ellipsis (marked).
+    None when even the first record does not fit ``width`` columns: the records are then
+    printed as plain lines, which the terminal wraps, so no number is cut."""
+    from . import report
+
+    headers = [_header_lines(h) for h in report.summary_header(first)]
+    widths = [max(max(map(len, h.splitlines())), len(c)) for h, c in zip(headers, report.summary_row(first))]
+    if sum(widths) + len(widths) - 1 > width:  # one blank between columns
+        return None
+    t = Table(title="one-line summary", box=None, pad_edge=False, padding=(0, 1), collapse_padding=True)
+    for h, w in zip(headers, widths):
+        t.add_column(Text(h), justify="right", min_width=w, no_wrap=True, overflow="ellipsis")  # not markup
     return t
+
+
+def _header_lines(h: str) -> str:
+    """``costate.lambda_v.x [kg s/m]`` as ``costate.`` / ``lambda_v.x`` / ``[kg s/m]``."""
+    name, _, unit = h.partition(" [")
+    head, dot, rest = name.partition(".")
+    lines = [head + dot, rest] if dot and len(name) > 10 else [name]
+    return "\n".join(lines + ([f"[{unit}"] if unit else []))
 
 
 # signals that stop a run as Ctrl-C does: a terminal closed (SIGHUP), a batch system's or
@@ -281,6 +315,15 @@ def _write_outputs(json_path, csv_path, result) -> tuple[list[str], bool]:
     return notes, ok
 
 
+def _write_plots(case, result, folder) -> list[str]:
+    """``--plots DIR``: the figures, or why not (the results are written already)."""
+    try:
+        paths = plotcmd.write_result_plots(case, result, folder)
+    except (WorkbenchError, OSError) as exc:
+        return [f"error: --plots {exc}"]
+    return [f"plots written to {folder}: " + ", ".join(p.name for p in paths)]
+
+
 def cmd_run(args) -> int:
     from .batch import is_batch
 
@@ -293,7 +336,7 @@ def cmd_run(args) -> int:
     try:
         cases = _load(args.case)
     except WorkbenchError as exc:
-        err.print(f"error: {exc}", markup=False)
+        error(exc)
         return 2
     if args.scheduler:  # one case: a grid's points go to the cluster (a batch sends whole cases)
         from .batch import on_scheduler
@@ -320,16 +363,17 @@ def _run_batch(args) -> int:
 
 
 def _run_case(case, args, json_path, csv_path) -> int:
+    from . import report, result_report
     from .runners import run
 
     for option, path, _ in _outputs(json_path, csv_path, None):  # before the run, not after it
         try:
             check_writable(path)
         except WorkbenchError as exc:
-            err.print(f"error: {option} {exc}")
+            error(f"{option} {exc}")
             return 2
     stop = _StopRequest()
-    err.print(f"{case.name}  [{case.mode}]  {case.file}")
+    err.print(result_report.title(case))
     table = None
     live = None
 
@@ -345,21 +389,23 @@ def _run_case(case, args, json_path, csv_path) -> int:
             out.print(report.yields_line(rec) if isinstance(rec, SweepPoint) else rec.text, markup=False)
             return
         if table is None:
-            table = _summary_table(rec)
-            if out.is_terminal and not points_mode:
+            table = _summary_table(rec, out.width) if out.is_terminal and not points_mode else None
+            if table is not None:
                 live = Live(table, console=out, refresh_per_second=8, transient=False)
                 live.start()
             else:
+                table = False
                 out.print("  ".join(report.summary_header(rec)), markup=False)
-        table.add_row(*report.summary_row(rec))
-        if live is None:
+        if live is not None:
+            table.add_row(*map(Text, report.summary_row(rec)))
+        else:
             out.print("  ".join(report.summary_row(rec)))
 
     with stop:
         try:
             result = run(case, observer=observer, should_stop=lambda: stop.flag)
         except WorkbenchError as exc:
-            err.print(f"error: {exc}")
+            error(exc)
             return 2
         finally:
             if live is not None:
@@ -368,6 +414,8 @@ def _run_case(case, args, json_path, csv_path) -> int:
             result.status = "cancelled"
         # the files first: a report that cannot be printed (a closed pipe) loses nothing
         notes, written = _write_outputs(json_path, csv_path, result)
+        if getattr(args, "plots", None):
+            notes += _write_plots(case, result, args.plots)
         _print_result(args, case, result)
         for note in notes:
             err.print(note)
@@ -379,54 +427,21 @@ def _run_case(case, args, json_path, csv_path) -> int:
 
 
 def _print_result(args, case, result) -> None:
-    body = dict(case.forces[0].options).get("body", "sun")
+    from . import result_report
+
     if not args.quiet and args.full:
-        flights = [("FIRST TRAJECTORY", result.first_flight)]
-        flights += [(f"SOLUTION AT {report.parameters_text(p.parameters)}", p.flight) for p in result.points
-                     if p.printed and p.flight is not None and p.flight is not result.final_flight]
-        if result.final_flight is not None and result.final_flight is not result.first_flight:
-            flights.append(("CONVERGED TRAJECTORY" if result.converged else "BEST TRAJECTORY",
-                            result.final_flight))
-        for title, fl in flights:
-            if fl is None:
-                continue
-            out.print(f"\n{title}\n")
-            for line in report.full_output(fl, case.output_steps, body):
-                out.print(line)
-        if result.setup:
-            out.print("")
-            for line in report.setup_lines(result.setup):
-                out.print(line)
-    h = result.headline()
+        for line in result_report.output_lines(case, result):
+            out.print(line)
     out.print("")
-    out.print(f"status: {result.status}  ({result.message})")
-    for line in report.epoch_lines(result.final_flight):
+    for line in result_report.summary_lines(result):
         out.print(line)
-    out.print(f"runs: {result.runs}  trajectories: {result.trajectories}  "
-              f"wall: {result.wall_s:.3f} s  rhs evaluations: {result.rhs_evaluations}")
-    for name, value in result.solution.items():
-        out.print(f"  {name} = {report.g(report.shown(name, value))} {Q.get(name).unit}")
-    if result.criterion:
-        name = result.criterion["name"]
-        out.print(f"criterion: {name} = {report.g(report.shown(name, result.criterion['value']))}"
-                  f"{report.unit_suffix(name)}")
-    if result.points:
-        out.print("")
-        for line in report.points_table(result.points):
-            out.print(line, markup=False)
-    if h:
-        out.print(f"payload ratio: {h['payload_ratio']:.7f}  delta-v: {h['delta_v']:.3f} m/s  "
-                  f"final mass: {h['final_mass']:.5f} kg")
-    note = report.homotopy_note(result)
-    if note:
-        out.print(note)
 
 
 def cmd_tui(args) -> int:
     try:
         from .tui.app import main as tui_main
     except ImportError as exc:
-        err.print(f"error: the terminal UI is not available ({exc})")
+        error(f"the terminal UI is not available ({exc})")
         return 2
     return tui_main(args.paths)
 
@@ -451,6 +466,7 @@ def main(argv=None) -> int:
     p.add_argument("--quiet", action="store_true", help="only the closing summary")
     p.add_argument("--no-full", dest="full", action="store_false",
                    help="skip the full-output blocks of the first and converged trajectories")
+    p.add_argument("--plots", metavar="DIR", help="write the figures (PNG, matplotlib) into DIR, as `workbench plot`")
     p.set_defaults(fn=cmd_run)
     p = sub.add_parser("validate", help="check case files and NBODY decks")
     p.add_argument("cases", nargs="*")
@@ -483,6 +499,7 @@ def main(argv=None) -> int:
     p.add_argument("case")
     p.add_argument("-o", "--output", metavar="DECK.nml", help="write here; default stdout")
     p.set_defaults(fn=cmd_export_nbody)
+    plotcmd.add_parser(sub)
     p = sub.add_parser("tui", help="open the terminal UI")
     p.add_argument("paths", nargs="*", default=[str(Path("cases"))])
     p.set_defaults(fn=cmd_tui)
@@ -493,7 +510,7 @@ def main(argv=None) -> int:
         err.print("aborted")
         return 130
     except WorkbenchError as exc:
-        err.print(f"error: {exc}")
+        error(exc)
         return 2
 
 

@@ -50,7 +50,9 @@ def test_main_screens(case_dir, tui):
 
 def _check_screens(shots):
     cases = shots["cases"]
-    assert "example1_jupiter_rendezvous_start.yaml  level 1" in cases  # file, kind
+    # file (whole, or cut with a mark to leave the name its room), kind
+    assert re.search(r"example1_jupiter_rendezvous_start\.yaml  level 1|example1_jupiter_\S+…\s+level 1", cases)
+    assert re.search(r"level 1 +converged 0.62853, 3 runs +NBODY Ex", cases)  # the name column is there
     assert "\n NBODY Example 1, start problem" in cases  # the highlighted case's name, in the detail
     assert "⏎ Open" in cases and "n New" in cases and "^r Run" in cases
     assert "converged 0.62853, 3 runs" in cases  # the last result of the case
@@ -58,7 +60,7 @@ def _check_screens(shots):
     assert "Model" in edit and "integrator" in edit and "nbody-rk4" in edit and "error_test" in edit
     assert "✓ cases/example1_jupiter_rendezvous_start.yaml: ok" in edit
     runs = shots["runs"]
-    assert "RUN  flag  N  ERROR" in runs and "#1 converged" in runs and "trajectories 3 / 500" in runs
+    assert "RUN  flag  N  ERROR" in runs and "#1 converged" in runs and "#1 converged  ·  done" in runs
     rows = [line.split()[:3] for line in runs.splitlines() if re.match(r"^ [123] +N +2 ", line)]
     assert rows == [["1", "N", "2"], ["2", "N", "2"], ["3", "N", "2"]]  # RUN, flag, switches
     results = shots["results"]

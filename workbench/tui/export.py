@@ -17,7 +17,7 @@ from ..outfiles import write_atomic
 FORMATS = ("png", "svg")
 MISSING = ("plot export needs matplotlib, which is not installed: "
            "pip install 'trajectory-workbench[plots]' (or pip install matplotlib)")
-_STYLES = {"line": "-", "dashed": "--", "dotted": ":", "step": "-"}
+_STYLES = {"line": "-", "dashed": "--", "dotted": ":", "step": "-", "thin": "-"}
 
 
 def slug(text: str) -> str:
@@ -47,10 +47,23 @@ def export(specs, folder, stem: str, fmt: str = "png") -> list[Path]:
                 right = right or ax.twinx()
                 target = right
             kw = dict(label=s.label, linestyle=_STYLES.get(s.style, "-"), linewidth=1.2)
+            if s.style == "thin":  # a sweep's other points: light, behind the final trajectory
+                kw.update(linewidth=0.6, alpha=0.5)
             if s.style == "step":
                 target.step(s.x, s.y, where="post", alpha=0.6, **kw)
+            elif s.style == "marker":
+                target.plot(s.x, s.y, "k.", label=s.label, markersize=5, zorder=3)  # above a contour map
+            elif s.style == "marker-line":
+                target.plot(s.x, s.y, "o-", label=s.label, markersize=4, linewidth=1.2)
             else:
                 target.plot(s.x, s.y, **kw)
+        contour = getattr(spec, "contour", None)
+        if contour is not None:  # a 2-D grid: the criterion over the scattered (or gridded) points
+            x, y, z, label = contour
+            ok = [i for i in range(len(z)) if z[i] == z[i]]
+            if len(ok) >= 3 and len(set(x[ok])) > 1 and len(set(y[ok])) > 1:
+                filled = ax.tricontourf(x[ok], y[ok], z[ok], levels=12, cmap="viridis")
+                fig.colorbar(filled, ax=ax, label=label)
         ax.set(title=spec.title, xlabel=spec.xlabel, ylabel=spec.ylabel)
         ax.grid(True, alpha=0.3)
         if spec.equal:
@@ -59,8 +72,9 @@ def export(specs, folder, stem: str, fmt: str = "png") -> list[Path]:
             right.set_ylabel(spec.ylabel_right)
             right.set_ylim(-0.1, 1.6)
         handles = [h for a in (ax, right) if a is not None for h in a.get_legend_handles_labels()[0]]
-        if handles:
-            ax.legend(handles=handles, fontsize="small", loc="best")
+        if handles and contour is None:  # beside the axes, so it never covers a curve
+            ax.legend(handles=handles, fontsize="small", loc="upper left", bbox_to_anchor=(1.02 if right is None
+                                                                                       else 1.12, 1.0))
         path = folder / f"{stem}-{spec.name}.{fmt}"
         image = io.BytesIO()
         fig.savefig(image, format=fmt, dpi=120, bbox_inches="tight")

@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from workbench.plugin import Option, SolverOutcome
+import workbench.plugin as wb
+from workbench.plugin import Option
 
 plugin_api = "1.0"  # the workbench.plugin version this is written for (the registry checks it)
 
@@ -34,7 +35,7 @@ class LevenbergMarquardt:
         mu = self.mu0
         for _ in range(self.max_iterations):
             if ev.tau < problem.spec.tolerance:
-                return SolverOutcome(True, f"converged: tau = {ev.tau:.3g}", ev)
+                return wb.SolverOutcome(True, f"converged: tau = {ev.tau:.3g}", ev)
             J = ev.G / w[:, None]
             r = (problem.targets - ev.y) / w
             JtJ = J.T @ J
@@ -46,5 +47,5 @@ class LevenbergMarquardt:
                     break
                 mu *= 4.0
                 if mu > 1e8:
-                    return SolverOutcome(False, f"damping grew without improvement; tau = {ev.tau:.3g}", ev)
-        return SolverOutcome(ev.tau < problem.spec.tolerance, f"iteration limit; tau = {ev.tau:.3g}", ev)
+                    return wb.SolverOutcome(False, f"damping grew without improvement; tau = {ev.tau:.3g}", ev)
+        return wb.SolverOutcome(ev.tau < problem.spec.tolerance, f"iteration limit; tau = {ev.tau:.3g}", ev)

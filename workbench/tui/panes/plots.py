@@ -5,15 +5,37 @@ The curves come from :mod:`workbench.tui.plotdata`, as the PNG/SVG export's do."
 from __future__ import annotations
 
 from textual.app import ComposeResult
+from textual.binding import Binding
 from textual.containers import Grid
 from textual_plotext import PlotextPlot
 
 from .. import plotdata
 
-_COLORS = {"line": "cyan", "dashed": "orange", "dotted": "gray", "step": "green"}
+_COLORS = {"line": "cyan", "dashed": "orange", "dotted": "gray", "step": "green", "thin": "blue"}
 
 
-class PlotsPane(Grid):
+class PlotsPane(Grid, can_focus=True):
+    """The three plots; ``a`` switches a sweep's plots between the final trajectory and
+    every solved point (each with its own target radius)."""
+
+    BINDINGS = [Binding("a", "toggle_points", "All points / final"),
+                Binding("ctrl+e", "app.export_plots", "Export")]  # the app's key, listed here
+
+    def __init__(self, **kw) -> None:
+        super().__init__(**kw)
+        self.case = self.result = None
+        self.points = "final"
+        self.specs: list[plotdata.PlotSpec] = []
+
+    def show_result(self, case, result) -> None:
+        self.case, self.result = case, result
+        self.show(plotdata.specs(case, result, self.points) if result is not None else [])
+
+    def action_toggle_points(self) -> None:
+        self.points = "all" if self.points == "final" else "final"
+        self.show_result(self.case, self.result)
+        self.app.notify(f"Plots: {'every solved point' if self.points == 'all' else 'the final trajectory'}")
+
     def compose(self) -> ComposeResult:
         yield PlotextPlot(id="plot-trajectory")
         yield PlotextPlot(id="plot-kappa")
@@ -22,21 +44,26 @@ class PlotsPane(Grid):
     def on_mount(self) -> None:
         self.show([])
 
+    def on_resize(self) -> None:
+        self.show(self.specs)  # the legend depends on the plots' size
+
     def show(self, specs: list[plotdata.PlotSpec]) -> None:
+        self.specs = specs
         by_name = {s.name: s for s in specs}
         for name in ("trajectory", "kappa", "mass"):
             widget = self.query_one(f"#plot-{name}", PlotextPlot)
-            draw(widget.plt, by_name.get(name), name)
+            # a legend covers the curves of a small plot: there the title names the lines
+            draw(widget.plt, by_name.get(name), name, legend=widget.size.width >= 70)
             widget.refresh()
 
 
-def draw(plt, spec, name: str) -> None:
+def draw(plt, spec, name: str, legend: bool = True) -> None:
     plt.clear_data()
     plt.clear_figure()
     if spec is None or not spec.series:
         plt.title(f"{name}: no result yet (Ctrl+R runs the open case)")
         return
-    plt.title(spec.title)
+    plt.title(spec.title)  # (small plots have no legend: it would cover the curves)
     plt.xlabel(spec.xlabel)
     plt.ylabel(spec.ylabel)
     for s in spec.series:
@@ -45,6 +72,6 @@ def draw(plt, spec, name: str) -> None:
         # plotext draws every point: thin the first and dotted guides to keep them light
         step = 3 if s.style in ("dotted", "dashed") else 1
         plt.plot(list(s.x[::step]), list(s.y[::step]), marker="braille", color=color,
-                 label=s.label, yside=side)
+                 label=s.label if legend else None, yside=side)
     if spec.ylabel_right:
         plt.ylim(-0.1, 1.6, yside="right")
