@@ -30,7 +30,6 @@ import time
 
 import numpy as np
 
-from workbench import retro
 from workbench.astro import elements, mean_from_true, state_from_elements, true_from_mean
 from workbench.bplane import bplane
 from workbench.plugin import IM, Key, Section, run_structure
@@ -109,6 +108,8 @@ def firing_points(mu: float, el, spec) -> np.ndarray:
 
 def analyse(mu: float, r, v, mass: float, spec) -> dict:
     """The block of the approach mode from the final state (r, v) and mass of the flight."""
+    from workbench import retro
+
     el = elements(mu, r, v)
     r_ca, v_ca = state_from_elements(mu, el._replace(nu=0.0))  # the conic's closest approach
     firing = firing_points(mu, el, spec)

@@ -1,5 +1,7 @@
 """What the MAESTRO modes share: the case's start state and central body's mu, the Result
-of a mode that flies no trajectory, vectors for the JSON."""
+of a mode that flies no trajectory, vectors for the JSON. The modes' modules import only
+what declaring their sections needs; the computations (scipy, the engine, the kernels)
+load when a mode runs, so `workbench validate` and the plugin listing stay light."""
 
 from __future__ import annotations
 
@@ -8,7 +10,7 @@ import time
 
 import numpy as np
 
-from workbench.plugin import IM, IR, IV, Result
+from workbench.plugin import IM, IR, IV
 
 G0 = 9.80665  # m/s^2
 
@@ -35,7 +37,11 @@ def fuel(mass: float, dv: float, isp: float) -> float:
 
 
 def result(case, mode: str, status: str, message: str, t0: float, block: dict, flight=None,
-           trajectories: int = 0) -> Result:
+           trajectories: int = 0):
+    """The mode's Result (loaded here: the runners load the engine, which listing the
+    modes' sections must not)."""
+    from workbench.plugin import Result
+
     return Result(status=status, message=message, case_name=case.name, case_file=case.file, mode=mode,
                   trajectories=trajectories, wall_s=time.perf_counter() - t0, first_flight=flight,
                   final_flight=flight, block=block)

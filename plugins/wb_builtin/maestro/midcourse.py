@@ -45,7 +45,7 @@ import time
 
 import numpy as np
 
-from workbench import finite_burn, guidance, pretarget, retro, trim
+from workbench import finite_burn, guidance, pretarget
 from workbench.bplane import bplane
 from workbench.constants import BODIES, mu_of
 from workbench.plugin import IM, IR, IV, Key, Section
@@ -350,6 +350,8 @@ def post(spec: dict, mu_t: float, rel, v_rel, mass: float, dv: float) -> dict:
     retro fuel (l. 7050-7082) fired at closest approach against the velocity, the post-retro
     orbit and TRIM's Hohmann trim to the circle of ``radius`` and ``inclination``; the total
     correction fuel is the midcourse fuel and the trim fuel."""
+    from workbench import retro, trim
+
     mc = fuel(mass, dv, spec["isp"])
     try:
         retro_dv, _, after = retro.retro_dv(dv, mass, spec["isp"], spec["isp_retro"], spec["retro_fuel"])

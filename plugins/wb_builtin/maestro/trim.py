@@ -25,8 +25,6 @@ from __future__ import annotations
 import math
 import time
 
-from workbench import trim as _trim
-from workbench.astro import elements
 from workbench.plugin import Key, Section
 
 from .common import fuel, result, start, vec
@@ -59,6 +57,9 @@ def target_inclination(inc: float, inc_d: float, dead_band: float) -> float:
 def analyse(mu: float, r, v, mass: float, r_d: float, inc_d: float, dead_band: float, isp: float,
             points: int) -> dict:
     """The block of the trim mode for the orbit (r, v) (SI)."""
+    from workbench import trim as _trim
+    from workbench.astro import elements
+
     el = elements(mu, r, v)
     if not 0.0 <= el.e < 1.0:
         raise ValueError(f"the initial orbit is not an ellipse (e = {el.e:.6g}): there is nothing to trim")
