@@ -30,6 +30,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from . import trim as _trim
+from .astro import kepler
 
 G0 = 9.80665  # m/s^2 (CONST(45) in km/s^2)
 
@@ -197,7 +198,7 @@ def finite(mu: float, r_ca, v_ca, delv: float, burn_time: float, firing, ras, de
 
     def post(nu, u):
         r, v = _state_on_conic(mu, r_ca, v_ca, nu)
-        back = _coast(mu, r, v, -burn_time / 2.0)
+        back = kepler(mu, r, v, -burn_time / 2.0)
 
         def rhs(t, y):
             rr = y[:3]
@@ -206,10 +207,3 @@ def finite(mu: float, r_ca, v_ca, delv: float, burn_time: float, firing, ras, de
                         rtol=1e-12, atol=1e-6)
         return sol.y[:3, -1], sol.y[3:6, -1]
     return _grid(mu, r_ca, v_ca, firing, ras, decs, post, r_d, inc_d, mass - spent - drop, isp_trim, pole, dead_band)
-
-
-def _coast(mu, r, v, t):
-    def rhs(_, y):
-        return np.concatenate([y[3:], -mu * y[:3] / np.linalg.norm(y[:3]) ** 3])
-    sol = solve_ivp(rhs, (0.0, t), np.concatenate([r, v]), method="DOP853", rtol=1e-12, atol=1e-6)
-    return sol.y[:3, -1], sol.y[3:, -1]

@@ -139,14 +139,14 @@ def orbit_shadow(p: float, e: float, P, Q, r_sun, radius: float, sun_radius: flo
                 nu = math.remainder(theta + gamma, 2.0 * math.pi)
                 if 1.0 + e * math.cos(nu) <= 0.0:
                     continue  # beyond a hyperbola's asymptotes
-                nu = _polish(p, e, P, Q, u, radius, nu, s, sa, ca)
+                nu = _polish(p, e, P, Q, u, radius, nu, s, sa)
                 if any(abs(math.remainder(nu - v, 2.0 * math.pi)) < 1e-7 for v in seen):
                     continue  # a double root (e = 0 squares F), found twice
-                g, valid = _signed_distance(p, e, P, Q, u, radius, nu, s, sa, ca)
+                g, valid = _signed_distance(p, e, P, Q, u, radius, nu, s, sa)
                 if not valid or abs(g) > 1e-6 * radius:  # a root of the squared equations only
                     continue
-                slope = (_signed_distance(p, e, P, Q, u, radius, nu + 1e-7, s, sa, ca)[0]
-                         - _signed_distance(p, e, P, Q, u, radius, nu - 1e-7, s, sa, ca)[0])
+                slope = (_signed_distance(p, e, P, Q, u, radius, nu + 1e-7, s, sa)[0]
+                         - _signed_distance(p, e, P, Q, u, radius, nu - 1e-7, s, sa)[0])
                 if slope == 0.0:
                     continue  # grazing
                 seen.append(nu)
@@ -154,27 +154,27 @@ def orbit_shadow(p: float, e: float, P, Q, r_sun, radius: float, sun_radius: flo
     return sorted(out, key=lambda c: c.true_anomaly)
 
 
-def _polish(p, e, P, Q, u, radius, nu, s, sa, ca) -> float:
+def _polish(p, e, P, Q, u, radius, nu, s, sa) -> float:
     """The root of the unsquared D(nu) near ``nu`` by the secant method: the roots of the
     quartic lose digits where it has a double root (a circular orbit, or the Sun's projection
     on the line of apsides: the second squaring is then of a zero)."""
     h = 1e-6
     a, b = nu - h, nu + h
-    fa = _signed_distance(p, e, P, Q, u, radius, a, s, sa, ca)[0]
-    fb = _signed_distance(p, e, P, Q, u, radius, b, s, sa, ca)[0]
+    fa = _signed_distance(p, e, P, Q, u, radius, a, s, sa)[0]
+    fb = _signed_distance(p, e, P, Q, u, radius, b, s, sa)[0]
     for _ in range(30):
         if fb == fa:
             break
         c = b - fb * (b - a) / (fb - fa)
         a, fa = b, fb
         b = c
-        fb = _signed_distance(p, e, P, Q, u, radius, b, s, sa, ca)[0]
+        fb = _signed_distance(p, e, P, Q, u, radius, b, s, sa)[0]
         if abs(b - a) < 1e-15:
             break
     return math.remainder(b, 2.0 * math.pi) if abs(b - nu) < 1e-3 else nu
 
 
-def _signed_distance(p, e, P, Q, u, radius, nu, s, sa, ca) -> tuple[float, bool]:
+def _signed_distance(p, e, P, Q, u, radius, nu, s, sa) -> tuple[float, bool]:
     """D of the module text at true anomaly ``nu`` for one cone, and whether the point lies
     where the cone itself is the boundary (past the circle of contact, short of the umbra's
     apex: the squared equations also hold on the cone's continuation and its other nappe)."""

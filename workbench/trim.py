@@ -45,6 +45,8 @@ from typing import NamedTuple
 import numpy as np
 from scipy.optimize import minimize_scalar
 
+from .astro import state_from_elements
+
 
 
 class Transfer(NamedTuple):
@@ -61,18 +63,6 @@ class Transfer(NamedTuple):
     omega1: float  # rad, the transfer plane from the initial plane about r-hat
     sigma: float  # rad, the final plane from the initial plane about r-hat
     radial_speed: float  # m/s, v_RT of the transfer at r1
-
-
-def state_at(mu: float, p: float, e: float, inc: float, raan: float, argp: float, nu: float):
-    """Position and velocity (m, m/s) on the conic (p, e, i, Omega, omega) at true anomaly nu."""
-    cO, sO, ci, si = math.cos(raan), math.sin(raan), math.cos(inc), math.sin(inc)
-    u = argp + nu
-    cu, su = math.cos(u), math.sin(u)
-    rhat = np.array([cO * cu - sO * su * ci, sO * cu + cO * su * ci, su * si])
-    that = np.array([-cO * su - sO * cu * ci, -sO * su + cO * cu * ci, cu * si])
-    r = p / (1.0 + e * math.cos(nu))
-    k = math.sqrt(mu / p)
-    return r * rhat, k * e * math.sin(nu) * rhat + k * (1.0 + e * math.cos(nu)) * that
 
 
 def final_planes(rhat, h_init, inc_d: float) -> list[float]:
@@ -151,7 +141,7 @@ def two_impulse(mu: float, p: float, e: float, inc: float, raan: float, argp: fl
         raise ValueError(f"two_impulse: the initial orbit must be an ellipse (e = {e:g})")
 
     def best_at(nu):
-        r1, v1 = state_at(mu, p, e, inc, raan, argp, nu)
+        r1, v1 = state_from_elements(mu, (p, e, inc, raan, argp, nu))
         h = np.cross(r1, v1)
         h /= np.linalg.norm(h)
         out = None

@@ -11,6 +11,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import minimize
 
 from workbench import trim
+from workbench.astro import state_from_elements
 
 MU_MOON = 4.9028e12  # m^3/s^2 (4902.8 km^3/s^2, MAESTRO's lunar constant)
 R_D = 2.838e6  # m: the RAE-B mission's 2838 km orbit
@@ -87,7 +88,7 @@ def test_sun_optimum_against_a_direct_minimization(inclined):
 
     def total(x, which):
         nu, w, v_rt = x
-        r1, v1 = trim.state_at(MU_MOON, o["p"], o["e"], o["inc"], o["raan"], o["argp"], nu)
+        r1, v1 = state_from_elements(MU_MOON, (o["p"], o["e"], o["inc"], o["raan"], o["argp"], nu))
         rn = np.linalg.norm(r1)
         rhat = r1 / rn
         h = np.cross(r1, v1)
@@ -112,7 +113,7 @@ def test_sun_optimum_against_a_direct_minimization(inclined):
             res = minimize(total, x0, args=(which,), method="Nelder-Mead",
                            options={"xatol": 1e-10, "fatol": 1e-10, "maxiter": 4000})
             best = min(best, res.fun)
-    # measured: 322.4892290764931 direct, 322.4892290764941 by Sun's reduction
+    # measured: 322.489229076 m/s both ways (they differ in the 13th digit)
     assert t.total <= best + 1e-6  # m/s: Sun's optimum is not beaten
     assert best <= t.total + 1e-6  # and the direct search finds the same optimum
 
