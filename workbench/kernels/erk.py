@@ -27,8 +27,8 @@ import numpy as np
 from numba import njit, types
 
 from . import events as E
-from .layout import (C_CUTS, C_EVENT, C_FEV, C_STEPS, DONE, EV_STOP, EV_SWITCH, EVENT, F_H, F_T,
-                     FAILED, MAX_STEPS, NY, REC_END, REC_EVENT, REC_PRINT, REC_START, REC_STEP)
+from .layout import (C_CUTS, C_FEV, C_STEPS, DONE, EVENT, F_H, F_T, FAILED, MAX_STEPS, NY, REC_END, REC_EVENT,
+                     REC_PRINT, REC_START, REC_STEP)
 from .signatures import apply_value, event_gradient_value, event_value, rhs_value
 
 
@@ -268,17 +268,10 @@ def _integrate(fp, ev_kind, ev_dir, ev_enable,
         if kind == REC_STEP:
             h = hs * fac
         if hit != E.NO_EVENT:
-            ek = ev_kind[hit]
-            flag = E.take_event(hit, ek, rhs, apply, event_gradient, t, y, p, d, w, k, fcur, grad, fplus)
-            E.record(rec_t, rec_y, rec_d, rec_i, rec_h, counters, t, y, d, REC_EVENT, hit, step)
-            floats[F_T] = t
             floats[F_H] = h
-            if ek == EV_STOP or flag != 0:
-                counters[C_EVENT] = hit
+            if E.end_step_at_event(hit, ev_kind, rhs, apply, event_gradient, t, y, p, d, w, k, fcur, grad, fplus,
+                                   rec_t, rec_y, rec_d, rec_i, rec_h, counters, floats, step):
                 return EVENT
-            if ek == EV_SWITCH:
-                rhs(t, y, p, d, k, fcur, w)
-                counters[C_FEV] += 1
             E.refresh(event, t, y, p, d, w, nev, ev_enable, g_prev)
             continue
         for j in range(nev):

@@ -31,8 +31,8 @@ from numba import njit
 
 from .signatures import EVENT_GRADIENT, FunctionHandle
 
-from .layout import (C_CUTS, C_NREC, C_OVERFLOW, C_STEPS, EV_COUNTER, EV_STOP, EV_SWITCH, N_RI, NY,
-                     RI_CUTS, RI_EVENT, RI_KIND, RI_STEP)
+from .layout import (C_CUTS, C_EVENT, C_FEV, C_NREC, C_OVERFLOW, C_STEPS, EV_COUNTER, EV_STOP, EV_SWITCH, F_T,
+                     N_RI, NY, REC_EVENT, RI_CUTS, RI_EVENT, RI_KIND, RI_STEP)
 
 NO_EVENT = -1
 
@@ -221,6 +221,27 @@ def take_event(j, kind, rhs, apply, event_gradient, t, y, p, d, w, k, fcur, grad
             fplus[i] = 0.0
         jump(y, k, grad, fcur, fplus, gdot)
     return flag
+
+
+@njit(cache=True, error_model="numpy")
+def end_step_at_event(hit, ev_kind, rhs, apply, event_gradient, t, y, p, d, w, k, fcur, grad, fplus,
+                      rec_t, rec_y, rec_d, rec_i, rec_h, counters, floats, h):
+    """What every integrator does with the event ``hit`` its step was cut to: take it
+    (:func:`take_event`), record it (with the step size ``h`` taken), note the time reached,
+    and after a switch evaluate f again on the new side. Returns True when the segment ends
+    there (a stop event, or an action that asks to end: ``counters[C_EVENT]`` names it).
+    The integrator then sets its next step and calls :func:`refresh`."""
+    ek = ev_kind[hit]
+    flag = take_event(hit, ek, rhs, apply, event_gradient, t, y, p, d, w, k, fcur, grad, fplus)
+    record(rec_t, rec_y, rec_d, rec_i, rec_h, counters, t, y, d, REC_EVENT, hit, h)
+    floats[F_T] = t
+    if ek == EV_STOP or flag != 0:
+        counters[C_EVENT] = hit
+        return True
+    if ek == EV_SWITCH:
+        rhs(t, y, p, d, k, fcur, w)
+        counters[C_FEV] += 1
+    return False
 
 
 @njit(cache=True, error_model="numpy")

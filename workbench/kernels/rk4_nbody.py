@@ -41,9 +41,8 @@ import numpy as np
 from numba import njit, types
 
 from . import events as E
-from .layout import (C_CUTS, C_EVENT, C_FEV, C_NREC, C_STEPS, DONE, EV_STOP, EV_SWITCH,
-                     EVENT, F_H, F_T, FAILED, MAX_STEPS, NY, REC_END, REC_EVENT, REC_PRINT, REC_START,
-                     REC_STEP, RI_KIND)
+from .layout import (C_CUTS, C_FEV, C_NREC, C_STEPS, DONE, EV_SWITCH, EVENT, F_H, F_T, FAILED, MAX_STEPS, NY,
+                     REC_END, REC_EVENT, REC_PRINT, REC_START, REC_STEP, RI_KIND)
 from .signatures import apply_value, event_gradient_value, event_value, rhs_value
 
 # the classical RK4 tableau, for the event locator
@@ -269,17 +268,11 @@ def _integrate(fp, ev_kind, ev_dir, ev_enable,
             rhs(t, y, p, d, k, fcur, w)
             counters[C_FEV] += 1
         if hit != E.NO_EVENT:
-            ek = ev_kind[hit]
-            flag = E.take_event(hit, ek, rhs, apply, event_gradient, t, y, p, d, w, k, fcur, grad, fplus)
-            E.record(rec_t, rec_y, rec_d, rec_i, rec_h, counters, t, y, d, REC_EVENT, hit, hs)
-            floats[F_T] = t
-            if ek == EV_STOP or flag != 0:
-                counters[C_EVENT] = hit
+            if E.end_step_at_event(hit, ev_kind, rhs, apply, event_gradient, t, y, p, d, w, k, fcur, grad, fplus,
+                                   rec_t, rec_y, rec_d, rec_i, rec_h, counters, floats, hs):
                 floats[F_H] = h
                 return EVENT
-            if ek == EV_SWITCH:
-                rhs(t, y, p, d, k, fcur, w)
-                counters[C_FEV] += 1
+            if ev_kind[hit] == EV_SWITCH:
                 h = hs if hs > 0.05 * h else h
             # restart the integrator after the interrupt (a recorded event keeps h)
             E.refresh(event, t, y, p, d, w, nev, ev_enable, g_prev)
