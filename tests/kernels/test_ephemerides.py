@@ -106,6 +106,18 @@ def test_states_between_any_two_bodies():
     assert np.allclose(dv, table.state("mars", "sun", t)[3:], rtol=1e-4)  # m/s (the equinox precesses)
 
 
+def test_a_time_a_rounding_error_before_a_record_boundary():
+    """1973-06-11 12h TDB is the start of a 4-day DE421 Moon record; a time 1e-7 s before it
+    (an epoch converted from a calendar date) once fell outside the packed window and got NaN.
+    The state there equals the states either side within what the Moon moves in 2e-6 s."""
+    jpl = _ephem("jpl-de")
+    t = -838123200.0
+    for body, center in (("moon", "earth"), ("earth", "sun"), ("sun", "earth")):
+        before = jpl.state(body, center, t - 1e-7)
+        assert np.all(np.isfinite(before))
+        assert np.allclose(before[:3], jpl.state(body, center, t + 1e-6)[:3], rtol=0, atol=0.1)  # m
+
+
 def test_bad_bodies_frames_and_times():
     from workbench.ephemerides import EphemerisError
 

@@ -107,8 +107,10 @@ class JplDE(Ephemeris):
         for seg in self.chain(body, t_start, t_end):
             init, intlen, coef = seg.load_array()  # JD and days (TDB); coef (3, n_records, n_coefficients), km
             init, intlen = (init - 2451545.0) * 86400.0, intlen * 86400.0
-            first = max(0, int(math.floor((t_start - init) / intlen)))
-            last = min(coef.shape[1] - 1, int(math.floor((t_end - init) / intlen)))
+            # one record of margin each side: a time a rounding error before a record's start
+            # (an epoch converted from a calendar date) must not fall outside the packed window
+            first = max(0, int(math.floor((t_start - init) / intlen)) - 1)
+            last = min(coef.shape[1] - 1, int(math.floor((t_end - init) / intlen)) + 1)
             block = np.ascontiguousarray(coef[:, first:last + 1, :].transpose(1, 0, 2)) * 1000.0
             words += [1.0, init + first * intlen, intlen, float(last - first + 1), float(coef.shape[2])]
             words += block.ravel().tolist()
