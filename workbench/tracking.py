@@ -196,6 +196,54 @@ def station_view(t: float, r, v=None, stations: Sequence[Station] = MANUAL_STATI
     return out
 
 
+def body_radius(body: str, moon_radius: float = R_MOON) -> float:
+    """m: RE for the Earth (Table I loc. 114), ``moon_radius`` for the Moon, else the
+    workbench's radius of the body (:data:`workbench.constants.BODIES`)."""
+    from .constants import BODIES
+
+    return R_EARTH if body == "earth" else moon_radius if body == "moon" else BODIES[body][2]
+
+
+def earth_centred(ephemeris, body: str, t: float) -> np.ndarray:
+    """The body's Earth-centred state (m, m/s) at TDB seconds ``t`` from ``ephemeris``, asked
+    over [t - 1 s, t + 1 s]: the block of a single time a rounding error before a Chebyshev
+    record's start holds only that record (seen with DE421 at 1973-06-12 0h TDB less 1e-7 s)."""
+    return ephemeris.state(body, "earth", np.array([t - 1.0, t, t + 1.0]))[1]
+
+
+def views(t: float, r, v=None, ephemeris=None, center: str = "earth", stations: Sequence[Station] = MANUAL_STATIONS,
+          etc: float | None = None, min_elevation: float = 0.0, occulting: Sequence[str] = ("moon",),
+          moon_radius: float = R_MOON) -> list[dict]:
+    """The stations' views of a state, JSON-ready, for the modes' outputs (POST's station
+    elevations and azimuths at a firing, MCVERF l. 4676).
+
+    ``t``: TDB seconds past J2000; ``r``, ``v`` (v may be None): the state about ``center``
+    in the frame of ``ephemeris`` (a :class:`workbench.ephemerides.Ephemeris`, which also
+    places ``center`` and the ``occulting`` bodies about the Earth; without one the state
+    must be Earth-centred in the ICRF and nothing occults). Each dict: name, elevation,
+    azimuth (rad), range (m), range_rate (m/s or None), bin (VISIB's KEL), occulted_by,
+    visible."""
+    r = np.asarray(r, float)
+    v = None if v is None else np.asarray(v, float)
+    frame, bodies = "icrf", []
+    if ephemeris is not None:
+        frame = ephemeris.frame
+
+        if center != "earth":
+            c = earth_centred(ephemeris, center, t)
+            r = r + c[:3]
+            v = None if v is None else v + c[3:]
+        bodies = [(b, earth_centred(ephemeris, b, t)[:3], body_radius(b, moon_radius)) for b in occulting]
+    elif center != "earth":
+        raise ValueError(f"center: a state about {center!r} needs the ephemeris to place it about the Earth")
+    out = []
+    for w in station_view(t, r, v, stations, frame, etc, bodies, min_elevation):
+        d = w._asdict()
+        d["range_rate"] = None if math.isnan(w.range_rate) else w.range_rate
+        out.append(d)
+    return out
+
+
 def doppler_shift(range_rate, carrier: float):
     """The one-way first-order Doppler shift (Hz) of a carrier ``carrier`` (Hz) received at
     a station from which the spacecraft recedes at ``range_rate`` (m/s): -f RDOT / c."""

@@ -2,15 +2,15 @@ schema: 1
 name: RAE-B translunar coast seen from the tracking network (MAESTRO VISIB, DOPLER, VIEW, SUNMIN)
 reference: NASA CR-132910 (MAESTRO), VISIB (l. 9201-9242), DOPLER (l. 3067-3142), VIEW (l. 9080-9199), SUNMIN (l. 8006-8045); Table I stations OBSLON/OBSLAT (l. 2432-2434, 2444-2446), carriers CAR1/CAR2 (l. 2431-2432), RE 6378.14 km (l. 2418), Moon radius 1738.09 km (l. 2422)
 description: >
-  The translunar coast of rae_b_midcourse.yaml (launched 1973-06-10, the injection near
-  perigee, the Earth's point mass and the DE421 Moon) flown to closest approach of the
-  Moon, seen from Table I's eight tracking sites: the visibility windows above the
-  horizon with VISIB's 10-degree elevation bins and the Moon's occultation near arrival,
+  The translunar coast of rae_b_midcourse.yaml (launched 1973-06-10; the Earth's point
+  mass and the DE421 Moon) from its midcourse correction at 12 h to closest approach of
+  the Moon at 2838 km, seen from Table I's eight tracking sites: the visibility windows above the
+  horizon with VISIB's 10-degree elevation bins and the Moon's occultation test,
   range rate and the one-way Doppler shift of both carriers, the lit percent of the
   Earth's and the Moon's disks seen from the spacecraft, and the least angle between the
-  spin axis and the Sun while the axis turns at the 12-hour midcourse time.
+  spin axis and the Sun while the axis turns for the midcourse burn at the start.
 
-epoch: 1973-06-10T14:13:00 TDB
+epoch: 1973-06-11T02:13:00 TDB   # 12 h after the injection
 
 model:
   dimensions: 3
@@ -35,8 +35,10 @@ vehicle:
       steering: none
 
 initial_state:
-  position: [3282066.4497479647 m, 5175701.75065066 m, 2752514.8836058355 m]
-  velocity: [-8421.160338567468 m/s, 960.1019788340975 m/s, 6737.909211863851 m/s]
+  # rae_b_midcourse.yaml's state at its 12 h execution time with its minimum-fuel correction
+  # (32.144 m/s) added: the coast reaches the Moon at 2838 km
+  position: [-91116286.45286748 m, -94982412.59097506 m, -29222915.692065082 m]
+  velocity: [-1076.0913459408464 m/s, -1650.2099214449725 m/s, -819.6360782206971 m/s]
 
 output:
   interval: 60 s           # records every minute: exact states for the history, Hermite between
@@ -49,6 +51,6 @@ tracking:
   history_step: 30 min
   carriers: [1.36e8, 4.0e8]   # Hz, CAR1 and CAR2
   lighting: [earth, moon]
-  reorientation_time: 12 h
+  reorientation_time: 0 s
   spin_axis_from: [0.6, -0.2, 0.77]    # the cruise attitude (an example)
-  spin_axis_to: [-0.5, 0.4, -0.3]      # the midcourse thrust attitude (an example)
+  spin_axis_to: [-7.507294, -23.823678, 20.231436]   # along the midcourse correction

@@ -167,6 +167,29 @@ def test_lunar_occultation_edges_match_ray_sphere_intersection():
     assert edges >= 10
 
 
+def test_views_of_a_state_about_the_moon():
+    """The modes' helper: a state about the Moon (DE421) gives the views of the same state
+    about the Earth, the elevations agree with ERFA to 1", and a station is not visible
+    where the Moon hides the spacecraft."""
+    from workbench.registry import default_registry
+
+    eph = default_registry().get("ephemerides", "jpl-de")(frame="icrf")
+    moon = T.earth_centred(eph, "moon", T0)
+    behind = -moon[:3] / np.linalg.norm(moon[:3]) * -2.0e6  # 2000 km beyond the Moon's centre
+    about_moon = T.views(T0, behind, np.array([0.0, 1500.0, 0.0]), eph, "moon")
+    about_earth = T.views(T0, moon[:3] + behind, moon[3:] + [0.0, 1500.0, 0.0], eph)
+    for a, b, st in zip(about_moon, about_earth, T.MANUAL_STATIONS):
+        assert a["elevation"] == pytest.approx(b["elevation"], abs=1e-12)
+        assert a["range_rate"] == pytest.approx(b["range_rate"], abs=1e-9)
+        assert a["elevation"] == pytest.approx(erfa_look(T0, moon[:3] + behind, st)[0], abs=5e-6)
+        up = a["elevation"] > 0.0
+        assert a["occulted_by"] == ("moon" if up else "") or not up
+        assert not a["visible"]
+    assert any(a["elevation"] > 0.0 for a in about_moon)
+    with pytest.raises(ValueError, match="needs the ephemeris"):
+        T.views(T0, behind, None, None, "moon")
+
+
 def test_occultation_margin_differs_from_visib_only_beyond_the_station():
     """A spacecraft 1e8 m beyond the Earth opposite the Moon: VISIB's cone test calls it
     hidden (the Moon is behind the station), the segment test does not."""

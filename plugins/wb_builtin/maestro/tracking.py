@@ -144,22 +144,6 @@ SECTION = Section("tracking", "Tracking and lighting (VISIB, DOPLER, VIEW, SUNMI
 
 
 
-def radius_of(body: str, spec: dict) -> float:
-    """m: the Earth's RE (Table I loc. 114, l. 2418), the section's Moon radius, else the
-    workbench's body radius."""
-    from workbench.constants import BODIES
-    from workbench.tracking import R_EARTH
-
-    return R_EARTH if body == "earth" else spec["moon_radius"] if body == "moon" else BODIES[body][2]
-
-
-def earth_centred(eph, body: str, t: float) -> np.ndarray:
-    """The body's Earth-centred state at TDB seconds ``t``, asked over [t - 1 s, t + 1 s]: the
-    block of a time a rounding error before a Chebyshev record's start holds only that record
-    (seen with DE421 at 1973-06-12 0h TDB less 1e-7 s)."""
-    return eph.state(body, "earth", np.array([t - 1.0, t, t + 1.0]))[1]
-
-
 class Track:
     """The case's flight, Earth-centred in the ephemeris's frame, by cubic Hermite
     interpolation of its records."""
@@ -174,6 +158,8 @@ class Track:
         for i, idx in enumerate(np.flatnonzero(keep)):
             c = flight.center_at(int(idx))
             if c != "earth":
+                from workbench.tracking import earth_centred
+
                 s = earth_centred(model.ephemeris, c, epoch + self.t[i])
                 r[i] += s[:3]
                 v[i] += s[3:]
@@ -187,6 +173,7 @@ class Track:
 def analyse(case, model, flight, spec: dict) -> dict:
     """The tracking block of the flight (SI; times from the case's start)."""
     from workbench import tracking as T
+    from workbench.tracking import earth_centred
 
     eph = model.ephemeris
     if eph is None:
@@ -205,7 +192,7 @@ def analyse(case, model, flight, spec: dict) -> dict:
     rel = np.unique(np.append(np.arange(0.0, t_end, spec["step"]), t_end))
 
     def occulting(t):
-        return [(b, earth_centred(eph, b, t)[:3], radius_of(b, spec)) for b in occ]
+        return [(b, earth_centred(eph, b, t)[:3], T.body_radius(b, spec["moon_radius"])) for b in occ]
 
     sky = T.Sky(epoch + rel, track.position, frame, etc, occulting)
     per = {}
@@ -245,6 +232,7 @@ def history(track: Track, eph, stations, spec: dict, frame: str, epoch: float) -
     """The records at least ``history_step`` apart: each station's view (DOPLER's range
     rate from the record's exact velocity) and VIEW's lit percent of the ``lighting`` bodies."""
     from workbench import tracking as T
+    from workbench.tracking import earth_centred
 
     pick, last = [], -math.inf
     for i, t in enumerate(track.t):
@@ -261,7 +249,7 @@ def history(track: Track, eph, stations, spec: dict, frame: str, epoch: float) -
         bodies = {b: earth_centred(eph, b, t)[:3] for b in set(occ) | set(spec["lighting"]) | {"sun"} if b != "earth"}
         bodies["earth"] = np.zeros(3)
         views = T.station_view(t, r, v, stations, frame, spec["etc"],
-                               [(b, bodies[b], radius_of(b, spec)) for b in occ],
+                               [(b, bodies[b], T.body_radius(b, spec["moon_radius"])) for b in occ],
                                spec["min_elevation"])
         out["t"].append(float(track.t[i]))
         for s, w in zip(stations, views):
@@ -271,7 +259,8 @@ def history(track: Track, eph, stations, spec: dict, frame: str, epoch: float) -
             row["doppler"].append([float(T.doppler_shift(w.range_rate, f)) for f in spec["carriers"]])
         for b in spec["lighting"]:
             try:
-                lit = 100.0 * T.lit_fraction(bodies[b] - r, bodies[b] - bodies["sun"], radius_of(b, spec))
+                lit = 100.0 * T.lit_fraction(bodies[b] - r, bodies[b] - bodies["sun"],
+                                             T.body_radius(b, spec["moon_radius"]))
             except ValueError:
                 lit = None
             out["lit_percent"][b].append(lit)
