@@ -136,3 +136,44 @@ def test_view_and_sunmin_in_the_block(flown):
     arc = np.cos(lam)[:, None] * ah + np.sin(lam)[:, None] * perp
     brute = float(np.min(np.arctan2(np.linalg.norm(np.cross(arc, s), axis=-1), arc @ s)))
     assert re["sun_angle_min"] == pytest.approx(brute, abs=1e-6)
+
+
+def test_lunar_orbit_occultations_on_the_engine_flight():
+    """cases/maestro/rae_b_lunar_orbit_tracking.yaml, the Moon the central body: every edge
+    the block gives to the Moon is where the ray from the spacecraft to the station starts
+    or stops meeting the Moon's sphere (1738.09 km, DE421 Moon) 1 s either side, on the
+    engine's flight."""
+    from wb_builtin.maestro.tracking import Track, _carriers, analyse
+
+    from workbench.engine.flight import FlightModel
+    from workbench.registry import default_registry
+
+    case = loads_case((CASE.parent / "rae_b_lunar_orbit_tracking.yaml").read_text(), "rae_b_lunar_orbit_tracking.yaml")
+    model = FlightModel(case)
+    flight = model.fly(dict(case.inputs))
+    spec = dict(case.sections["tracking"], carriers=_carriers(case.sections["tracking"]["carriers"]))
+    block = analyse(case, model, flight, spec)
+    epoch = float(case.inputs["epoch"])
+    track = Track(model, flight, epoch)
+    eph = default_registry().get("ephemerides", "jpl-de")(frame="icrf")
+
+    def hidden(t, st):
+        moon = T.earth_centred(eph, "moon", epoch + t)[:3]
+        m = T.to_earth_fixed(epoch + t)
+        r = m @ track.position(epoch + t)
+        R = r - m @ moon
+        d = T.station_position(st) - r
+        d /= np.linalg.norm(d)
+        b = -(R @ d)
+        return b > 0.0 and b * b - (R @ R - T.R_MOON ** 2) >= 0.0
+
+    edges = 0
+    for st in T.MANUAL_STATIONS:
+        for w in block["stations"][st.name]["windows"]:
+            for t, cause, inward in ((w["rise"], w["rise_cause"], 1.0), (w["set"], w["set_cause"], -1.0)):
+                if cause == "moon":
+                    edges += 1
+                    assert not hidden(t + inward, st) and hidden(t - inward, st)
+        for o in block["stations"][st.name]["occultations"]["moon"]:
+            assert hidden(0.5 * (o["start"] + o["end"]), st)
+    assert edges >= 40
