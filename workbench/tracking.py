@@ -390,9 +390,11 @@ def lit_fraction(x, y, radius: float, alpha: float | None = None, sun_radius: fl
     z = r_s sin(phi) (theta the spacecraft-planet-Sun angle, x_s = r_e sin(alpha), r_s =
     r_e cos(alpha)), visible where cos(phi) <= c* = -(x_c + x_s cos(theta)) / (r_s sin(theta));
     the lit limb is cos(psi) >= y_1 / r_c, y_1 = -(x_s + x_c cos(theta)) / sin(theta) (VIEW
-    eq. (5)). The lit area follows from Green's theorem along those two arcs:
+    eq. (5)). The lit area follows from Green's theorem, A = 1/2 (integral of y dz - z dy),
+    along the lit limb (psi from -psi_1 to psi_1) and the visible terminator (phi from phi_1
+    to 2 pi - phi_1):
 
-        A = 1/2 [r_c^2 2 psi_1 + 2 x_s r_s sin(theta) sin(phi_1) + r_s^2 cos(theta) (2 pi - 2 phi_1)],
+        A = r_c^2 psi_1 + x_s r_s sin(theta) sin(phi_1) + r_s^2 cos(theta) (pi - phi_1),
 
     psi_1 = acos(y_1 / r_c), phi_1 = acos(c*), both clamped to [0, pi]. This is VIEW's eq.
     (7) + (8) (their "cos(theta)/z" and "pi r^2/z" read /2) for every angle: VIEW's
@@ -419,7 +421,7 @@ def lit_fraction(x, y, radius: float, alpha: float | None = None, sun_radius: fl
     c_star = ratio(-(xc + xs * ct), rs * st)
     q = ratio(-(xs + xc * ct), rc * st)
     phi1, psi1 = math.acos(c_star), math.acos(q)
-    area = 0.5 * (2.0 * rc * rc * psi1 + 2.0 * xs * rs * st * math.sin(phi1) + rs * rs * ct * (2.0 * math.pi - 2.0 * phi1))
+    area = rc * rc * psi1 + xs * rs * st * math.sin(phi1) + rs * rs * ct * (math.pi - phi1)
     return min(1.0, max(0.0, area / (math.pi * rc * rc)))
 
 

@@ -49,7 +49,8 @@ def parse_stations(raw) -> list:
     if isinstance(raw, (str, dict)):
         raw = [raw]
     if not isinstance(raw, list) or not raw:
-        raise ValueError(f"expected a list of stations (`manual` or mappings {{name, latitude, longitude}}), got {raw!r}")
+        raise ValueError("expected a list of stations (`manual` or mappings {name, latitude, longitude}), "
+                         f"got {raw!r}")
     out = []
     for k, item in enumerate(raw):
         if item == "manual":
@@ -69,7 +70,8 @@ def parse_stations(raw) -> list:
         except UnitError as exc:
             raise ValueError(f"item {k + 1} ({item['name']}): {exc}") from None
         if not -math.pi / 2 <= lat <= math.pi / 2:
-            raise ValueError(f"item {k + 1} ({item['name']}): latitude: expected -90 to 90 deg, got {math.degrees(lat):g}")
+            raise ValueError(f"item {k + 1} ({item['name']}): latitude: expected -90 to 90 deg, "
+                             f"got {math.degrees(lat):g}")
         if not rad > 0:
             raise ValueError(f"item {k + 1} ({item['name']}): radius: expected a value > 0 km")
         out.append(Station(str(item["name"]), lat, lon, rad))
