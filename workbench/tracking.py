@@ -114,14 +114,19 @@ def to_earth_fixed(t: float, frame: str = "icrf", etc: float | None = None) -> n
 
 
 def earth_rate(t: float, etc: float | None = None) -> float:
-    """omega, rad/s: the rate of MAESTRO's Greenwich hour angle at TDB seconds ``t`` (a
-    centred difference over 20 s of :func:`workbench.frames.greenwich_hour_angle`)."""
+    """omega, rad/s: the rate of MAESTRO's Greenwich hour angle at TDB seconds ``t``, a
+    difference over 20 s of :func:`workbench.frames.greenwich_hour_angle` within one UT day:
+    its series steps by 0.14" at 0h UT (omega 86400 s is not 360 deg + its daily 0.9856473460
+    deg), which a difference across midnight would turn into a rate 4.7e-4 off (0.2 m/s of an
+    equatorial station's speed)."""
     from .frames import et_minus_ut, greenwich_hour_angle
 
     m = _mjd_tdb(t)
     m -= et_minus_ut(m, etc) / 86400.0
-    h = 10.0 / 86400.0
-    d = greenwich_hour_angle(m + h, etc) - greenwich_hour_angle(m - h, etc)
+    h = 20.0 / 86400.0
+    into_day = m - 0.5 - math.floor(m - 0.5)  # MAESTRO's MJD is JD - 2400000: days begin at .5
+    a = m - 0.5 * h if h <= into_day <= 1.0 - h else (m if into_day < h else m - h)
+    d = greenwich_hour_angle(a + h, etc) - greenwich_hour_angle(a, etc)
     return math.remainder(d, 2.0 * math.pi) / 20.0
 
 

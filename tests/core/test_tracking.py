@@ -290,3 +290,20 @@ def test_sunmin_against_brute_force():
         assert got == pytest.approx(brute, abs=1e-9)
         inside += 0 < k < len(lam) - 1
     assert inside >= 5  # both branches (the perpendicular foot inside the arc, and an end) are exercised
+
+
+def test_earth_rate_across_midnight_and_the_ecliptic_frame():
+    """The hour angle's rate is the same just before, at and after 0h UT (MAESTRO's series
+    steps by 0.14" there), and equals 360.9856 deg per day to 1e-6; a state given in the
+    J2000 ecliptic (DE421's Moon in both frames) is seen as in the ICRF to 1e-6 m."""
+    from workbench.registry import default_registry
+
+    midnight = (41844.5 + et_minus_ut(41844.5) / 86400.0 - 51545.0) * 86400.0  # 1973-06-12 0h UT
+    rates = [T.earth_rate(midnight + dt) for dt in (-15.0, -5.0, 0.0, 5.0, 15.0)]
+    assert max(rates) - min(rates) < 1e-14  # rad/s
+    assert rates[0] == pytest.approx(math.radians(360.98564734) / 86400.0, rel=1e-6)
+    reg = default_registry()
+    icrf, ecl = (reg.get("ephemerides", "jpl-de")(frame=f).state("moon", "earth", T0 + 1.0) for f in ("icrf", "ecliptic"))
+    assert np.allclose(T.to_earth_fixed(T0, "ecliptic") @ ecl[:3], T.to_earth_fixed(T0) @ icrf[:3], atol=1e-6)
+    with pytest.raises(ValueError, match="takes states in icrf, ecliptic"):
+        T.to_earth_fixed(T0, "of-date")
