@@ -242,8 +242,8 @@ def history(track: Track, eph, stations, spec: dict, frame: str, epoch: float) -
             pick.append(i)
             last = t
     occ = spec["occulting"]
-    out = {"t": [], "stations": {s.name: {k: [] for k in ("elevation", "azimuth", "bin", "range", "range_rate",
-                                                           "visible", "doppler")} for s in stations},
+    fields = ("elevation", "azimuth", "bin", "range", "range_rate", "occulted_by", "visible")
+    out = {"t": [], "stations": {s.name: {k: [] for k in fields + ("doppler",)} for s in stations},
            "lit_percent": {b: [] for b in spec["lighting"]}}
     for i in pick:
         t = epoch + track.t[i]
@@ -256,7 +256,7 @@ def history(track: Track, eph, stations, spec: dict, frame: str, epoch: float) -
         out["t"].append(float(track.t[i]))
         for s, w in zip(stations, views):
             row = out["stations"][s.name]
-            for k in ("elevation", "azimuth", "bin", "range", "range_rate", "visible"):
+            for k in fields:
                 row[k].append(getattr(w, k))
             row["doppler"].append([float(T.doppler_shift(w.range_rate, f)) for f in spec["carriers"]])
         for b in spec["lighting"]:
