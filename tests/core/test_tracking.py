@@ -168,7 +168,7 @@ def test_lunar_occultation_edges_match_ray_sphere_intersection():
 
 
 def test_views_of_a_state_about_the_moon():
-    """The modes' helper: a state about the Moon (DE421) gives the views of the same state
+    """views() for the modes: a state about the Moon (DE421) gives the views of the same state
     about the Earth, the elevations agree with ERFA to 1", and a station is not visible
     where the Moon hides the spacecraft."""
     from workbench.registry import default_registry
