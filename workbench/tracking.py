@@ -210,10 +210,8 @@ def body_radius(body: str, moon_radius: float = R_MOON) -> float:
 
 
 def earth_centred(ephemeris, body: str, t: float) -> np.ndarray:
-    """The body's Earth-centred state (m, m/s) at TDB seconds ``t`` from ``ephemeris``, asked
-    over [t - 1 s, t + 1 s]: the block of a single time a rounding error before a Chebyshev
-    record's start holds only that record (seen with DE421 at 1973-06-12 0h TDB less 1e-7 s)."""
-    return ephemeris.state(body, "earth", np.array([t - 1.0, t, t + 1.0]))[1]
+    """The body's Earth-centred state (m, m/s) at TDB seconds ``t`` from ``ephemeris``."""
+    return ephemeris.state(body, "earth", float(t))
 
 
 def views(t: float, r, v=None, ephemeris=None, center: str = "earth", stations: Sequence[Station] = MANUAL_STATIONS,
