@@ -121,7 +121,7 @@ def specs(case, result, show: str = "final") -> list[PlotSpec]:
     criterion against the swept quantities of a sweep, grid or level 2."""
     if result is None:
         return specs_of([], case_radius=target_radius(case))
-    return specs_of(tracks(case, result, show), points_json(result))
+    return specs_of(tracks(case, result, show), points_json(result)) + list(getattr(result, "figures", ()) or ())
 
 
 def specs_of(shown: list[Track], points: dict | None = None, case_radius: float | None = None) -> list[PlotSpec]:
@@ -210,7 +210,28 @@ def to_json(case, result) -> dict:
     """What ``workbench plot`` needs of a result, for its JSON: the tracks of both views
     (the final trajectory first) and the points table."""
     every = tracks(case, result, "all")
-    return {"tracks": [t.to_json() for t in every], "points": points_json(result)}
+    out = {"tracks": [t.to_json() for t in every], "points": points_json(result)}
+    if getattr(result, "figures", None):
+        out["figures"] = [spec_json(s) for s in result.figures]
+    return out
+
+
+def spec_json(spec: PlotSpec) -> dict:
+    """A mode's own figure (``Result.figures``) for the JSON, each series thinned to
+    :data:`MAX_POINTS`."""
+    def thin(a):
+        a = np.asarray(a, float)
+        keep = np.unique(np.r_[np.arange(0, len(a), max(1, math.ceil(len(a) / MAX_POINTS))), len(a) - 1])
+        return a[keep].tolist() if len(a) else []
+
+    return {"name": spec.name, "title": spec.title, "xlabel": spec.xlabel, "ylabel": spec.ylabel,
+            "series": [{"label": s.label, "x": thin(s.x), "y": thin(s.y), "style": s.style} for s in spec.series]}
+
+
+def spec_from_json(d: dict) -> PlotSpec:
+    return PlotSpec(d["name"], d["title"], d["xlabel"], d["ylabel"],
+                    [Series(s["label"], np.asarray(s["x"], float), np.asarray(s["y"], float), s.get("style", "line"))
+                     for s in d.get("series", [])])
 
 
 def specs_from_json(data: dict, show: str = "final") -> list[PlotSpec]:
@@ -218,7 +239,7 @@ def specs_from_json(data: dict, show: str = "final") -> list[PlotSpec]:
     shown = [Track.from_json(d) for d in data.get("tracks", [])]
     if show != "all":
         shown = [t for t in shown if t.style != "thin"]
-    return specs_of(shown, data.get("points"))
+    return specs_of(shown, data.get("points")) + [spec_from_json(d) for d in data.get("figures", [])]
 
 
 def _circle(radius, n=181):

@@ -172,6 +172,7 @@ class Result:
     # an analysis mode's own block of the JSON (under the mode's name), and the files exporters wrote
     block: dict = field(default_factory=dict)
     exports: list = field(default_factory=list)
+    figures: list = field(default_factory=list)  # a mode's own plots (workbench.plots.PlotSpec)
 
     @property
     def converged(self) -> bool:
@@ -239,7 +240,7 @@ class Result:
             out["exports"] = list(self.exports)
         if self.points or self.mode in ("sweep", "level2"):
             out["points"] = [p.to_json() for p in self.points]
-        if self.final_flight is not None or self.points:  # the figures' data, for ``workbench plot``
+        if self.final_flight is not None or self.points or self.figures:  # the figures' data, for ``workbench plot``
             from ..plots import to_json as plots_json
 
             out["plots"] = plots_json(None, self)
