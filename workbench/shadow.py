@@ -183,3 +183,113 @@ def _signed_distance(p, e, P, Q, u, radius, nu, s, sa) -> tuple[float, bool]:
     d = cone_distance(float(r[0]), float(r[1]), float(r[2]), float(-u[0]), float(-u[1]), float(-u[2]), radius,
                       sa, s)
     return d, not (x <= s * radius * sa or (s > 0.0 and x > radius / sa))
+
+
+# -- per-orbit arcs (SHORB2 on the osculating conic), QUIKIE, days with shadows ---------------
+
+class Arc(NamedTuple):
+    kind: str  # "umbra" or "penumbra"
+    entry: float  # s
+    exit: float  # s
+
+
+def perifocal(el) -> tuple[np.ndarray, np.ndarray]:
+    """(P, Q): the unit vectors to the pericentre and ninety degrees ahead of it, of the
+    elements ``el`` (:class:`workbench.astro.Elements`)."""
+    cO, sO, ci, si = math.cos(el.raan), math.sin(el.raan), math.cos(el.inc), math.sin(el.inc)
+    cw, sw = math.cos(el.argp), math.sin(el.argp)
+    P = np.array([cO * cw - sO * sw * ci, sO * cw + cO * sw * ci, sw * si])
+    Q = np.array([-cO * sw - sO * cw * ci, -sO * sw + cO * cw * ci, cw * si])
+    return P, Q
+
+
+def conic_arcs(mu: float, r, v, r_sun, radius: float, sun_radius: float = R_SUN) -> list[Arc]:
+    """The umbra and penumbra arcs of the next revolution of the osculating ellipse of
+    (r, v), the Sun fixed at ``r_sun`` (body-centred): SHORB2 (:func:`orbit_shadow`) with
+    its true anomalies turned into times (s) from the state by Kepler's equation. Each arc
+    begins at an entry within one period; its exit may lie beyond that period."""
+    from .astro import elements, mean_from_true
+
+    el = elements(mu, r, v)
+    if not el.e < 1.0:
+        raise ValueError(f"the orbit is not an ellipse (e = {el.e:.6g}): no revolution to look for shadows in")
+    P, Q = perifocal(el)
+    n = math.sqrt(mu / el.a ** 3)
+    m0 = mean_from_true(el.e, el.nu)
+
+    def after(nu: float, m_from: float) -> float:
+        return ((mean_from_true(el.e, nu) - m_from) % (2.0 * math.pi)) / n
+
+    crossings = orbit_shadow(el.p, el.e, P, Q, r_sun, radius, sun_radius)
+    out = []
+    for kind in (UMBRA, PENUMBRA):
+        mine = [c for c in crossings if c.kind == kind]
+        entries = [c for c in mine if c.entry]
+        exits = [c for c in mine if not c.entry]
+        if not entries and not exits:
+            continue
+        for c in entries:
+            t_in = after(c.true_anomaly, m0)
+            m_in = mean_from_true(el.e, c.true_anomaly)
+            t_out = t_in + min(after(x.true_anomaly, m_in) for x in exits) if exits else math.inf
+            out.append(Arc(kind, t_in, t_out))
+    return sorted(out, key=lambda a: a.entry)
+
+
+def quikie(a: float, inc: float, gamma: float, gamma_rate: float, radius: float, sun_distance: float,
+           sun_radius: float = R_SUN) -> tuple[float | None, float | None, bool]:
+    """MAESTRO's QUIKIE (CR-132910 l. 6911-6984): the shadow season of a circular orbit of
+    radius ``a`` and inclination ``inc`` to the plane of the Sun's apparent path, with
+    gamma = Psi - Omega the Sun's longitude from the ascending node, changing at
+    ``gamma_rate`` (rad/s: the Sun's rate less the node's).
+
+    At radius a the umbra's edge is delta_c = asin(R/a) - alpha from the axis (alpha its
+    half-angle: exact for the cone); the orbit crosses the umbra when the Sun's elevation
+    above the orbit plane is within delta_c, |sin(i) sin(gamma)| <= sin(delta_c), that is
+    for gamma within gamma_c = asin(sin(delta_c) / sin(i)) of 0 or pi. Returns (TF1, TF2,
+    in shadow season): TF1 the time (s) to the next season, or minus the time to its end
+    when in it; TF2 = (pi - 2 gamma_c) / |gamma_rate| the shadow-free time. A low
+    inclination (sin(delta_c) >= sin(i): some shadow every orbit) gives (None, None, True),
+    the manual's 999.9."""
+    alpha = math.asin((sun_radius - radius) / sun_distance)
+    delta_c = math.asin(min(1.0, radius / a)) - alpha
+    si = abs(math.sin(inc))
+    if math.sin(delta_c) >= si:
+        return None, None, True
+    gamma_c = math.asin(math.sin(delta_c) / si)
+    rate = abs(gamma_rate)
+    if rate == 0.0:
+        raise ValueError("quikie: the Sun does not move against the node (gamma_rate = 0)")
+    g = (gamma if gamma_rate > 0 else -gamma) % math.pi  # the seasons are symmetric about 0 and pi
+    tf2 = (math.pi - 2.0 * gamma_c) / rate
+    if g <= gamma_c:
+        return -(gamma_c - g) / rate, tf2, True
+    if g >= math.pi - gamma_c:
+        return -(math.pi + gamma_c - g) / rate, tf2, True
+    return (math.pi - gamma_c - g) / rate, tf2, False
+
+
+def node_rate(mu: float, a: float, inc: float, radius: float, j2: float, tidal: float = 0.0) -> float:
+    """QUIKIE's node rate (rad/s) of a circular orbit: the body's J2 and a distant third
+    body (``tidal`` = mu_3 / d_3^3, s^-2), -1.5 n J2 (R/a)^2 cos i - 0.75 tidal / n cos i
+    (the manual prints both with + and the signed C2; the physical rates are regressions
+    for a prograde orbit, e.g. Vallado eq. 9-41 for the first)."""
+    n = math.sqrt(mu / a ** 3)
+    return -1.5 * n * j2 * (radius / a) ** 2 * math.cos(inc) - 0.75 * tidal / n * math.cos(inc)
+
+
+def by_day(arcs, epoch: float, scale: str = "UTC") -> list[dict]:
+    """The days with shadows (SADOUT's calendar): for each calendar day (in ``scale``) that
+    has an arc entering on it, per kind the number of arcs, their total and longest
+    duration (s). ``arcs``: (kind, entry, exit) with times in s from ``epoch`` (TDB s past
+    J2000)."""
+    from . import epochs
+
+    days: dict[str, dict] = {}
+    for kind, t_in, t_out in arcs:
+        date = epochs.iso(epoch + t_in, scale)[:10]
+        d = days.setdefault(date, {}).setdefault(kind, {"arcs": 0, "total": 0.0, "longest": 0.0})
+        d["arcs"] += 1
+        d["total"] += t_out - t_in
+        d["longest"] = max(d["longest"], t_out - t_in)
+    return [{"date": k, **v} for k, v in sorted(days.items())]
