@@ -80,6 +80,19 @@ def _bisect(f, lo: float, hi: float, tol: float) -> float:
     return hi
 
 
+def _check_start(y0, mu: float, radius: float, impact_altitude: float) -> None:
+    """A lifetime needs an ellipse that starts above the impact altitude."""
+    from .astro import elements
+
+    r = float(np.linalg.norm(y0[:3]))
+    if r - radius <= impact_altitude:
+        raise ValueError(f"the orbit starts at {(r - radius) / 1e3:.6g} km, not above the impact altitude "
+                         f"({impact_altitude / 1e3:.6g} km)")
+    e = elements(mu, y0[:3], y0[3:6]).e
+    if not e < 1.0:
+        raise ValueError(f"the initial orbit is not an ellipse (e = {e:.6g}): it has no lifetime to find")
+
+
 def averaged(case, impact_altitude: float = 0.0, t_end: float | None = None, nord: int = 6, intervals: int = 3,
              chunk: float = 5 * 86400.0, tol: float = 1.0, dyn=None, should_stop=None) -> History:
     """The averaged lifetime (module text); ``chunk``: the span of each averaged run (s),
@@ -91,6 +104,7 @@ def averaged(case, impact_altitude: float = 0.0, t_end: float | None = None, nor
     dyn = dyn or P.CaseDynamics(case)
     radius = float(dyn.p[P_RADIUS])
     t_end = dyn.duration if t_end is None else float(t_end)
+    _check_start(dyn.y0, dyn.mu, radius, impact_altitude)
     t0, mean = P.mean_start(case, dyn=dyn)
 
     def h_p(s):
@@ -101,7 +115,7 @@ def averaged(case, impact_altitude: float = 0.0, t_end: float | None = None, nor
 
     ts, ss, steps = [np.array([t0])], [mean[None, :]], 0
     t, s = t0, mean
-    crossed = None
+    crossed = (t0, mean, t0) if h_p(mean) <= impact_altitude else None  # down within the first revolution
     while t < t_end and crossed is None:
         if should_stop is not None and should_stop():
             break
@@ -126,7 +140,7 @@ def averaged(case, impact_altitude: float = 0.0, t_end: float | None = None, nor
     def at(tq):
         return run(ta, sa, tq).final if tq > ta else sa
 
-    t_low = _bisect(lambda tq: h_p(at(tq)) <= impact_altitude, ta, tb, tol)
+    t_low = _bisect(lambda tq: h_p(at(tq)) <= impact_altitude, ta, tb, tol) if tb > ta else ta
     s_low = at(t_low)
     # the first periapsis passage after: M reaches the next multiple of 2 pi (the mean
     # motion is positive, so M grows; a run of one mean period is short)
@@ -156,6 +170,9 @@ def cowell(case, impact_altitude: float = 0.0, t_end: float | None = None, regis
     flown = dataclasses.replace(case, events=tuple(case.events) + (stop,))
     model = FlightModel(flown, registry)
     inputs = dict(flown.inputs)
+    y0 = model.initial_state(inputs)
+    env = model.environment(inputs)
+    _check_start(y0, float(env.mu), float(env.radius), impact_altitude)
     if t_end is not None:
         inputs["stage[1].duration"] = float(t_end)
     flight = model.fly(inputs)

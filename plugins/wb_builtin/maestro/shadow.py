@@ -163,7 +163,11 @@ class ShadowMode:
         block = {"units": "s from the start; SI", "central_body": central, "radius": radius}
         notes = []
         if has_events(case):
+            from workbench import epochs
+
             located = passages(flight)
+            for p in located:  # SADOUT's calendar dates
+                p["entry_utc"], p["exit_utc"] = (epochs.iso(epoch + p[k], "UTC") for k in ("entry", "exit"))
             block["passages"] = located
             block["days"] = by_day([(p["kind"] + (" " + p["body"] if p["body"] != central else ""), p["entry"],
                                      p["exit"]) for p in located], epoch)
