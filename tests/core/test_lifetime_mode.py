@@ -117,3 +117,9 @@ def test_bad_method_is_located():
         _case(TEXT.replace("  method: both", "  method: encke"))
     msg = str(exc.value)
     assert msg.startswith(f"lunar_lifetime.yaml:{at + 2}: lifetime.method:") and "averaged" in msg
+
+
+def test_an_orbit_starting_below_the_impact_altitude_fails_clearly():
+    res = run(_case(TEXT.replace("  impact_altitude: 0 km", "  impact_altitude: 40 km")))
+    assert res.status == "failed"
+    assert res.message == "lifetime: the orbit starts at 30 km, not above the impact altitude (40 km)"
