@@ -161,6 +161,9 @@ def on_scheduler(case, address: str, err=None):
                              f"got {address!r}")
     if case.sweep is not None and case.sweep.scheme == "grid":
         return replace(case, sweep=replace(case.sweep, executor=address))
+    if "montecarlo" in case.sections:  # a Monte Carlo study's samples
+        return replace(case, sections={**case.sections,
+                                       "montecarlo": dict(case.sections["montecarlo"], executor=address)})
     if err is not None:
         err.print(f"note: --scheduler: {case.file or case.name} is one {case.mode} run, not a grid; it runs in "
                   "this process (a batch of several cases runs each case on the cluster)", markup=False)

@@ -91,20 +91,44 @@ def burn_axes(dv, pole=(0.0, 0.0, 1.0)) -> np.ndarray:
     return np.column_stack([vh, e, np.cross(vh, e)])
 
 
-def execution_errors(dv, sigma_magnitude: float, sigma_pointing: float, rng: np.random.Generator, n: int = 1,
-                     resolution: float = RESOLUTION) -> np.ndarray:
-    """``n`` executed burns (rows) for the commanded ``dv`` (m/s): magnitude
-    v (1 + sigma_magnitude n0) + resolution u, u ~ U(-1/2, 1/2); direction turned by the
-    pointing errors v sigma_pointing n1 along E and n2 along N (``sigma_pointing`` in rad)."""
+def executed_burn(dv, sigma_magnitude: float, sigma_pointing: float, normals, uniform: float = 0.0,
+                  resolution: float = RESOLUTION) -> np.ndarray:
+    """The burn executed for the commanded ``dv`` (m/s) given one draw of MONTE's random
+    numbers (l. 5095-5120): ``normals`` = (n0, n1, n2) standard normal, ``uniform`` in
+    (-1/2, 1/2). Magnitude v (1 + sigma_magnitude n0) + resolution u; direction
+    (v V + e E + n N) / sqrt(v^2 + e^2 + n^2) with e = v sigma_pointing n1, n = v sigma_pointing n2.
+    The draws are made apart from the burn so that a Monte Carlo run can draw them all
+    first (reproducible whatever executes the samples). A zero burn stays zero."""
+    dv = np.asarray(dv, dtype=float)
+    v = float(np.linalg.norm(dv))
+    if v == 0.0:
+        return np.zeros(3)
+    z = np.asarray(normals, dtype=float)
+    return execution_errors_of(dv, sigma_magnitude, sigma_pointing, z[None, :], np.array([float(uniform)]),
+                               resolution)[0]
+
+
+def execution_errors_of(dv, sigma_magnitude: float, sigma_pointing: float, z, u,
+                        resolution: float = RESOLUTION) -> np.ndarray:
+    """Executed burns (rows) for the commanded ``dv`` and the draws ``z`` (n, 3) standard
+    normal and ``u`` (n,) uniform in (-1/2, 1/2) (see :func:`executed_burn`)."""
     axes = burn_axes(dv)
     v = float(np.linalg.norm(dv))
-    z = rng.standard_normal((n, 3))
-    u = rng.uniform(-0.5, 0.5, n) if resolution else np.zeros(n)
     mag = v + v * sigma_magnitude * z[:, 0] + resolution * u
     e, nn = v * sigma_pointing * z[:, 1], v * sigma_pointing * z[:, 2]
     direction = (v * axes[:, 0][None, :] + e[:, None] * axes[:, 1] + nn[:, None] * axes[:, 2])
     direction /= np.sqrt(v * v + e * e + nn * nn)[:, None]
     return mag[:, None] * direction
+
+
+def execution_errors(dv, sigma_magnitude: float, sigma_pointing: float, rng: np.random.Generator, n: int = 1,
+                     resolution: float = RESOLUTION) -> np.ndarray:
+    """``n`` executed burns (rows) for the commanded ``dv`` (m/s): magnitude
+    v (1 + sigma_magnitude n0) + resolution u, u ~ U(-1/2, 1/2); direction turned by the
+    pointing errors v sigma_pointing n1 along E and n2 along N (``sigma_pointing`` in rad)."""
+    z = rng.standard_normal((n, 3))
+    u = rng.uniform(-0.5, 0.5, n) if resolution else np.zeros(n)
+    return execution_errors_of(dv, sigma_magnitude, sigma_pointing, z, u, resolution)
 
 
 def prx(percent: float) -> float:
@@ -136,3 +160,39 @@ def bell(partials, dv, sigma_magnitude: float, sigma_pointing: float, level: flo
     cov = p @ burn_cov @ p.T
     sigma = np.sqrt(np.clip(np.diag(cov), 0.0, None))
     return Bell(cov, sigma, sigma * prx(level), burn_cov)
+
+
+class SecondMidcourse(NamedTuple):
+    map: np.ndarray  # M: the second correction per error of the first, DV2 = M d(DV1)
+    covariance: np.ndarray  # E[DV2 DV2^T], (m/s)^2
+    expected: float  # sqrt(trace E[DV2 DV2^T]), m/s
+    at_level: float  # expected times PRX(level), m/s (BELL's printed EXV2)
+
+
+def second_midcourse_map(partials_1, partials_2, law: str) -> np.ndarray:
+    """BELL's M of eq. (13): the second correction DV2 = -(dB/dDV2)^-1 (dB/dDV1) d(DV1) that
+    nulls, by the guidance law ``law``, the constraint errors a first-correction error
+    d(DV1) leaves. ``partials_k`` are the law's constraint partials (rows) at the two
+    times (the sign convention cancels). For the minimum-fuel law (two rows) dB/dDV2 is
+    made square by adjoining the row R1 x R2 and the third column of its inverse is zeroed
+    (l. 2303-2310): the minimum-norm DV2, as :func:`workbench.guidance.minimum_fuel` has it."""
+    from .guidance import LAWS
+
+    g1 = np.asarray(partials_1, dtype=float)
+    g2 = np.asarray(partials_2, dtype=float)
+    if law not in LAWS:
+        raise ValueError(f"second_midcourse_map: no linear map for the law {law!r} (choose one of {', '.join(LAWS)})")
+    rows = 2 if law == "minimum-fuel" else 3
+    step = LAWS[law]  # DV = -G2^-1 psi; a first-correction error d(DV1) makes psi = G1 d(DV1)
+    return np.column_stack([step(g2, np.r_[g1[:rows, j], np.zeros(3 - rows)]) for j in range(3)])
+
+
+def second_midcourse(partials_1, partials_2, law: str, burn_covariance, level: float = 99.0) -> SecondMidcourse:
+    """BELL's second-midcourse expectation (eq. (14) as it must read, inventory: M times the
+    covariance of d(DV1) times M^T): E[DV2 DV2^T] = M C1 M^T with C1 the covariance of the
+    executed first burn (:func:`bell`'s ``burn_covariance``); the expected magnitude is the
+    square root of its trace, scaled by PRX(``level``) for the printout."""
+    m = second_midcourse_map(partials_1, partials_2, law)
+    cov = m @ np.asarray(burn_covariance, dtype=float) @ m.T
+    expected = float(math.sqrt(max(float(np.trace(cov)), 0.0)))
+    return SecondMidcourse(m, cov, expected, expected * prx(level))

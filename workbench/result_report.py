@@ -66,4 +66,7 @@ def summary_lines(result, solution: bool = True, points: bool = True) -> list[st
     note = report.homotopy_note(result)
     if note:
         lines.append(note)
+    extra = getattr(result, "report_lines", None)  # a mode's own printed summary (Monte Carlo statistics)
+    if callable(extra):
+        lines += extra()
     return lines
