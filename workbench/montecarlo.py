@@ -137,7 +137,7 @@ def run_samples(fn, job, tasks: list[SampleTask], executor, should_stop=None, on
             if not futures:
                 break
             finished, _ = wait(list(futures), timeout=0.2, return_when=FIRST_COMPLETED)
-            for f in finished:
+            for f in sorted(finished, key=lambda f: futures[f][0].index):
                 collect(f)
             if should_stop() and (queue or futures):
                 queue = []

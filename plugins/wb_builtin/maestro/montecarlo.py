@@ -101,7 +101,7 @@ def _check(values, fail):
         if d.min() < -1e-12 * max(d.max(), 0.0):
             fail("covariance", f"the covariance is not positive semi-definite (eigenvalue {d.min():.6g})")
     elif (sp is None) != (sv is None):
-        fail("sigma_position" if sp is None else "sigma_velocity",
+        fail("sigma_position" if sp is not None else "sigma_velocity",  # the line of the one given
              "give both sigma_position and sigma_velocity (or the covariance)")
     for name in ("sigma_position", "sigma_velocity"):
         if values[name] is not None and min(values[name]) < 0.0:
@@ -381,6 +381,7 @@ def simulate(coast: SampleCoast, job: Job, task) -> dict:
                within_attitude_fuel=bool(att <= mc["attitude_fuel"]))
     rec["success"] = rec["within_fuel"] and rec["within_attitude_fuel"]
     rec["flights"] = coast.flights - flights
+    rec["pid"] = os.getpid()  # the process that simulated it (not a column: it differs run to run)
     return rec
 
 
