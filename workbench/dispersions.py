@@ -19,7 +19,11 @@ sampling and execution errors, PRX and BELL (CR-132910 l. 2193-2364, 2908-2953, 
 * :func:`prx` is the two-sided normal quantile of a probability level (PRX: erf(x / sqrt 2)
   = P, l. 4602-4606); :func:`bell` the linear propagation of the execution errors of a burn
   into target quantities (BELL: C_B = P diag(sigma_v^2, sigma_e^2, sigma_n^2) P^T with
-  P = (dB / dDV) [V E N], sigma_v^2 = sigma_res^2 + sigma_prop^2 |DV|^2).
+  P = (dB / dDV) [V E N], sigma_v^2 = sigma_res^2 + sigma_prop^2 |DV|^2);
+  :func:`second_midcourse` BELL's second-midcourse expectation, eqs. (12)-(14):
+  DV2 = M d(DV1), E[DV2 DV2^T] = M C1 M^T, the expected DV2 the square root of its trace.
+* :func:`executed_burn` applies one draw of MONTE's random numbers to a burn, so that a
+  Monte Carlo study can draw every number before it runs its samples.
 
 SI throughout (m, m/s, rad); covariances in the matching squared units.
 """

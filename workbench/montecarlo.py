@@ -219,12 +219,27 @@ class MonteCarloResult(Result):
     samples: list = field(default_factory=list)
     columns: list = field(default_factory=list)
     lines: list = field(default_factory=list)
+    histograms: list = field(default_factory=list)  # (name, title, histogram, scale, unit)
 
     def csv_text(self) -> str:
         return samples_csv(self.samples, self.columns)
 
     def report_lines(self) -> list[str]:
         return list(self.lines)
+
+    def plot_specs(self) -> list:
+        """The histograms as step plots (``workbench run --plots DIR``)."""
+        from .plots import PlotSpec, Series
+
+        out = []
+        for name, title, hist, scale, unit in self.histograms:
+            if not hist["counts"]:
+                continue
+            x = np.asarray(hist["edges"]) / scale
+            y = np.r_[hist["counts"], hist["counts"][-1]]
+            out.append(PlotSpec(f"histogram-{name}", f"Monte Carlo: {title}", f"{title} [{unit}]" if unit else title,
+                                "samples", [Series(f"{sum(hist['counts'])} samples", x, y, "step")]))
+        return out
 
 
 def csv_row(record: dict, columns: list) -> list:

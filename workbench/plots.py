@@ -121,7 +121,8 @@ def specs(case, result, show: str = "final") -> list[PlotSpec]:
     criterion against the swept quantities of a sweep, grid or level 2."""
     if result is None:
         return specs_of([], case_radius=target_radius(case))
-    return specs_of(tracks(case, result, show), points_json(result))
+    own = getattr(result, "plot_specs", None)  # a mode's own figures (Monte Carlo histograms)
+    return specs_of(tracks(case, result, show), points_json(result)) + (own() if callable(own) else [])
 
 
 def specs_of(shown: list[Track], points: dict | None = None, case_radius: float | None = None) -> list[PlotSpec]:

@@ -209,7 +209,8 @@ def test_the_other_event_sets(kmonte):
 def test_the_cli_prints_the_statistics_and_writes_the_samples(tmp_path, capsys):
     case = tmp_path / "mc.yaml"
     case.write_text(_text(samples=6, workers=1))
-    code = cli.main(["run", str(case), "--json", str(tmp_path / "r.json"), "--csv", str(tmp_path / "s.csv")])
+    code = cli.main(["run", str(case), "--json", str(tmp_path / "r.json"), "--csv", str(tmp_path / "s.csv"),
+                     "--plots", str(tmp_path / "plots")])
     out = capsys.readouterr().out
     assert code == 0
     assert "histogram of the correction fuel [kg]" in out and "P(captured, correction fuel <= 23 kg" in out
@@ -220,3 +221,34 @@ def test_the_cli_prints_the_statistics_and_writes_the_samples(tmp_path, capsys):
 
     data = json.loads((tmp_path / "r.json").read_text())
     assert data["mode"] == "montecarlo" and len(data["montecarlo"]["samples_list"]) == 6
+    assert (tmp_path / "plots" / "mc-histogram-correction_fuel.png").stat().st_size > 0
+
+
+def test_an_interrupted_cli_run_keeps_its_samples(tmp_path):
+    """SIGINT to ``workbench run``: the samples simulated are in the JSON and the streamed CSV,
+    the exit status is 130."""
+    import json
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    case = tmp_path / "mc.yaml"
+    stream = tmp_path / "stream.csv"
+    case.write_text(_text(samples=5000, workers=1, chunk=2, samples_file=str(stream)))
+    proc = subprocess.Popen([sys.executable, "-m", "workbench", "run", str(case), "--json", str(tmp_path / "r.json")],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and (not stream.exists() or len(stream.read_text().splitlines()) < 5):
+            time.sleep(0.1)
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(timeout=120) == 130
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    data = json.loads((tmp_path / "r.json").read_text())
+    assert data["status"] == "cancelled"
+    kept = data["montecarlo"]["simulated"]
+    rows = list(csv.DictReader(stream.open()))
+    assert 4 <= kept < 5000 and len(rows) == kept == len(data["montecarlo"]["samples_list"])

@@ -79,6 +79,7 @@ ITEMS = (("dv1", "first midcourse Delta-v", 1.0, "m/s"), ("dv2", "second midcour
          ("attitude_fuel", "attitude fuel", 1.0, "kg"), ("closest_approach", "closest approach radius", 1e3, "km"),
          ("inclination", "inclination", _DEG, "deg"), ("orbit_e", "post-retro eccentricity", 1.0, ""))
 PRINTED = ("midcourse_dv", "correction_fuel")  # the histograms printed
+PLOTTED = ("midcourse_dv", "dv2", "trim_dv", "correction_fuel", "attitude_fuel", "closest_approach")  # --plots
 MISSING_IS_INFINITE = ("trim_dv", "trim_fuel", "correction_fuel")  # None: not captured
 
 
@@ -485,7 +486,9 @@ class MonteCarloMode:
             res = mcs.MonteCarloResult(status=status, message=message, case_name=case.name, case_file=case.file,
                                        mode="montecarlo", wall_s=time.perf_counter() - t0, block=block,
                                        samples=list(records), columns=list(COLUMNS),
-                                       lines=report_lines(block) if "items" in block else [])
+                                       lines=report_lines(block) if "items" in block else [],
+                                       histograms=[(c, block["items"][c]["title"], block["items"][c]["histogram"], s, u)
+                                                   for c, _, s, u in ITEMS if c in block.get("items", {}) and c in PLOTTED])
             res.trajectories = block.get("anchor", {}).get("flights", 0) + sum(r.get("flights") or 0 for r in records)
             return res
 
