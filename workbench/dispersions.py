@@ -34,7 +34,6 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from scipy.special import erfinv
 
 #: MONTE's resolution of a burn's magnitude, m/s (0.0001 km/s, l. 5109)
 RESOLUTION = 0.1
@@ -138,6 +137,8 @@ def execution_errors(dv, sigma_magnitude: float, sigma_pointing: float, rng: np.
 def prx(percent: float) -> float:
     """The half-width, in standard deviations, of the two-sided normal interval holding
     ``percent`` % (PRX: erf(x / sqrt 2) = percent / 100)."""
+    from scipy.special import erfinv  # loaded here: a case's check of its covariance needs no scipy
+
     if not 0.0 < percent < 100.0:
         raise ValueError(f"prx: the probability level must lie strictly between 0 and 100 % (got {percent})")
     return float(math.sqrt(2.0) * erfinv(percent / 100.0))
