@@ -18,6 +18,10 @@ motors and the retro: POST's inputs) and this ``montecarlo`` section, and says
 * ``kmonte: -2`` / ``-3``: the first midcourse computed once on the anchor (the case's own
   state) and flown as is by every sample (in-flight use); a second one re-targeted.
 
+A minimum-total-fuel law searches the flight time once, on the anchor; the samples are
+re-targeted to that flight time by FTA. The JSON block holds the statistics and every
+sample (written when the study ends, or stops); the CSV streams while it runs.
+
 Each burn is executed with MONTE's errors (:func:`workbench.dispersions.executed_burn`): the
 midcourses with ``sigma_magnitude`` (SIGDVM), ``sigma_pointing`` (SIGATM) and the 0.1 m/s
 resolution, the retro (RETDV's Delta-v against the velocity at closest approach, as POST
@@ -229,6 +233,9 @@ def anchor_of(case, registry, spec: dict, mc: dict) -> tuple[Anchor, dict, dict]
         dv1, g1 = np.array(one["dv"]), np.array(one["partials"])
         if spec["flight_time"] is None:  # the arrival time FTA holds the samples to: the anchor's
             sample_spec["flight_time"] = one["achieved"]["flight_time"]
+        if spec["law"] == "minimum-total-fuel":  # MINTF's search once, on the anchor: the samples
+            sample_spec.update(law="fixed-time-of-arrival",  # are re-targeted to its flight time by FTA
+                               flight_time=one["achieved"]["flight_time"])
         out["first"] = {"dv": vec(dv1), "dv_size": one["dv_size"], "trials": one["trials"], "fuel": one["fuel"],
                         "achieved": one["achieved"], "post": one["post"], "partials": one["partials"]}
     if len(times) == 2 or (times and mc["second_time"] is not None):
@@ -259,7 +266,7 @@ def bell_block(spec: dict, mc: dict, anchor: Anchor, block: dict) -> dict | None
     out = {"level": mc["level"], "prx": dp.prx(mc["level"]), "constraints": ["b_t", "b_r", THIRD[spec["law"]]][:rows],
            "sigma": vec(b.sigma), "at_level": vec(b.at_level), "burn_covariance": [vec(r) for r in b.burn_covariance]}
     if anchor.g2 is not None:
-        law = spec["law"] if spec["law"] != "minimum-total-fuel" else "fixed-time-of-arrival"
+        law = spec["law"] if spec["law"] != "minimum-total-fuel" else "fixed-time-of-arrival"  # as the samples
         s2 = dp.second_midcourse(anchor.g1, anchor.g2, law, b.burn_covariance, mc["level"])
         mass = block["second"]["mass"]
         out.update(second_time=mc["second_time"], map=[vec(r) for r in s2.map],
