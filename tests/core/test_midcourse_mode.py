@@ -147,7 +147,8 @@ def test_verification_with_the_finite_burn():
     """Mode 5's check: the MFG correction burnt over 216.5 s (4.77 kg at Table I's 0.02204 kg/s,
     ASPMC 226 s) centred on the execution time moves closest approach by metres (measured:
     B.T +9.2 m, r_ca -3.5 m; ten times less for a ten times shorter burn); the same burn
-    integrated by scipy with the thrust along DV lands 0.06 m from the closed form's."""
+    integrated by scipy with the thrust along DV lands 0.06 m from the closed form's, and the
+    burn flown by the engine (mode 5 proper) 0.010 m from it."""
     res = run(loads_case(TEXT.replace("  jet: false", "  jet: false\n  verify: true"), "m.yaml"))
     assert res.status == "converged", res.message
     b = res.block
@@ -163,6 +164,19 @@ def test_verification_with_the_finite_burn():
     r, inc, t = sp.closest(v["burnout_time"], y_bo)
     assert abs(r - v["achieved"]["radius_at_closest_approach"]) < 2.0  # m
     assert abs(t - v["achieved"]["flight_time"]) < 0.1  # s
+    # the same burn flown by the engine itself (steering: inertial along DV, the chemical motor):
+    # the rocket equation's |DV| and fuel, and closest approach within 1 m of MCBURN's closed form
+    # (measured 0.010 m in r_ca, 0.015 m in B.T) and of scipy's burn
+    e = v["engine"]
+    assert abs(e["delta_v"] - b["dv_size"]) < 1e-6 and abs(e["fuel"] - b["fuel"]) < 1e-6  # m/s, kg
+    assert abs(e["mass_at_burnout"] - v["mass_at_burnout"]) < 1e-9  # kg
+    u = np.array([math.cos(e["thrust_declination"]) * math.cos(e["thrust_right_ascension"]),
+                  math.cos(e["thrust_declination"]) * math.sin(e["thrust_right_ascension"]),
+                  math.sin(e["thrust_declination"])])
+    assert np.linalg.norm(u - dv / np.linalg.norm(dv)) < 1e-12
+    assert all(abs(e["minus_closed_form"][k]) < 1.0 for k in ("b_t", "b_r", "radius_at_closest_approach"))  # m
+    assert abs(e["minus_closed_form"]["flight_time"]) < 0.01  # s
+    assert abs(r - e["achieved"]["radius_at_closest_approach"]) < 2.0 and abs(t - e["closest_approach_time"]) < 0.1
 
 
 def test_jet_start_and_the_json_block(tmp_path):

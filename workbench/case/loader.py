@@ -343,6 +343,12 @@ def _case(data, marks, file, registry) -> Case:
                                                                f"{sp}.{thrust_input}")
         else:
             inputs[f"stage[{i}].isp"] = ctx.key(STAGE.key("isp"), st, f"{sp}.isp", default=1.0)
+        for k in ("right_ascension", "declination"):
+            if k in st and steering != "inertial":
+                ctx.fail(st, k, f"{sp}.{k}", f"{k} sets an inertially fixed thrust direction: it needs "
+                         f"steering: inertial, got steering {steering!r}")
+            if steering == "inertial":
+                inputs[f"stage[{i}].{k}"] = ctx.key(STAGE.key(k), st, f"{sp}.{k}")
         mass_input = launch.stage_extras(ctx, st, sp, i, inputs)
         alpha_table, fixed_angles = thrust_program.stage_program(ctx, st, sp, steering, dims)
         stages.append(StageSpec(
@@ -1187,9 +1193,14 @@ STAGE = Section("vehicle.stages[i]", "Stage", (
         doc="initial thrust over weight at the reference gravity (or flow_rate)"),
     Key("flow_rate", unit="kg/s", low=0.0, quantity="stage[i].flow_rate", nbody="A",
         doc="propellant flow rate (or thrust_to_weight)"),
-    Key("steering", "choice", choices=("optimal", "specified", "none"),
-        doc="optimal: primer steering (eq. (48)); specified: alpha, beta; none: ballistic (default: optimal "
-            "for a thrusting stage)"),
+    Key("steering", "choice", choices=("optimal", "specified", "inertial", "none"),
+        doc="optimal: primer steering (eq. (48)); specified: alpha, beta; inertial: a fixed direction "
+            "(right_ascension, declination); none: ballistic (default: optimal for a thrusting stage)"),
+    Key("right_ascension", unit="deg", default=0.0, quantity="stage[i].right_ascension",
+        doc="steering: inertial: the thrust direction's right ascension in the case's frame (MAESTRO's RAI)"),
+    Key("declination", unit="deg", low=-1.5707963267948966, high=1.5707963267948966, default=0.0,
+        quantity="stage[i].declination",
+        doc="steering: inertial: the thrust direction's declination in the case's frame (MAESTRO's DECI)"),
     Key("coast", "flag", default=True, nbody="COAST", doc="coast arcs allowed (optimal steering, eq. (49))"),
     Key("alpha", unit="deg", default=0.0, nbody="ALPHA", doc="specified thrust angle in the plane"),
     Key("beta", unit="deg", default=0.0, nbody="BETA", doc="specified thrust angle out of the plane"),

@@ -17,6 +17,7 @@ stage                                     control plugin
 a smoothed throttle (the homotopy)        ``primer-smoothed``
 ``steering: specified``                   ``specified``
 ``steering: specified`` + ``alpha_table`` ``alfcoe``
+``steering: inertial``                    ``inertial``
 ``steering: none``                        (no thrust)
 ========================================  ================
 
@@ -57,6 +58,8 @@ def control_name(stage) -> str | None:
         if stage.fixed_angles:
             return "fixed-angles"
         return "primer-smoothed" if stage.smoothing and stage.coast else "primer"
+    if stage.steering == "inertial":
+        return "inertial"
     return "alfcoe" if stage.alpha_table else "specified"
 
 

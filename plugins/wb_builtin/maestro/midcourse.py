@@ -103,7 +103,7 @@ SECTION = Section("midcourse", "Midcourse guidance (MAESTRO mode 3)", (
         "partials reused), as MINTF starts from MFG's"),
     Key("soi", unit="km", low=0.0, strict_low=True, default=6.6e7, doc="JET's patch radius about the target"),
     Key("verify", type="flag", default=False, doc="mode 5: fly the solution with the burn of finite length "
-        "(MCBURN's closed form), centred on the execution time"),
+        "centred on the execution time, by MCBURN's closed form and by the engine (thrust held inertially fixed)"),
     Key("retro_fuel", unit="kg", low=0.0, strict_low=True, default=71.1, doc="WRETRO: the retro fuel (POST, MTF)"),
     Key("isp_retro", unit="s", low=0.0, strict_low=True, default=282.5, doc="ASPR: the retro motor's Isp"),
     Key("drop", unit="kg", low=0.0, default=0.0, doc="WDROP: mass dropped after the retro"),
@@ -130,6 +130,8 @@ class Coast:
             raise ValueError(f"the midcourse mode starts from a Cartesian initial_state (this case's is "
                              f"{case.initial_form})")
         self.model = FlightModel(case, registry)
+        self.case, self.registry = case, registry
+        self._burn = None
         self.inputs = dict(case.inputs)
         self.spec = spec
         self.central = case.central_body
@@ -185,6 +187,14 @@ class Coast:
 
     def state_of_target(self, t_abs):
         return self.model.body_state(self.target, self.central, t_abs)
+
+    def engine_burn(self):
+        """Mode 5's model of the burn and the coast after it (compiled on first use)."""
+        from .verification import EngineBurn
+
+        if self._burn is None:
+            self._burn = EngineBurn(self.case, self.registry, self.target)
+        return self._burn
 
 
 def desired_b(spec, bp, mu_t: float):
@@ -342,6 +352,12 @@ def solve(coast: Coast, spec: dict, start=None) -> dict:
         block["dv_along_critical"] = float(out.dv @ c3)
     if spec["verify"] and size > 0.0:
         block["verification"] = verify(coast, spec, out.dv, block["burn_time"], got)
+        from .verification import verify_engine
+
+        eng = verify_engine(coast, spec, out.dv, block["burn_time"], got, measures)
+        eng["minus_closed_form"] = {k: eng["achieved"][k] - block["verification"]["achieved"][k]
+                                    for k in eng["shift"]}
+        block["verification"]["engine"] = eng
     return block
 
 
