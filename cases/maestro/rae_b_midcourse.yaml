@@ -59,3 +59,6 @@ midcourse:
   nt: 20                   # NT
   ngropt: 20               # NGROPT
   jet: false               # MCKLUG
+  # scan_count: 4           # JMC execution times, scan_step (DELTMC) apart (KTF = 0)
+  # flight_time_count: 5    # KTF > 0: FTA at flight_time + j flight_time_step (1 h) at each execution time
+  # fixed_attitude_count: 6 # KTF < 0 (FIXATG): |DV| = 0 .. 6 dv_step along right_ascension, declination (RAI, DECI)

@@ -264,3 +264,55 @@ def test_minimum_total_fuel_is_no_worse_than_mfg_or_fta(solved):
     assert abs(p["retro_dv"] - 9.80665 * 282.5 * math.log(m_f / (m_f - 71.1))) < 1e-9  # m/s
     assert abs(p["trim_fuel"] - (m_f - 71.1) * -math.expm1(-p["trim_dv"] / (9.80665 * 226.0))) < 1e-9  # kg
     assert abs(p["total_fuel"] - p["midcourse_fuel"] - p["trim_fuel"]) < 1e-12
+
+
+def test_scan_over_flight_times(solved):
+    """PROTO's KTF > 0: FTA at five flight times an hour apart from 71 h, each from the last, the
+    partials regenerated on the first and fifth (every fourth hour). Each meets its flight time
+    within TOL(3) and r_p within TOL; at 72 h it is the FTA answer of the case; none is smaller
+    than MFG's correction, the least over all flight times (measured 48.67, 36.14, 32.28, 38.89,
+    51.57 m/s against MFG's 32.144 m/s at 72.84 h); reused partials cost 7-8 flights a point
+    against 12-16 with new ones."""
+    text = TEXT.replace("  jet: false", "  jet: false\n  flight_time_count: 5\n  flight_time_step: 1 h")
+    res = run(loads_case(text.replace("flight_time: 72 h", "flight_time: 71 h"), "m.yaml"))
+    assert res.status == "converged", res.message
+    rows = res.block["flight_time_scan"]
+    assert [r["flight_time"] for r in rows] == [(71 + j) * 3600.0 for j in range(5)]
+    assert [r["partials_regenerated"] for r in rows] == [True, False, False, False, True]
+    for r in rows:
+        assert r["converged"] and abs(r["achieved"]["flight_time"] - r["flight_time"]) <= 10.0  # s, TOL(3)
+        assert abs(r["achieved"]["radius_at_closest_approach"] - R_P) < 500.0  # m
+        assert r["dv_size"] >= solved["minimum-fuel"].block["dv_size"] - 1e-3  # m/s
+    assert abs(rows[1]["dv_size"] - solved["fixed-time-of-arrival"].block["dv_size"]) < 0.01  # m/s
+    assert max(r["flights"] for r in rows if not r["partials_regenerated"]) < min(
+        r["flights"] for r in rows if r["partials_regenerated"])
+
+
+def test_fixed_attitude_scan(solved):
+    """PROTO's KTF < 0 (FIXATG): the correction held along MFG's direction, its size stepped by
+    a quarter of MFG's |DV|: at zero it is the uncorrected arrival, at four steps MFG's (2838.126
+    km, 116.498 deg), and the fuel budget is least there (22.82 kg; measured 48.46 and 50.24 kg
+    a step either side). No targeting: the scan's status is "completed"."""
+    b = solved["minimum-fuel"].block
+    dv = np.array(b["dv"])
+    size = float(np.linalg.norm(dv))
+    ra, dec = math.degrees(math.atan2(dv[1], dv[0])), math.degrees(math.asin(dv[2] / size))
+    text = TEXT.replace("  jet: false", f"  jet: false\n  fixed_attitude_count: 6\n  dv_step: {size / 4!r} m/s\n"
+                                        f"  right_ascension: {ra!r} deg\n  declination: {dec!r} deg")
+    res = run(loads_case(text, "m.yaml"))
+    assert res.status == "completed", res.message
+    rows = res.block["fixed_attitude_scan"]
+    assert len(rows) == 7 and all(r["reached"] for r in rows)
+    assert abs(rows[0]["radius_at_closest_approach"] - b["uncorrected"]["radius_at_closest_approach"]) < 1e-3
+    assert abs(rows[4]["radius_at_closest_approach"] - b["achieved"]["radius_at_closest_approach"]) < 1.0  # m
+    assert abs(rows[4]["inclination"] - b["achieved"]["inclination"]) < 1e-6  # rad
+    assert min(range(7), key=lambda k: rows[k]["total_fuel"]) == 4
+    assert abs(rows[4]["total_fuel"] - b["post"]["total_fuel"]) < 1e-3  # kg
+    assert rows[1]["below_surface"] and not rows[4]["below_surface"]  # 795 km < the Moon's 1737 km
+
+
+def test_the_two_scans_exclude_each_other():
+    text = TEXT.replace("  jet: false", "  jet: false\n  flight_time_count: 2\n  fixed_attitude_count: 3")
+    with pytest.raises(CaseError) as err:
+        loads_case(text, "m.yaml")
+    assert "m.yaml:" in str(err.value) and "fixed_attitude_count" in str(err.value)

@@ -50,6 +50,7 @@ from workbench.bplane import bplane
 from workbench.constants import BODIES, mu_of
 from workbench.plugin import IM, IR, IV, Key, Section
 
+from . import scans
 from .common import G0, fuel, result, vec
 
 plugin_api = "1.0"
@@ -61,6 +62,9 @@ THIRD = {"fixed-time-of-arrival": "flight_time", "fixed-target-energy": "v_infin
 
 
 def _check(values, fail):
+    if values["flight_time_count"] and values["fixed_attitude_count"]:
+        fail("fixed_attitude_count", "give the flight-time scan (flight_time_count, KTF > 0) or the fixed-attitude "
+                                     "scan (fixed_attitude_count, KTF < 0), not both")
     if values["law"] == "fixed-time-of-arrival" and values["flight_time"] is not None and \
             not values["flight_time"] > values["execution_time"]:
         fail("flight_time", f"expected a time of arrival after the execution time "
@@ -111,6 +115,18 @@ SECTION = Section("midcourse", "Midcourse guidance (MAESTRO mode 3)", (
         doc="MINTF's step of the flight time (minimum-total-fuel)"),
     Key("scan_count", type="whole", low=1, high=100, default=1, doc="JMC: execution times scanned (KTF = 0)"),
     Key("scan_step", unit="s", low=0.0, strict_low=True, default=7200.0, doc="DELTMC: the step between them"),
+    Key("flight_time_count", type="whole", low=0, high=100, default=0,
+        doc="KTF > 0: flight times scanned by FTA at each execution time, from flight_time"),
+    Key("flight_time_step", unit="s", low=0.0, strict_low=True, default=3600.0,
+        doc="the step of the flight-time scan (MAESTRO: one hour)"),
+    Key("fixed_attitude_count", type="whole", low=0, high=1000, default=0,
+        doc="-KTF: the fixed-attitude scan (FIXATG), correction magnitudes 0 .. count dv_step along "
+            "right_ascension, declination; no targeting"),
+    Key("dv_step", unit="m/s", low=0.0, strict_low=True, default=guidance.DINK,
+        doc="the magnitude step of the fixed-attitude scan (MAESTRO: DINK)"),
+    Key("right_ascension", unit="deg", default=0.0, doc="RAI: the fixed attitude's right ascension, case's frame"),
+    Key("declination", unit="deg", low=-0.5 * math.pi, high=0.5 * math.pi, default=0.0,
+        doc="DECI: the fixed attitude's declination, case's frame"),
     Key("isp", unit="s", low=0.0, strict_low=True, default=226.0, doc="ASPMC: the midcourse motor's Isp"),
     Key("flow_rate", unit="kg/s", low=0.0, strict_low=True, default=0.02204,
         doc="the midcourse motor's flow rate (Table I motor 1 at ignition), for the burn time"),
@@ -240,13 +256,18 @@ class MidcourseMode:
         except ValueError as exc:
             return result(case, "midcourse", "failed", f"midcourse: {exc}", t0, {})
         first_time = coast.t_exec
-        rows, block, statuses = [], None, []
+        if spec["fixed_attitude_count"]:
+            return fixed_attitude(case, coast, spec, t0, should_stop)
+        rows, block, statuses, tf_rows = [], None, [], []
         for k in range(int(spec["scan_count"])):
             if k and should_stop is not None and should_stop():
                 break
             coast.t_exec = first_time + k * spec["scan_step"]
             try:
                 one = solve(coast, dict(spec))
+                if spec["flight_time_count"]:
+                    tf_rows += scans.flight_time_scan(coast, spec, one, int(spec["flight_time_count"]),
+                                                      spec["flight_time_step"], solve)
             except ValueError as exc:
                 if block is None:
                     return result(case, "midcourse", "failed", f"midcourse: {exc}", t0, {}, trajectories=coast.flights)
@@ -261,6 +282,9 @@ class MidcourseMode:
                                                                          "inclination", "flight_time")}
         if spec["scan_count"] > 1:
             block["scan"] = rows
+        if tf_rows:
+            block["flight_time_scan"] = tf_rows
+            statuses += [r["converged"] for r in tf_rows]
         block["flights"] = coast.flights
         got, size = block["achieved"], block["dv_size"]
         status = "converged" if all(statuses) else "not-converged"
@@ -270,7 +294,36 @@ class MidcourseMode:
         if len(rows) > 1:
             msg += "; scan: " + ", ".join(f"{r['execution_time'] / 3600:g} h {r.get('dv_size', math.nan):.3f} m/s"
                                           + ("" if r["converged"] else " (not converged)") for r in rows)
+        if tf_rows:
+            msg += "; flight times (FTA): " + ", ".join(
+                f"{r['execution_time'] / 3600:g} h/{r['flight_time'] / 3600:g} h {r['dv_size']:.3f} m/s"
+                + ("" if r["converged"] else " (not converged)") for r in tf_rows)
         return result(case, "midcourse", status, msg, t0, block, trajectories=coast.flights)
+
+
+def fixed_attitude(case, coast: Coast, spec: dict, t0: float, should_stop=None):
+    """The fixed-attitude scan (KTF < 0) at each execution time: no targeting, no POST."""
+    rows = []
+    first_time = coast.t_exec
+    for k in range(int(spec["scan_count"])):
+        if k and should_stop is not None and should_stop():
+            break
+        coast.t_exec = first_time + k * spec["scan_step"]
+        try:
+            rows += scans.fixed_attitude_scan(coast, spec, int(spec["fixed_attitude_count"]), spec["dv_step"],
+                                              measures, post)
+        except ValueError as exc:
+            return result(case, "midcourse", "failed", f"midcourse: {exc}", t0, {"fixed_attitude_scan": rows},
+                          trajectories=coast.flights)
+    block = {"target": spec["target"], "right_ascension": spec["right_ascension"], "declination": spec["declination"],
+             "fixed_attitude_scan": rows, "flights": coast.flights, "units": "SI: m, m/s, s, kg, rad"}
+    reached = [r for r in rows if r["reached"]]
+    msg = (f"midcourse fixed-attitude scan: {len(rows)} corrections along RA {math.degrees(spec['right_ascension']):.4f}"
+           f" deg, Dec {math.degrees(spec['declination']):.4f} deg, {len(reached)} reach closest approach")
+    if reached:
+        msg += "; " + ", ".join(f"{r['dv_size']:.3f} m/s: {r['radius_at_closest_approach'] / 1e3:.1f} km "
+                                f"{math.degrees(r['inclination']):.2f} deg" for r in reached[:: max(1, len(reached) // 6)])
+    return result(case, "midcourse", "completed", msg, t0, block, trajectories=coast.flights)
 
 
 def solve(coast: Coast, spec: dict, start=None) -> dict:
