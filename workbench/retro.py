@@ -107,6 +107,7 @@ class Trial:
     orbit: Orbit
     trim_dv: float  # m/s (inf when not captured)
     trim_fuel: float  # kg
+    state: tuple | None = None  # (r, v) just after the retro (at burnout for a finite burn), m, m/s
 
 
 @dataclass
@@ -150,7 +151,7 @@ def _grid(mu, r_ca, v_ca, firing, ras, decs, post, r_d, inc_d, mass, isp_trim, p
                     kg = mass * -math.expm1(-dv / (G0 * isp_trim))
                 else:
                     dv = kg = math.inf
-                t = Trial(nu, ra, dec, o, dv, kg)
+                t = Trial(nu, ra, dec, o, dv, kg, (r, v))
                 trials.append(t)
                 ecc[i, j] = min(ecc[i, j], o.e)
                 fuel[i, j] = min(fuel[i, j], kg)

@@ -12,8 +12,11 @@ description: >
   pull over the last 10 h moves the periapsis by kilometres, which the grid would absorb but
   which the tests' exact reference would not.
 
+epoch: 1973-06-13T05:00:00 TDB   # 10 h before closest approach (the Sun's place for the Sun angles and shadows)
+
 model:
   dimensions: 3
+  ephemeris: {use: jpl-de, frame: icrf}   # the Sun only: the Moon alone pulls
   forces:
     - use: point-mass
       body: moon
@@ -50,3 +53,4 @@ approach:
   burn_time: 20 s          # RBURN (mode 1)
   radius: 2838 km
   inclination: 59 deg
+  equator: frame           # inclinations about z of the ICRF; body: the Moon's true equator of date (M50LEQ)

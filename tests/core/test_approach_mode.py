@@ -112,3 +112,62 @@ def test_mode_1_agrees_with_mode_2_for_short_burns(tmp_path):
         gaps[burn] = de
         assert de < 5e-5 * burn / 20.0 and dm < 4e-3 * burn / 20.0  # eccentricity; kg
     assert gaps[2.0] < gaps[20.0] / 5.0  # the gap falls with the burn's length
+
+
+def test_sun_angle_and_shadows_of_the_best_trial(impulsive):
+    """POST's lighting of the retro (the case's DE421 Sun, 1973-06-13): the best trial's spin
+    axis (anti-parallel to its retro thrust) to the Sun against pyerfa's Sun (epv00) and Moon
+    (moon98) within 1e-4 rad; the umbra and penumbra times per revolution of its post-retro
+    orbit (SHORB2's quartic) against a brute-force count over 40 000 instants of a period
+    (astro.kepler, each point classed by workbench.shadow.region), within two instants (0.65 s).
+    Measured: 35.85 deg, umbra 22.69 min and penumbra 24.07 min of the 3.603 h orbit."""
+    import erfa
+
+    from workbench.astro import kepler
+    from workbench.retro import attitude
+    from workbench.shadow import PENUMBRA, UMBRA, region
+
+    b = impulsive["best"]
+    case = loads_case(TEXT, "rae_b_approach.yaml")
+    t_ca = float(case.inputs["epoch"]) + 10 * 3600.0 + impulsive["approach_conic"]["time_to_closest_approach"]
+    pvh, _ = erfa.epv00(2451545.0, t_ca / 86400.0)
+    moon = np.asarray(erfa.moon98(2451545.0, t_ca / 86400.0)[0])
+    sun = (-np.asarray(pvh[0]) - moon) * 149597870700.0  # the Sun from the Moon, m
+    r, v = np.array(b["state_after_retro"][:3]), np.array(b["state_after_retro"][3:])
+    u = sun - r
+    axis = -attitude(b["ra"], b["dec"])
+    assert abs(b["sun_angle"] - math.atan2(np.linalg.norm(np.cross(axis, u)), axis @ u)) < 1e-4
+    sh = b["shadow"]
+    n = 40000
+    period = sh["period"]
+    rs, _ = kepler(MU, r, v, np.arange(n) * (period / n))
+    kinds = [region(x, sun, 1.7374e6) for x in rs]
+    umbra = sum(k == UMBRA for k in kinds) * period / n
+    penumbra = sum(k in (UMBRA, PENUMBRA) for k in kinds) * period / n
+    assert abs(sh["umbra"]["duration"] - umbra) < 2 * period / n
+    assert abs(sh["penumbra"]["duration"] - penumbra) < 2 * period / n
+    assert sh["umbra"]["duration"] > 600.0  # s: this orbit is eclipsed
+    grid = impulsive["umbra_duration"]
+    assert len(grid) == len(impulsive["right_ascensions"]) and all(x is not None for row in grid for x in row)
+
+
+def test_inclinations_about_the_lunar_true_equator(impulsive):
+    """``equator: body``: the approach conic's and the post-retro orbits' inclinations about
+    the Moon's true equator of date (M50LEQ in the ICRF): the conic's is the angle of its
+    angular momentum to that pole, which is within 0.03 deg of the IAU WGCCRE 2009 lunar pole
+    (the test's own formula). The hyperbola built at 59 deg to the ICRF equator is at 35.83 deg
+    to the lunar one, so the trim to the 59 deg circle grows: measured 494.41 m/s for the best
+    trial against 23.06 m/s about the ICRF's z."""
+    from test_midcourse_post import _moon_pole_iau
+
+    block = _run(TEXT.replace("equator: frame", "equator: body"))
+    case = loads_case(TEXT, "rae_b_approach.yaml")
+    t_ca = float(case.inputs["epoch"]) + 10 * 3600.0 + block["approach_conic"]["time_to_closest_approach"]
+    k = np.array(block["pole"])
+    assert math.degrees(math.acos(k @ _moon_pole_iau(t_ca))) < 0.03
+    c = block["approach_conic"]
+    h = np.cross(c["closest_approach_position"], c["closest_approach_velocity"])
+    assert abs(c["inclination"] - math.acos(h @ k / np.linalg.norm(h))) < 1e-12
+    assert abs(impulsive["approach_conic"]["inclination"] - INC) < 1e-6  # about z, as built
+    assert abs(c["inclination"] - INC) > math.radians(10.0)
+    assert block["best"]["trim_dv"] > 10.0 * impulsive["best"]["trim_dv"]

@@ -75,8 +75,9 @@ def test_declared_defaults_are_the_loaders():
 def test_counts_and_reference():
     n_sections, n_keys = S.counts()
     core = S.core_sections()
-    assert len(core) == 24 and sum(len(s.keys) for s in core) == 161  # as declared (the reference's size)
-    assert n_sections >= len(core) and n_keys >= 161
+    assert len(core) == 24 and sum(len(s.keys) for s in core) == 163  # as declared (the reference's size;
+    # the stage's right_ascension and declination of steering: inertial among them)
+    assert n_sections >= len(core) and n_keys >= 163
     ref = S.reference_markdown()
     for sec in S.sections():
         assert f": `{sec.path}`" in ref or sec.path == S.ROOT

@@ -20,7 +20,12 @@ The firing grid follows KAPOPT (``kapopt``):
 (``ra0``, ``dec0``) = (0, 0) means the anti-velocity at closest approach (l. 1641). DELV is
 ``delv`` when given, else RETDV's: the retro fuel ``retro_fuel`` burnt at ``isp_retro``
 from the mass at the end of the flight. The trim motor (``isp_trim``) carries what the retro
-leaves less ``drop`` (WDROP). Angles are in the frame of the case's state, about its z.
+leaves less ``drop`` (WDROP). Attitudes are in the frame of the case's state; inclinations are
+about its z (``equator: frame``, the default) or the central body's true equator of date
+(``equator: body``: MAESTRO's lunar true equator for the Moon). With ``model.ephemeris`` the
+block also has the spin-axis-Sun angle at the retro (the spin axis anti-parallel to the
+retro's thrust) and the shadows of the post-retro orbit (:mod:`wb_builtin.maestro.post`),
+per attitude of the grids and for the best trial.
 """
 
 from __future__ import annotations
@@ -33,6 +38,8 @@ import numpy as np
 from workbench.astro import elements, mean_from_true, state_from_elements, true_from_mean
 from workbench.bplane import bplane
 from workbench.plugin import IM, Key, Section, run_structure
+
+from workbench.constants import BODIES
 
 from .common import result, start, vec
 
@@ -71,8 +78,12 @@ SECTION = Section("approach", "Approach and retro analysis (MAESTRO modes 1 and 
     Key("retro_fuel", unit="kg", low=0.0, strict_low=True, default=71.1, doc="WRETRO: the retro fuel (for RETDV)"),
     Key("drop", unit="kg", low=0.0, default=0.0, doc="WDROP: mass dropped after the retro"),
     Key("radius", unit="km", low=0.0, strict_low=True, required=True, doc="r_d: radius of the desired circular orbit"),
-    Key("inclination", unit="deg", low=0.0, high=math.pi, required=True, doc="i_d: its inclination about z"),
+    Key("inclination", unit="deg", low=0.0, high=math.pi, required=True,
+        doc="i_d: its inclination (about z of the case's frame, or the body's equator: equator)"),
     Key("dead_band", unit="deg", low=0.0, default=0.0, doc="no plane change within this of i_d"),
+    Key("equator", type="choice", choices=("frame", "body"), default="frame",
+        doc="what inclinations are measured about: frame, z of the case's frame; body, the central body's true "
+            "equator of date (MAESTRO's lunar true equator for the Moon; needs model.ephemeris for its frame)"),
 ), doc="MAESTRO modes 1 and 2: the case flown to closest approach, then the grids of retro trials over firing "
        "point and attitude (post-retro eccentricity, trim fuel) and the best trial.",
     owner="wb-builtin", manual="CR-132910 l. 1556-1697, 7050-7082",
@@ -106,8 +117,11 @@ def firing_points(mu: float, el, spec) -> np.ndarray:
     return np.array([f1]) if n == 0 else f1 + np.arange(n + 1) * ((f2 - f1) / n)
 
 
-def analyse(mu: float, r, v, mass: float, spec) -> dict:
-    """The block of the approach mode from the final state (r, v) and mass of the flight."""
+def analyse(mu: float, r, v, mass: float, spec, pole=(0.0, 0.0, 1.0), sun=None, radius: float | None = None) -> dict:
+    """The block of the approach mode from the final state (r, v) and mass of the flight,
+    inclinations about ``pole``; ``sun`` the Sun's position from the central body (m) at
+    closest approach, for the Sun angles and shadows of the post-retro orbits (of the body's
+    mean ``radius``), or None."""
     from workbench import retro
 
     el = elements(mu, r, v)
@@ -121,17 +135,20 @@ def analyse(mu: float, r, v, mass: float, spec) -> dict:
     else:
         delv = retro.retro_dv(0.0, mass, spec["isp_trim"], spec["isp_retro"], spec["retro_fuel"])[0]
     common = dict(r_d=spec["radius"], inc_d=spec["inclination"], mass=mass, isp_trim=spec["isp_trim"],
-                  isp_retro=spec["isp_retro"], drop=spec["drop"], dead_band=spec["dead_band"])
+                  isp_retro=spec["isp_retro"], drop=spec["drop"], dead_band=spec["dead_band"], pole=pole)
     if spec["burn"] == "finite":
         grid = retro.finite(mu, r_ca, v_ca, delv, spec["burn_time"], firing, ras, decs, **common)
     else:
         grid = retro.impulsive(mu, r_ca, v_ca, delv, firing, ras, decs, **common)
-    conic = {"periapsis": el.p / (1.0 + el.e), "e": el.e, "a": el.a, "inclination": el.inc,
+    h = np.cross(r_ca, v_ca)
+    k = np.asarray(pole, dtype=float)
+    conic = {"periapsis": el.p / (1.0 + el.e), "e": el.e, "a": el.a,
+             "inclination": math.acos(max(-1.0, min(1.0, float(h @ k) / float(np.linalg.norm(h))))),
              "closest_approach_position": vec(r_ca), "closest_approach_velocity": vec(v_ca),
              "time_to_closest_approach": -_time_of(mu, el, el.nu)}
     if el.e > 1.0:
         bp = bplane(mu, r_ca, v_ca)
-        conic.update(v_infinity=math.sqrt(-mu / el.a), b_t=bp.b_t, b_r=bp.b_r, b_mag=bp.b_mag)
+        conic.update(v_infinity=math.sqrt(-mu / el.a), b_t=bp.b_t, b_r=bp.b_r, b_mag=bp.b_mag)  # T = S x z
     best = grid.best
     block = {
         "mode": 1 if spec["burn"] == "finite" else 2, "burn": spec["burn"], "kapopt": spec["kapopt"],
@@ -152,7 +169,66 @@ def analyse(mu: float, r, v, mass: float, spec) -> dict:
                                    "apoapsis": _finite(o.r_a)}}
     else:
         block["best"] = None
+    block["equator"] = spec["equator"]
+    block["pole"] = vec(k)
+    if sun is not None:
+        block.update(lighting(mu, grid, np.asarray(sun, dtype=float), radius, block["best"]))
     return block
+
+
+def lighting(mu: float, grid, sun, radius: float, best: dict | None) -> dict:
+    """The spin-axis-Sun angle at the retro (the spin axis anti-parallel to the retro's thrust,
+    l. 7113) and the shadows of the post-retro orbit (SHORB2; the Sun fixed at its place at
+    closest approach), per attitude of the grids (the firing point of least trim fuel there)
+    and for the best trial."""
+    from workbench.retro import attitude
+    from workbench.sun_angles import angle
+
+    from .post import shadow_summary
+
+    n_ra, n_dec = len(grid.ras), len(grid.decs)
+    sun_angle = [[None] * n_dec for _ in range(n_ra)]
+    umbra = [[None] * n_dec for _ in range(n_ra)]
+    chosen = {}
+    for k, t in enumerate(grid.trials):
+        ij = ((k // n_dec) % n_ra, k % n_dec)
+        if math.isfinite(t.trim_fuel) and (ij not in chosen or t.trim_fuel < chosen[ij].trim_fuel):
+            chosen[ij] = t
+
+    def light(t):
+        r, v = t.state
+        sa = angle(-attitude(t.ra, t.dec), sun - np.asarray(r))
+        return sa, shadow_summary(mu, r, v, sun, radius)
+
+    for (i, j), t in chosen.items():
+        sa, sh = light(t)
+        sun_angle[i][j] = sa
+        umbra[i][j] = sh["umbra"]["duration"] if sh else None
+    out = {"sun_angle": sun_angle, "umbra_duration": umbra}
+    if best is not None and grid.best is not None:
+        sa, sh = light(grid.best)
+        best["sun_angle"], best["shadow"] = sa, sh
+        best["state_after_retro"] = vec(np.concatenate(grid.best.state))
+    return out
+
+
+def geometry(case, registry, spec, y, t_final: float, mu: float):
+    """(the reference pole, the Sun from the central body) at the conic's closest approach;
+    the Sun is None without model.ephemeris."""
+    from .post import reference_pole
+
+    eph = case.ephemeris
+    if eph is None:
+        if spec["equator"] == "body":
+            raise ValueError("equator: body needs model.ephemeris (the frame of the case's states)")
+        return (0.0, 0.0, 1.0), None
+    from workbench.engine.flight import FlightModel
+
+    el = elements(mu, y[:3], y[3:6])
+    t_ca = float(case.inputs.get("epoch", 0.0)) + t_final - _time_of(mu, el, el.nu)
+    pole = reference_pole(spec["equator"], case.central_body, eph.options.get("frame") or "icrf", t_ca)
+    sun = FlightModel(case, registry).body_state("sun", case.central_body, t_ca)[:3]
+    return pole, sun
 
 
 class ApproachMode:
@@ -175,8 +251,10 @@ class ApproachMode:
                           f"{flown.message}", t0, {}, flight, flown.trajectories)
         mu = start(case, registry)[3]
         y = flight.final_y
+        spec = case.sections["approach"]
         try:
-            block = analyse(mu, y[:3], y[3:6], float(y[IM]), case.sections["approach"])
+            pole, sun = geometry(case, registry, spec, y, flight.final_t, mu)
+            block = analyse(mu, y[:3], y[3:6], float(y[IM]), spec, pole, sun, BODIES[case.central_body][2])
         except ValueError as exc:
             return result(case, "approach", "failed", f"approach: {exc}", t0, {}, flight, flown.trajectories)
         best = block["best"]
@@ -185,6 +263,10 @@ class ApproachMode:
                    f"the best at {best['time']:.1f} s from closest approach, RA {math.degrees(best['ra']):.3f} deg, "
                    f"Dec {math.degrees(best['dec']):.3f} deg, e {best['orbit']['e']:.5f}, trim {best['trim_dv']:.3f} m/s "
                    f"({best['trim_fuel']:.3f} kg)" if best else "none captured"))
+        if best and best.get("shadow"):
+            msg += (f"; its spin axis {math.degrees(best['sun_angle']):.2f} deg from the Sun, umbra "
+                    f"{best['shadow']['umbra']['duration'] / 60:.2f} min, penumbra "
+                    f"{best['shadow']['penumbra']['duration'] / 60:.2f} min per orbit")
         res = result(case, "approach", "completed", msg, t0, block, flight, flown.trajectories)
         res.rhs_evaluations, res.steps = flown.rhs_evaluations, flown.steps
         return res

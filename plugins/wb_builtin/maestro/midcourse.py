@@ -36,6 +36,24 @@ it), the achieved and desired constraints, and POST's fuel and burn time (``isp`
 retro of ``retro_fuel`` at closest approach, the trim to ``radius`` and ``inclination``). ``scan_count`` > 1 scans the
 execution times ``execution_time`` + k ``scan_step`` (PROTO with KTF = 0), each solved from
 zero, listed under ``scan``; the block's own correction is the first time's.
+
+Also in POST (:mod:`wb_builtin.maestro.post`): the retro's time and spin axis, the spin-axis-Sun
+angles at the midcourse and the retro with SUNMIN's least angles while turning (from the
+attitude ``right_ascension``, ``declination`` before the midcourse) and the attitude fuel
+(``attitude_fuel`` per radian), the shadows of the post-retro orbit, and BELL's
+execution-error statistics at ``probability`` % (``sigma_pointing``, ``sigma_magnitude``;
+with ``second_time`` the expected second correction). ``flight_time_count`` > 0 adds PROTO's
+flight-time scan (KTF > 0) and ``fixed_attitude_count`` > 0 replaces the targeting by FIXATG's
+fixed-attitude scan (KTF < 0; :mod:`wb_builtin.maestro.scans`). ``verify`` (mode 5) flies the
+burn both by MCBURN's closed form and on the engine (:mod:`wb_builtin.maestro.verification`).
+
+Inclinations, the B-plane's T = S x k and the desired B-vector take k as ``equator`` says:
+``frame`` (the default and the behaviour before the option) z of the case's frame; ``body``
+the target's true equator of date (MAESTRO's lunar true equator, M50LEQ, for the Moon),
+taken at each closest approach. JET's first guess uses the pole at the flight time.
+
+:func:`solve` is the solver as a function of a :class:`Coast` (the case's flights from any
+execution state) and the spec, without file I/O, for reuse per Monte Carlo sample.
 """
 
 from __future__ import annotations
@@ -50,6 +68,7 @@ from workbench.bplane import bplane
 from workbench.constants import BODIES, mu_of
 from workbench.plugin import IM, IR, IV, Key, Section
 
+from . import post as post_geometry
 from . import scans
 from .common import G0, fuel, result, vec
 
@@ -87,7 +106,8 @@ SECTION = Section("midcourse", "Midcourse guidance (MAESTRO mode 3)", (
     Key("b_r", unit="km", default=6.0e6, doc="BVD(2): desired B.R (constraints: b-plane)"),
     Key("radius", unit="km", low=0.0, strict_low=True, default=2.838e6, doc="PSID(1): desired periapsis radius"),
     Key("inclination", unit="deg", low=0.0, high=math.pi, default=math.radians(116.5),
-        doc="PSID(2): desired inclination of the approach, about z of the case's frame"),
+        doc="PSID(2): desired inclination of the approach (about z of the case's frame, or the target's equator: "
+            "equator)"),
     Key("above", type="flag", default=True, doc="the miss vector above the equator (sin theta >= 0) or below"),
     Key("flight_time", unit="s", low=0.0, strict_low=True, doc="PSID(3): time of closest approach from the "
         "case's start (FTA); default the uncorrected flight's"),
@@ -124,9 +144,21 @@ SECTION = Section("midcourse", "Midcourse guidance (MAESTRO mode 3)", (
             "right_ascension, declination; no targeting"),
     Key("dv_step", unit="m/s", low=0.0, strict_low=True, default=guidance.DINK,
         doc="the magnitude step of the fixed-attitude scan (MAESTRO: DINK)"),
-    Key("right_ascension", unit="deg", default=0.0, doc="RAI: the fixed attitude's right ascension, case's frame"),
+    Key("right_ascension", unit="deg", default=0.0, doc="RAI: the spin axis before the midcourse (POST's turn "
+        "and Sun angles) and the fixed-attitude scan's thrust direction, right ascension in the case's frame"),
     Key("declination", unit="deg", low=-0.5 * math.pi, high=0.5 * math.pi, default=0.0,
-        doc="DECI: the fixed attitude's declination, case's frame"),
+        doc="DECI: its declination"),
+    Key("attitude_fuel", unit="kg", low=0.0, default=0.1678, doc="AFUEL: attitude fuel per radian of turn (kg/rad)"),
+    Key("equator", type="choice", choices=post_geometry.EQUATORS, default="frame",
+        doc="what inclinations and B-plane T = S x k are measured about: frame, z of the case's frame; body, the "
+            "target's true equator of date (MAESTRO's lunar true equator for the Moon)"),
+    Key("probability", unit="1", low=0.0, high=99.9999, default=95.0,
+        doc="KPROB: BELL's probability level (%) of the execution-error statistics; 0 skips them"),
+    Key("sigma_pointing", unit="deg", low=0.0, default=math.radians(0.7), doc="SIGATM: one-sigma pointing error"),
+    Key("sigma_magnitude", unit="1", low=0.0, default=0.02,
+        doc="SIGDVM: one-sigma proportional error of the correction's size (a fraction)"),
+    Key("second_time", unit="s", low=0.0, strict_low=True,
+        doc="TMC2: the time of a second correction (BELL's EXV2, EXFUEL), from the case's start"),
     Key("isp", unit="s", low=0.0, strict_low=True, default=226.0, doc="ASPMC: the midcourse motor's Isp"),
     Key("flow_rate", unit="kg/s", low=0.0, strict_low=True, default=0.02204,
         doc="the midcourse motor's flow rate (Table I motor 1 at ignition), for the burn time"),
@@ -158,6 +190,12 @@ class Coast:
         self.t_exec = float(self.inputs.get("midcourse.execution_time", spec["execution_time"]))
         self.flights = 0
         self.last = self.last_state = None
+        frame = getattr(self.model.ephemeris, "frame", None)
+        try:
+            at = post_geometry.pole_function(spec["equator"], self.target, frame)
+        except ValueError as exc:
+            raise ValueError(f"equator: {exc}") from None
+        spec["pole_at"] = lambda t: at(self.epoch + t)
 
     def fly(self, t_start: float, y, duration: float):
         inputs = dict(self.inputs)
@@ -213,26 +251,33 @@ class Coast:
         return self._burn
 
 
-def desired_b(spec, bp, mu_t: float):
-    """(B.T, B.R) desired: given (IBTR 1), or from r_p, i and the actual asymptote (IBTR 2)."""
+def pole(spec, t) -> np.ndarray:
+    """The reference pole (``equator``) at ``t`` s from the case's start, in the case's frame."""
+    at = spec.get("pole_at")
+    return np.array([0.0, 0.0, 1.0]) if at is None or t is None else at(t)
+
+
+def desired_b(spec, bp, mu_t: float, k=(0.0, 0.0, 1.0)):
+    """(B.T, B.R) desired: given (IBTR 1), or from r_p, i about ``k`` and the actual asymptote (IBTR 2)."""
     if spec["constraints"] == "b-plane":
         return spec["b_t"], spec["b_r"]
     v_inf = math.sqrt(max(bp.c3, 0.0))
     far = 1e3 * spec["radius"]  # the asymptote as the state far away: V^2 = v_inf^2 + 2 mu / r
     V = math.sqrt(v_inf * v_inf + 2.0 * mu_t / far) * bp.s
-    arr = pretarget.arrival(V, spec["radius"], spec["inclination"], far, mu_t, above=spec["above"])
+    arr = pretarget.arrival(V, spec["radius"], spec["inclination"], far, mu_t, pole=k, above=spec["above"])
     return float(arr.B @ bp.t), float(arr.B @ bp.r)
 
 
 def measures(spec, mu_t: float, rel, v_rel, t) -> dict:
-    bp = bplane(mu_t, rel, v_rel, departure=False)
+    k = pole(spec, t)
+    bp = bplane(mu_t, rel, v_rel, departure=False, pole=k)
     h = np.cross(rel, v_rel)
     r_p = float(np.linalg.norm(rel))
     v_p = float(np.linalg.norm(v_rel))
-    bt_d, br_d = desired_b(spec, bp, mu_t)
+    bt_d, br_d = desired_b(spec, bp, mu_t, k)
     return {"b_t": bp.b_t, "b_r": bp.b_r, "desired_b_t": bt_d, "desired_b_r": br_d, "periapsis": bp.periapsis,
             "radius_at_closest_approach": r_p,
-            "inclination": math.acos(max(-1.0, min(1.0, h[2] / np.linalg.norm(h)))),
+            "inclination": math.acos(max(-1.0, min(1.0, float(h @ k) / np.linalg.norm(h)))),
             "v_infinity": math.sqrt(bp.c3) if bp.c3 > 0 else math.nan, "flight_time": t,
             "excess": v_p - math.sqrt(mu_t / r_p)}
 
@@ -265,6 +310,7 @@ class MidcourseMode:
             coast.t_exec = first_time + k * spec["scan_step"]
             try:
                 one = solve(coast, dict(spec))
+                one["post"]["statistics"] = post_geometry.execution_statistics(coast, spec, one, measures, post)
                 if spec["flight_time_count"]:
                     tf_rows += scans.flight_time_scan(coast, spec, one, int(spec["flight_time_count"]),
                                                       spec["flight_time_step"], solve)
@@ -278,6 +324,8 @@ class MidcourseMode:
             statuses.append(one["converged"])
             rows.append({key: one[key] for key in ("execution_time", "converged", "message", "trials", "dv", "dv_size",
                                                    "fuel", "burn_time")})
+            rows[-1]["post"] = {key: one["post"].get(key) for key in ("total_fuel", "trim_dv", "retro_ignition_time",
+                                                                      "sun", "statistics")}
             rows[-1]["achieved"] = {key: one["achieved"][key] for key in ("b_t", "b_r", "radius_at_closest_approach",
                                                                          "inclination", "flight_time")}
         if spec["scan_count"] > 1:
@@ -291,6 +339,7 @@ class MidcourseMode:
         msg = (f"midcourse {spec['law']} at {first_time:g} s: |DV| {size:.4f} m/s, {block['message']}; closest approach "
                f"{got['radius_at_closest_approach'] / 1e3:.3f} km, inclination {math.degrees(got['inclination']):.4f} deg, "
                f"B.T {got['b_t'] / 1e3:.3f} km, B.R {got['b_r'] / 1e3:.3f} km")
+        msg += "; " + post_summary(block["post"])
         if len(rows) > 1:
             msg += "; scan: " + ", ".join(f"{r['execution_time'] / 3600:g} h {r.get('dv_size', math.nan):.3f} m/s"
                                           + ("" if r["converged"] else " (not converged)") for r in rows)
@@ -299,6 +348,37 @@ class MidcourseMode:
                 f"{r['execution_time'] / 3600:g} h/{r['flight_time'] / 3600:g} h {r['dv_size']:.3f} m/s"
                 + ("" if r["converged"] else " (not converged)") for r in tf_rows)
         return result(case, "midcourse", status, msg, t0, block, trajectories=coast.flights)
+
+
+def post_summary(p: dict) -> str:
+    """POST's printed line: fuel budget, retro, Sun angles, shadow, BELL's dispersions."""
+    out = [f"POST: total correction fuel {p['total_fuel']:.3f} kg"]
+    if p.get("retro_ignition_time") is not None:
+        out.append(f"retro at {p['retro_ignition_time'] / 3600:.3f} h (RA {math.degrees(p['retro_right_ascension']):.2f}"
+                   f", Dec {math.degrees(p['retro_declination']):.2f} deg)")
+    sun = p.get("sun")
+    if sun:
+        out.append(f"spin axis to Sun {math.degrees(sun['midcourse']):.2f} deg at midcourse (least turning "
+                   f"{math.degrees(sun['least_turning_to_midcourse']):.2f}), {math.degrees(sun['retro']):.2f} deg at "
+                   f"retro (least turning {math.degrees(sun['least_turning_to_retro']):.2f})")
+    sh = p.get("shadow")
+    if sh:
+        out.append(f"umbra {sh['umbra']['duration'] / 60:.2f} min, penumbra {sh['penumbra']['duration'] / 60:.2f} min "
+                   f"per {sh['period'] / 3600:.3f} h orbit")
+    st = p.get("statistics")
+    if st:
+        lv = st["at_level"]
+
+        def fmt(k, scale, unit):
+            return f"{k} {lv[k] / scale:.4g} {unit}" if lv.get(k) is not None else f"{k} -"
+        out.append(f"{st['probability']:g} % execution errors: " + ", ".join(
+            (fmt("radius_at_closest_approach", 1e3, "km"), fmt("inclination", math.pi / 180, "deg"),
+             fmt("flight_time", 1.0, "s"), fmt("total_fuel", 1.0, "kg"))).replace(
+                 "radius_at_closest_approach", "r_p").replace("inclination", "i").replace("flight_time", "t_f"))
+        if st.get("second") and "expected_dv" in st["second"]:
+            out.append(f"second correction at {st['second']['time'] / 3600:g} h: {st['second']['expected_dv']:.3f} m/s "
+                       f"({st['second']['expected_fuel']:.3f} kg)")
+    return ", ".join(out)
 
 
 def fixed_attitude(case, coast: Coast, spec: dict, t0: float, should_stop=None):
@@ -361,7 +441,8 @@ def solve(coast: Coast, spec: dict, start=None) -> dict:
         try:
             pre = pretarget.jet(coast.model.environment(coast.inputs).mu, y_exec[:3], y_exec[3:6],
                                 coast.epoch + coast.t_exec, coast.epoch + spec["flight_time"], coast.state_of_target,
-                                mu_t, spec["soi"], spec["radius"], spec["inclination"], above=spec["above"],
+                                mu_t, spec["soi"], spec["radius"], spec["inclination"],
+                                pole=pole(spec, spec["flight_time"]), above=spec["above"],
                                 launch=coast.epoch, time_factor=1.015)
             guess = np.asarray(pre.dv, float)
             first = {"dv": vec(guess), "size": float(np.linalg.norm(guess)), "iterations": pre.iterations}
@@ -395,9 +476,10 @@ def solve(coast: Coast, spec: dict, start=None) -> dict:
                     "b_r": got["desired_b_r"], third: want3},
         "fuel": fuel(mass, size, spec["isp"]),
         "burn_time": finite_burn.burn_time(size, mass, G0 * spec["isp"], spec["flow_rate"]),
-        "post": post(spec, coast.mu_t, *coast.last_state[:2], mass, size),
+        "post": post(spec, coast.mu_t, *coast.last_state[:2], mass, size, t=coast.last_state[2]),
         "units": "SI: m, m/s, s, kg, rad",
     }
+    block["post"].update(post_geometry.midcourse_geometry(coast, spec, block))
     block["partials"] = None if out.G is None else [vec(row) for row in out.G]
     if out.G is not None:
         c3 = guidance.critical_direction(out.G)
@@ -414,11 +496,12 @@ def solve(coast: Coast, spec: dict, start=None) -> dict:
     return block
 
 
-def post(spec: dict, mu_t: float, rel, v_rel, mass: float, dv: float) -> dict:
+def post(spec: dict, mu_t: float, rel, v_rel, mass: float, dv: float, t: float | None = None) -> dict:
     """POST's fuel budget (l. 6623-6645): the midcourse fuel, RETDV's retro Delta-v from the
     retro fuel (l. 7050-7082) fired at closest approach against the velocity, the post-retro
     orbit and TRIM's Hohmann trim to the circle of ``radius`` and ``inclination``; the total
-    correction fuel is the midcourse fuel and the trim fuel."""
+    correction fuel is the midcourse fuel and the trim fuel. ``t`` (s from the case's start,
+    the closest approach) dates the reference pole of ``equator: body``."""
     from workbench import retro, trim
 
     mc = fuel(mass, dv, spec["isp"])
@@ -427,7 +510,7 @@ def post(spec: dict, mu_t: float, rel, v_rel, mass: float, dv: float) -> dict:
     except ValueError as exc:
         return {"midcourse_fuel": mc, "retro": str(exc), "total_fuel": math.inf}
     v = np.asarray(v_rel, float)
-    o = retro.orbit_of(mu_t, rel, v * (1.0 - retro_dv / float(np.linalg.norm(v))))
+    o = retro.orbit_of(mu_t, rel, v * (1.0 - retro_dv / float(np.linalg.norm(v))), pole(spec, t))
     if o.captured:
         trim_dv = trim.hohmann(mu_t, o.p, o.e, o.inc, o.argp, spec["radius"], spec["inclination"]).total
     else:

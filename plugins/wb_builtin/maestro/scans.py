@@ -85,7 +85,7 @@ def fixed_attitude_scan(coast, spec: dict, count: int, step: float, measures, po
             continue
         rel, v_rel, t = got
         m = measures(spec, coast.mu_t, rel, v_rel, t)
-        budget = post(spec, coast.mu_t, rel, v_rel, mass, size)
+        budget = post(spec, coast.mu_t, rel, v_rel, mass, size, t=t)
         r_p, v_p = m["radius_at_closest_approach"], float(np.linalg.norm(v_rel))
         left = mass * math.exp(-size / (G0 * spec["isp"]))  # after the midcourse burn
         circularize = fuel(left, v_p - math.sqrt(coast.mu_t / r_p), spec["isp_retro"])
