@@ -12,8 +12,8 @@ trim fuel over the attitudes, each at its best firing point (the printed grids o
 * mode 2 (:func:`impulsive`): the retro is an impulse DELV at the firing point;
 * mode 1 (:func:`finite`): the retro burns for ``burn_time`` seconds centred on the firing
   point, integrated (scipy's DOP853 with the motor's thrust along the attitude; the
-  workbench's engine will carry this when the MAESTRO modes run on it). For short burns the
-  two agree (the tests).
+  approach mode passes ``fly`` to fly it on the engine with the case's forces instead). For
+  short burns the two agree (the tests).
 
 The firing grid follows KAPOPT: 1, ``spread`` about the closest approach (f_0 +- TRUE) and
 the attitudes within CONE of (RA0, DEC0); 2 and 3, the attitude stepped from (RA0, DEC0) by
@@ -136,6 +136,18 @@ def _state_on_conic(mu: float, r_ca, v_ca, nu: float):
             mu / h * (-math.sin(nu) * p_hat + (e + math.cos(nu)) * q_hat))
 
 
+def time_from_periapsis(mu: float, r_ca, v_ca, nu: float) -> float:
+    """The time (s) from closest approach (``r_ca``, ``v_ca``) to true anomaly ``nu`` on its conic."""
+    from .astro import mean_from_true
+
+    rp = float(np.linalg.norm(r_ca))
+    h = rp * float(np.linalg.norm(v_ca))
+    e = h * h / (mu * rp) - 1.0
+    if e == 1.0:  # Barker: t = sqrt(p^3 / mu) (D + D^3 / 3) / 2
+        return 0.5 * mean_from_true(1.0, nu) * math.sqrt((h * h / mu) ** 3 / mu)
+    return mean_from_true(e, nu) / math.sqrt(mu / abs(rp / (1.0 - e)) ** 3)
+
+
 def _grid(mu, r_ca, v_ca, firing, ras, decs, post, r_d, inc_d, mass, isp_trim, pole, dead_band):
     trials = []
     ecc = np.full((len(ras), len(decs)), math.inf)
@@ -188,11 +200,13 @@ def impulsive(mu: float, r_ca, v_ca, delv: float, firing, ras, decs, r_d: float,
 
 def finite(mu: float, r_ca, v_ca, delv: float, burn_time: float, firing, ras, decs, r_d: float, inc_d: float,
            mass: float, isp_trim: float, isp_retro: float, drop: float = 0.0, pole=(0.0, 0.0, 1.0),
-           dead_band: float = 0.0) -> Grid:
+           dead_band: float = 0.0, fly=None) -> Grid:
     """Mode 1: the retro burns for ``burn_time`` seconds at constant thrust, centred on each
     firing point (ignition half a burn before it), spending the mass that gives ``delv``
     (its exhaust speed g0 ``isp_retro``), integrated by DOP853 about the target; the orbit
-    is taken at burnout."""
+    is taken at burnout. ``fly(t, r, v, u, mdot)`` replaces that integration (e.g. by the
+    engine with the case's forces): the burn from (r, v) at ``t`` s from closest approach
+    along ``u`` at flow ``mdot``, returning (r, v) at burnout."""
     c = G0 * isp_retro
     spent = mass * -math.expm1(-delv / c)
     mdot = spent / burn_time
@@ -200,6 +214,8 @@ def finite(mu: float, r_ca, v_ca, delv: float, burn_time: float, firing, ras, de
     def post(nu, u):
         r, v = _state_on_conic(mu, r_ca, v_ca, nu)
         back = kepler(mu, r, v, -burn_time / 2.0)
+        if fly is not None:
+            return fly(time_from_periapsis(mu, r_ca, v_ca, nu) - burn_time / 2.0, back[0], back[1], u, mdot)
 
         def rhs(t, y):
             rr = y[:3]

@@ -171,3 +171,18 @@ def test_inclinations_about_the_lunar_true_equator(impulsive):
     assert abs(impulsive["approach_conic"]["inclination"] - INC) < 1e-6  # about z, as built
     assert abs(c["inclination"] - INC) > math.radians(10.0)
     assert block["best"]["trim_dv"] > 10.0 * impulsive["best"]["trim_dv"]
+
+
+def test_mode_1_on_the_engine_equals_scipy():
+    """Mode 1's retro flown by the engine (``integrator: engine``, the default: the case's forces,
+    the thrust held inertially fixed by ``steering: inertial``) against scipy's DOP853 about
+    the point-mass Moon (``integrator: scipy``, an independent integration of the same burn):
+    the post-retro eccentricities within 1e-9 and the burnout states within 1e-4 m and 1e-6
+    m/s (measured 1.5e-11, 5.4e-7 m and 7.4e-9 m/s) on the 27-trial grid at RBURN 20 s."""
+    text = SMALL.replace("burn: impulsive", "burn: finite")
+    engine = _run(text.replace("burn_time: 20 s", "burn_time: 20 s\n  integrator: engine"))
+    scipy = _run(text.replace("burn_time: 20 s", "burn_time: 20 s\n  integrator: scipy"))
+    de = np.max(np.abs(np.array(engine["min_eccentricity"]) - np.array(scipy["min_eccentricity"])))
+    assert de < 1e-9
+    a, b = np.array(engine["best"]["state_after_retro"]), np.array(scipy["best"]["state_after_retro"])
+    assert np.max(np.abs(a[:3] - b[:3])) < 1e-4 and np.max(np.abs(a[3:] - b[3:])) < 1e-6

@@ -6,7 +6,9 @@ state, and on it the grid of retro trials over firing point and spin-axis attitu
 (:mod:`workbench.retro`) gives each trial's post-retro orbit and the trim (TRIM) to the
 circular orbit of radius ``radius`` and inclination ``inclination``. ``burn: impulsive``
 is mode 2 (the impulse DELV at the firing point), ``burn: finite`` mode 1 (the retro burns
-``burn_time`` seconds at constant thrust centred on the firing point, integrated).
+``burn_time`` seconds at constant thrust centred on the firing point, integrated: by the
+engine on the case's forces with the thrust held inertially fixed, ``integrator: engine``,
+the default, or by scipy about the central body's point mass, ``integrator: scipy``).
 
 The firing grid follows KAPOPT (``kapopt``):
 
@@ -73,6 +75,9 @@ SECTION = Section("approach", "Approach and retro analysis (MAESTRO modes 1 and 
     Key("delv", unit="m/s", low=0.0, strict_low=True, doc="DELV: the retro's Delta-v; default RETDV's from the "
         "retro fuel"),
     Key("burn_time", unit="s", low=0.0, strict_low=True, default=20.0, doc="RBURN: the retro's burn time (burn: finite)"),
+    Key("integrator", type="choice", choices=("engine", "scipy"), default="engine",
+        doc="burn: finite: the retro flown by the engine (the case's forces, thrust held inertially fixed) or by "
+            "scipy's DOP853 about the central body's point mass"),
     Key("isp_retro", unit="s", low=0.0, strict_low=True, default=282.5, doc="ASPR: the retro motor's specific impulse"),
     Key("isp_trim", unit="s", low=0.0, strict_low=True, default=226.0, doc="ASPMC: the trim motor's specific impulse"),
     Key("retro_fuel", unit="kg", low=0.0, strict_low=True, default=71.1, doc="WRETRO: the retro fuel (for RETDV)"),
@@ -117,11 +122,13 @@ def firing_points(mu: float, el, spec) -> np.ndarray:
     return np.array([f1]) if n == 0 else f1 + np.arange(n + 1) * ((f2 - f1) / n)
 
 
-def analyse(mu: float, r, v, mass: float, spec, pole=(0.0, 0.0, 1.0), sun=None, radius: float | None = None) -> dict:
+def analyse(mu: float, r, v, mass: float, spec, pole=(0.0, 0.0, 1.0), sun=None, radius: float | None = None,
+            fly=None) -> dict:
     """The block of the approach mode from the final state (r, v) and mass of the flight,
     inclinations about ``pole``; ``sun`` the Sun's position from the central body (m) at
     closest approach, for the Sun angles and shadows of the post-retro orbits (of the body's
-    mean ``radius``), or None."""
+    mean ``radius``), or None; ``fly`` the finite retro's integration (:func:`retro_on_engine`;
+    None: scipy's about the point mass)."""
     from workbench import retro
 
     el = elements(mu, r, v)
@@ -137,7 +144,7 @@ def analyse(mu: float, r, v, mass: float, spec, pole=(0.0, 0.0, 1.0), sun=None, 
     common = dict(r_d=spec["radius"], inc_d=spec["inclination"], mass=mass, isp_trim=spec["isp_trim"],
                   isp_retro=spec["isp_retro"], drop=spec["drop"], dead_band=spec["dead_band"], pole=pole)
     if spec["burn"] == "finite":
-        grid = retro.finite(mu, r_ca, v_ca, delv, spec["burn_time"], firing, ras, decs, **common)
+        grid = retro.finite(mu, r_ca, v_ca, delv, spec["burn_time"], firing, ras, decs, fly=fly, **common)
     else:
         grid = retro.impulsive(mu, r_ca, v_ca, delv, firing, ras, decs, **common)
     h = np.cross(r_ca, v_ca)
@@ -212,6 +219,22 @@ def lighting(mu: float, grid, sun, radius: float, best: dict | None) -> dict:
     return out
 
 
+def retro_on_engine(case, registry, spec, t_ca: float, mass: float):
+    """Mode 1's retro flown by the engine: fly(t, r, v, u, mdot) -> (r, v) at burnout, the burn
+    of ``spec['burn_time']`` s from (r, v) at ``t`` s from closest approach (``t_ca``, s from
+    the case's start) along ``u``, on the case's forces without the approach stop."""
+    from .verification import EngineBurn
+
+    eng = EngineBurn(case, registry, case.central_body, coast_after=False)
+
+    def fly(t, r, v, u, mdot):
+        f, _ = eng.fly(t_ca + t, np.concatenate([r, v, [mass]]), u, spec["burn_time"], spec["isp_retro"], mdot)
+        if not f.ok:
+            raise ValueError(f"the retro burn at {t:.6g} s from closest approach failed: {f.message}")
+        return f.final_y[:3].copy(), f.final_y[3:6].copy()
+    return fly
+
+
 def geometry(case, registry, spec, y, t_final: float, mu: float):
     """(the reference pole, the Sun from the central body) at the conic's closest approach;
     the Sun is None without model.ephemeris."""
@@ -254,7 +277,11 @@ class ApproachMode:
         spec = case.sections["approach"]
         try:
             pole, sun = geometry(case, registry, spec, y, flight.final_t, mu)
-            block = analyse(mu, y[:3], y[3:6], float(y[IM]), spec, pole, sun, BODIES[case.central_body][2])
+            fly = None
+            if spec["burn"] == "finite" and spec["integrator"] == "engine":
+                el = elements(mu, y[:3], y[3:6])
+                fly = retro_on_engine(case, registry, spec, flight.final_t - _time_of(mu, el, el.nu), float(y[IM]))
+            block = analyse(mu, y[:3], y[3:6], float(y[IM]), spec, pole, sun, BODIES[case.central_body][2], fly)
         except ValueError as exc:
             return result(case, "approach", "failed", f"approach: {exc}", t0, {}, flight, flown.trajectories)
         best = block["best"]

@@ -369,12 +369,11 @@ def post_summary(p: dict) -> str:
     if st:
         lv = st["at_level"]
 
-        def fmt(k, scale, unit):
-            return f"{k} {lv[k] / scale:.4g} {unit}" if lv.get(k) is not None else f"{k} -"
+        def fmt(k, label, scale, unit):
+            return f"{label} {lv[k] / scale:.4g} {unit}" if lv.get(k) is not None else f"{label} -"
         out.append(f"{st['probability']:g} % execution errors: " + ", ".join(
-            (fmt("radius_at_closest_approach", 1e3, "km"), fmt("inclination", math.pi / 180, "deg"),
-             fmt("flight_time", 1.0, "s"), fmt("total_fuel", 1.0, "kg"))).replace(
-                 "radius_at_closest_approach", "r_p").replace("inclination", "i").replace("flight_time", "t_f"))
+            (fmt("radius_at_closest_approach", "r_p", 1e3, "km"), fmt("inclination", "i", math.pi / 180, "deg"),
+             fmt("flight_time", "t_f", 1.0, "s"), fmt("total_fuel", "total fuel", 1.0, "kg"))))
         if st.get("second") and "expected_dv" in st["second"]:
             out.append(f"second correction at {st['second']['time'] / 3600:g} h: {st['second']['expected_dv']:.3f} m/s "
                        f"({st['second']['expected_fuel']:.3f} kg)")

@@ -25,24 +25,31 @@ from workbench.plugin import IR, IV
 from .common import G0, vec
 
 
-def burn_case(case):
-    """The case with its single coast replaced by the burn (inertially fixed thrust) and the
-    coast after it; the numbers are inputs of :func:`fly_burn`."""
-    from workbench.case.model import StageSpec
+def burn_case(case, coast_after: bool = True):
+    """The case with its single coast replaced by the burn (inertially fixed thrust, from a
+    Cartesian state) and, with ``coast_after``, the coast after it; without, the burn alone
+    and no approach stop (a retro burns through periapsis). The numbers are inputs of
+    :meth:`EngineBurn.fly`."""
+    from workbench.case.model import InitialSpec, StageSpec
 
     burn = StageSpec(index=1, thrust_input="flow_rate", mass_input="set", steering="inertial")
-    coast = StageSpec(index=2, thrust_input="none", mass_input="continuous", steering="none")
-    return replace(case, stages=(burn, coast))
+    if coast_after:
+        coast = StageSpec(index=2, thrust_input="none", mass_input="continuous", steering="none")
+        return replace(case, stages=(burn, coast), initial=InitialSpec())
+    return replace(case, stages=(burn,), initial=InitialSpec(), forces=tuple(f for f in case.forces
+                                                                            if f.name != "approach"))
 
 
 class EngineBurn:
-    """The engine's flight of a finite midcourse burn from a state at ignition to closest
-    approach (one compiled model per mode run)."""
+    """The engine's flight of a finite burn with the thrust held inertially fixed, from a
+    state at ignition: to closest approach (the midcourse), or to burnout (``coast_after``
+    false: the retro). One compiled model per mode run."""
 
-    def __init__(self, case, registry, target: str):
+    def __init__(self, case, registry, target: str, coast_after: bool = True):
         from workbench.engine.flight import FlightModel
 
-        self.case = burn_case(case)
+        self.case = burn_case(case, coast_after)
+        self.coast_after = coast_after
         self.model = FlightModel(self.case, registry)
         self.inputs = dict(case.inputs)
         self.target = target
@@ -60,8 +67,9 @@ class EngineBurn:
         inputs.update({"epoch": self.epoch + t_ig, "stage[1].duration": t_b, "stage[1].mass": float(y_ig[6]),
                        "stage[1].isp": isp, "stage[1].flow_rate": flow_rate,
                        "stage[1].right_ascension": math.atan2(u[1], u[0]),
-                       "stage[1].declination": math.asin(max(-1.0, min(1.0, u[2]))),
-                       "stage[2].duration": self.duration - t_ig - t_b, "stage[2].isp": 1.0})
+                       "stage[1].declination": math.asin(max(-1.0, min(1.0, u[2])))})
+        if self.coast_after:
+            inputs.update({"stage[2].duration": self.duration - t_ig - t_b, "stage[2].isp": 1.0})
         return self.model.fly(inputs), inputs
 
 
