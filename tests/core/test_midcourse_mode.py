@@ -316,3 +316,22 @@ def test_the_two_scans_exclude_each_other():
     with pytest.raises(CaseError) as err:
         loads_case(text, "m.yaml")
     assert "m.yaml:" in str(err.value) and "fixed_attitude_count" in str(err.value)
+
+
+def test_the_solver_from_a_given_state(solved):
+    """``solve`` as a function of an execution state and the case, without files (the Monte
+    Carlo mode's use): from the case's own state it repeats the mode's MFG answer; from a state
+    displaced by 10 km it converges to the constraints with another correction."""
+    from wb_builtin.maestro.midcourse import Coast, solve
+
+    case = loads_case(TEXT, "m.yaml")
+    spec = dict(case.sections["midcourse"])
+    coast = Coast(case, default_registry(), spec)
+    y = coast.execution_state()
+    same = solve(coast, dict(spec), y_exec=y)
+    assert np.allclose(same["dv"], solved["minimum-fuel"].block["dv"], rtol=0, atol=1e-9)
+    y2 = y.copy()
+    y2[0] += 1.0e4
+    other = solve(coast, dict(spec), y_exec=y2)
+    assert other["converged"] and abs(other["achieved"]["radius_at_closest_approach"] - R_P) < 500.0
+    assert np.linalg.norm(np.array(other["dv"]) - np.array(same["dv"])) > 0.01  # m/s

@@ -405,13 +405,16 @@ def fixed_attitude(case, coast: Coast, spec: dict, t0: float, should_stop=None):
     return result(case, "midcourse", "completed", msg, t0, block, trajectories=coast.flights)
 
 
-def solve(coast: Coast, spec: dict, start=None) -> dict:
+def solve(coast: Coast, spec: dict, start=None, y_exec=None) -> dict:
     """The midcourse correction at ``coast.t_exec`` for the law of ``spec`` (its block);
-    ``start`` (DV, partials) replaces the first guess and the staged MFG start."""
+    ``start`` (DV, partials) replaces the first guess and the staged MFG start; ``y_exec``
+    (r, v, m at the execution time, SI) replaces the case's own state there (a Monte Carlo
+    sample's: ``coast.state_at(coast.t_exec, y0)`` flies one from the case's start)."""
     law = spec["law"]
     if law == "minimum-total-fuel":
-        return minimum_total_fuel(coast, spec)
-    y_exec = coast.execution_state()
+        return minimum_total_fuel(coast, spec, y_exec)
+    own = y_exec is None  # mode 5 flies the burn from the case's own coast
+    y_exec = coast.execution_state() if own else np.asarray(y_exec, float)
     nominal = coast.arrive(y_exec, np.zeros(3))
     if nominal is None:
         raise ValueError(f"the uncorrected flight does not reach closest approach of {spec['target']} within the "
@@ -484,7 +487,7 @@ def solve(coast: Coast, spec: dict, start=None) -> dict:
         c3 = guidance.critical_direction(out.G)
         block["critical_direction"] = vec(c3)
         block["dv_along_critical"] = float(out.dv @ c3)
-    if spec["verify"] and size > 0.0:
+    if spec["verify"] and size > 0.0 and own:
         block["verification"] = verify(coast, spec, out.dv, block["burn_time"], got)
         from .verification import verify_engine
 
@@ -523,13 +526,13 @@ def post(spec: dict, mu_t: float, rel, v_rel, mass: float, dv: float, t: float |
             "trim_fuel": trim_fuel if math.isfinite(trim_fuel) else None, "total_fuel": mc + trim_fuel}
 
 
-def minimum_total_fuel(coast: Coast, spec: dict) -> dict:
+def minimum_total_fuel(coast: Coast, spec: dict, y_exec=None) -> dict:
     """MTF (MINTF, l. 4855-4859, 4868-4907): FTA solved inside a search of the flight time
     for the least total correction fuel (POST's midcourse and trim fuel), from the MFG
     solution's flight time in steps of ``mintf_step`` until the total rises, then the
     minimum of the parabola through the three points about the least, solved by FTA; the
     answer is the best point solved."""
-    base = solve(coast, dict(spec, law="minimum-fuel"))
+    base = solve(coast, dict(spec, law="minimum-fuel"), y_exec=y_exec)
     points = [base]
 
     def total(block):
@@ -537,7 +540,7 @@ def minimum_total_fuel(coast: Coast, spec: dict) -> dict:
 
     def at(t_f, near):
         one = solve(coast, dict(spec, law="fixed-time-of-arrival", flight_time=t_f, staged=False),
-                    start=(near["dv"], np.array(near["partials"]) if near["partials"] else None))
+                    start=(near["dv"], np.array(near["partials"]) if near["partials"] else None), y_exec=y_exec)
         points.append(one)
         return one
 
