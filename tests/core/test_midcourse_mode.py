@@ -335,3 +335,29 @@ def test_the_solver_from_a_given_state(solved):
     other = solve(coast, dict(spec), y_exec=y2)
     assert other["converged"] and abs(other["achieved"]["radius_at_closest_approach"] - R_P) < 500.0
     assert np.linalg.norm(np.array(other["dv"]) - np.array(same["dv"])) > 0.01  # m/s
+
+
+def test_fixed_attitude_scan_over_attitudes(solved):
+    """FIXATG's attitude grid (CONE, JRA, JDEC): 3 x 3 directions 1 deg apart centred on MFG's,
+    each at MFG's size: the centre reaches MFG's arrival, and a 1 deg pointing error moves it
+    (measured: declination +-1 deg, r_p +21.5 / -20.7 km and i -1.26 / +1.26 deg; right
+    ascension +-1 deg, r_p -4.4 / +3.8 km and i +0.25 / -0.26 deg)."""
+    b = solved["minimum-fuel"].block
+    dv = np.array(b["dv"])
+    size = float(np.linalg.norm(dv))
+    ra, dec = math.degrees(math.atan2(dv[1], dv[0])), math.degrees(math.asin(dv[2] / size))
+    text = TEXT.replace("  jet: false", f"  jet: false\n  fixed_attitude_count: 1\n  dv_step: {size!r} m/s\n"
+                                        f"  right_ascension: {ra!r} deg\n  declination: {dec!r} deg\n"
+                                        "  attitude_step: 1 deg\n  attitude_ra_steps: 3\n  attitude_dec_steps: 3")
+    rows = run(loads_case(text, "m.yaml")).block["fixed_attitude_scan"][1::2]  # the rows at MFG's size
+    assert len(rows) == 9
+    offsets = [(round(math.degrees(r["right_ascension"]) - ra, 9), round(math.degrees(r["declination"]) - dec, 9))
+               for r in rows]
+    assert offsets == [(i, j) for i in (-1.0, 0.0, 1.0) for j in (-1.0, 0.0, 1.0)]
+    centre = rows[4]
+    assert abs(centre["radius_at_closest_approach"] - b["achieved"]["radius_at_closest_approach"]) < 1.0  # m
+    assert abs(centre["inclination"] - b["achieved"]["inclination"]) < 1e-6  # rad
+    up, down = rows[5], rows[3]  # declination +-1 deg
+    assert 1.5e4 < up["radius_at_closest_approach"] - centre["radius_at_closest_approach"] < 3.0e4  # m
+    assert 1.5e4 < centre["radius_at_closest_approach"] - down["radius_at_closest_approach"] < 3.0e4
+    assert math.radians(1.0) < centre["inclination"] - up["inclination"] < math.radians(1.5)

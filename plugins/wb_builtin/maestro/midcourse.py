@@ -144,6 +144,12 @@ SECTION = Section("midcourse", "Midcourse guidance (MAESTRO mode 3)", (
             "right_ascension, declination; no targeting"),
     Key("dv_step", unit="m/s", low=0.0, strict_low=True, default=guidance.DINK,
         doc="the magnitude step of the fixed-attitude scan (MAESTRO: DINK)"),
+    Key("attitude_step", unit="deg", low=0.0, default=math.radians(1.0),
+        doc="CONE: the step between the fixed-attitude scan's directions"),
+    Key("attitude_ra_steps", type="whole", low=1, high=50, default=1,
+        doc="JRA: right ascensions of the fixed-attitude scan, centred on right_ascension"),
+    Key("attitude_dec_steps", type="whole", low=1, high=50, default=1,
+        doc="JDEC: declinations of the fixed-attitude scan, centred on declination"),
     Key("right_ascension", unit="deg", default=0.0, doc="RAI: the spin axis before the midcourse (POST's turn "
         "and Sun angles) and the fixed-attitude scan's thrust direction, right ascension in the case's frame"),
     Key("declination", unit="deg", low=-0.5 * math.pi, high=0.5 * math.pi, default=0.0,

@@ -6,7 +6,8 @@ inventory 2.3), inside the scan over execution times:
   each from the previous solution, the partials regenerated on every fourth flight time
   and reused between (as PROTO salvages its gradients);
 * :func:`fixed_attitude_scan` (KTF < 0): no targeting; the correction held along a fixed
-  direction (RAI, DECI) with its magnitude stepped from zero in ``count`` steps of ``step``
+  direction (RAI, DECI; or a grid of directions CONE apart about it) with its magnitude
+  stepped from zero in ``count`` steps of ``step``
   (DINK in MAESTRO), each flown to closest approach: the arrival (radius, inclination,
   flight time) and FIXATG's three retro quantities, with the retro and trim attitudes free:
   the radius at the opposite apsis after RETDV's retro at periapsis (ROPA), the fuel to
@@ -65,20 +66,38 @@ def flight_time_scan(coast, spec: dict, base: dict, count: int, step: float, sol
     return rows
 
 
+def attitudes(spec: dict) -> list[tuple[float, float]]:
+    """FIXATG's thrust directions (RA, Dec): (``right_ascension``, ``declination``) alone, or
+    the grid of ``attitude_ra_steps`` x ``attitude_dec_steps`` (JRA, JDEC) directions
+    ``attitude_step`` (CONE) apart centred on it (the manual gives the steps, not where the
+    grid lies: centred here, so that it brackets the nominal attitude)."""
+    n_ra, n_dec, cone = int(spec.get("attitude_ra_steps", 1)), int(spec.get("attitude_dec_steps", 1)), \
+        spec.get("attitude_step", 0.0)
+    return [(spec["right_ascension"] + (i - 0.5 * (n_ra - 1)) * cone, spec["declination"] + (j - 0.5 * (n_dec - 1)) * cone)
+            for i in range(n_ra) for j in range(n_dec)]
+
+
 def fixed_attitude_scan(coast, spec: dict, count: int, step: float, measures, post) -> list[dict]:
-    """FIXATG at ``coast.t_exec``: the correction along (``spec['right_ascension']``,
-    ``spec['declination']``) of magnitude k ``step`` (m/s), k = 0 .. ``count``, flown to
-    closest approach; ``measures`` and ``post`` the mode's arrival and fuel budget."""
+    """FIXATG at ``coast.t_exec``: the correction along each of :func:`attitudes` of magnitude
+    k ``step`` (m/s), k = 0 .. ``count``, flown to closest approach; ``measures`` and ``post``
+    the mode's arrival and fuel budget."""
+    y_exec = coast.execution_state()
+    rows = []
+    for ra, dec in attitudes(spec):
+        rows += _one_attitude(coast, spec, y_exec, ra, dec, count, step, measures, post)
+    return rows
+
+
+def _one_attitude(coast, spec, y_exec, ra, dec, count, step, measures, post) -> list[dict]:
     from .common import G0
 
-    u = thrust_direction(spec["right_ascension"], spec["declination"])
-    y_exec = coast.execution_state()
+    u = thrust_direction(ra, dec)
     mass = float(y_exec[6])
     rows = []
     for k in range(count + 1):
         size = k * step
         row = {"execution_time": coast.t_exec, "dv_size": size, "dv": vec(size * u),
-               "right_ascension": spec["right_ascension"], "declination": spec["declination"]}
+               "right_ascension": ra, "declination": dec}
         got = coast.arrive(y_exec, size * u)
         if got is None:
             rows.append(dict(row, reached=False))
