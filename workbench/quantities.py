@@ -232,9 +232,9 @@ _inp("stage[1].exit_area", "m^2", "m^2", "engine exit area A_e of stage 1 (thrus
 _inp("stage[1].mass_drop", "kg", "kg", "mass dropped between the previous stage and stage 1",
      "VMASS(i) < 0, 398-407", 1e3)
 _inp("stage[1].right_ascension", "rad", "deg", "right ascension of stage 1's inertially fixed thrust "
-     "(steering: inertial)", "RAI, MAESTRO 47", 1.0)
+     "(steering: inertial; MAESTRO's RAI)", "", 1.0)  # no NBODY location: MAESTRO's input 47
 _inp("stage[1].declination", "rad", "deg", "declination of stage 1's inertially fixed thrust "
-     "(steering: inertial)", "DECI, MAESTRO 48", 1.0)
+     "(steering: inertial; MAESTRO's DECI)", "", 1.0)
 _inp("stage[1].engine_specific_weight", "1", "1", "engine mass of stage 1 per unit of its "
      "thrust weight f/g (adds to the structure factor)", "", 0.1)
 _inp("vehicle.tankage_factor", "1", "1", "tankage factor k_t: tank mass per propellant mass, eq. (9)",
