@@ -59,6 +59,12 @@ midcourse:
   nt: 20                   # NT
   ngropt: 20               # NGROPT
   jet: false               # MCKLUG
+  probability: 95          # KPROB: BELL's execution-error statistics at 95 % (PRX 1.96)
+  sigma_pointing: 0.7 deg  # SIGATM
+  sigma_magnitude: 0.02    # SIGDVM (a fraction)
+  equator: frame           # inclinations about z of the ICRF; body: the Moon's true equator of date (M50LEQ)
+  # second_time: 36 h       # TMC2: BELL's expected second correction
+  # verify: true            # mode 5: the burn of finite length, closed form and on the engine
   # scan_count: 4           # JMC execution times, scan_step (DELTMC) apart (KTF = 0)
   # flight_time_count: 5    # KTF > 0: FTA at flight_time + j flight_time_step (1 h) at each execution time
   # fixed_attitude_count: 6 # KTF < 0 (FIXATG): |DV| = 0 .. 6 dv_step along right_ascension, declination (RAI, DECI)

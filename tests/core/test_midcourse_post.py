@@ -162,7 +162,7 @@ def test_inclination_about_the_lunar_true_equator():
     state and the IAU pole (116.4914 deg); about the ICRF's z the same orbit is at 138.77 deg."""
     from wb_builtin.maestro.post import reference_pole
 
-    text = TEXT.replace("  jet: false", "  jet: false\n  equator: body\n  probability: 0")
+    text = TEXT.replace("equator: frame", "equator: body").replace("probability: 95", "probability: 0")
     case = loads_case(text, "m.yaml")
     res = run(case)
     assert res.status == "converged", res.message
