@@ -147,7 +147,8 @@ def test_verification_with_the_finite_burn():
     """Mode 5's check: the MFG correction burnt over 216.5 s (4.77 kg at Table I's 0.02204 kg/s,
     ASPMC 226 s) centred on the execution time moves closest approach by metres (measured:
     B.T +9.2 m, r_ca -3.5 m; ten times less for a ten times shorter burn); the same burn
-    integrated by scipy with the thrust along DV lands 0.06 m from the closed form's."""
+    integrated by scipy with the thrust along DV lands 0.06 m from the closed form's, and the
+    burn flown by the engine (mode 5 proper) 0.010 m from it."""
     res = run(loads_case(TEXT.replace("  jet: false", "  jet: false\n  verify: true"), "m.yaml"))
     assert res.status == "converged", res.message
     b = res.block
@@ -163,6 +164,19 @@ def test_verification_with_the_finite_burn():
     r, inc, t = sp.closest(v["burnout_time"], y_bo)
     assert abs(r - v["achieved"]["radius_at_closest_approach"]) < 2.0  # m
     assert abs(t - v["achieved"]["flight_time"]) < 0.1  # s
+    # the same burn flown by the engine itself (steering: inertial along DV, the chemical motor):
+    # the rocket equation's |DV| and fuel, and closest approach within 1 m of MCBURN's closed form
+    # (measured 0.010 m in r_ca, 0.015 m in B.T) and of scipy's burn
+    e = v["engine"]
+    assert abs(e["delta_v"] - b["dv_size"]) < 1e-6 and abs(e["fuel"] - b["fuel"]) < 1e-6  # m/s, kg
+    assert abs(e["mass_at_burnout"] - v["mass_at_burnout"]) < 1e-9  # kg
+    u = np.array([math.cos(e["thrust_declination"]) * math.cos(e["thrust_right_ascension"]),
+                  math.cos(e["thrust_declination"]) * math.sin(e["thrust_right_ascension"]),
+                  math.sin(e["thrust_declination"])])
+    assert np.linalg.norm(u - dv / np.linalg.norm(dv)) < 1e-12
+    assert all(abs(e["minus_closed_form"][k]) < 1.0 for k in ("b_t", "b_r", "radius_at_closest_approach"))  # m
+    assert abs(e["minus_closed_form"]["flight_time"]) < 0.01  # s
+    assert abs(r - e["achieved"]["radius_at_closest_approach"]) < 2.0 and abs(t - e["closest_approach_time"]) < 0.1
 
 
 def test_jet_start_and_the_json_block(tmp_path):
@@ -250,3 +264,100 @@ def test_minimum_total_fuel_is_no_worse_than_mfg_or_fta(solved):
     assert abs(p["retro_dv"] - 9.80665 * 282.5 * math.log(m_f / (m_f - 71.1))) < 1e-9  # m/s
     assert abs(p["trim_fuel"] - (m_f - 71.1) * -math.expm1(-p["trim_dv"] / (9.80665 * 226.0))) < 1e-9  # kg
     assert abs(p["total_fuel"] - p["midcourse_fuel"] - p["trim_fuel"]) < 1e-12
+
+
+def test_scan_over_flight_times(solved):
+    """PROTO's KTF > 0: FTA at five flight times an hour apart from 71 h, each from the last, the
+    partials regenerated on the first and fifth (every fourth hour). Each meets its flight time
+    within TOL(3) and r_p within TOL; at 72 h it is the FTA answer of the case; none is smaller
+    than MFG's correction, the least over all flight times (measured 48.67, 36.14, 32.28, 38.89,
+    51.57 m/s against MFG's 32.144 m/s at 72.84 h); reused partials cost 7-8 flights a point
+    against 12-16 with new ones."""
+    text = TEXT.replace("  jet: false", "  jet: false\n  flight_time_count: 5\n  flight_time_step: 1 h")
+    res = run(loads_case(text.replace("flight_time: 72 h", "flight_time: 71 h"), "m.yaml"))
+    assert res.status == "converged", res.message
+    rows = res.block["flight_time_scan"]
+    assert [r["flight_time"] for r in rows] == [(71 + j) * 3600.0 for j in range(5)]
+    assert [r["partials_regenerated"] for r in rows] == [True, False, False, False, True]
+    for r in rows:
+        assert r["converged"] and abs(r["achieved"]["flight_time"] - r["flight_time"]) <= 10.0  # s, TOL(3)
+        assert abs(r["achieved"]["radius_at_closest_approach"] - R_P) < 500.0  # m
+        assert r["dv_size"] >= solved["minimum-fuel"].block["dv_size"] - 1e-3  # m/s
+    assert abs(rows[1]["dv_size"] - solved["fixed-time-of-arrival"].block["dv_size"]) < 0.01  # m/s
+    assert max(r["flights"] for r in rows if not r["partials_regenerated"]) < min(
+        r["flights"] for r in rows if r["partials_regenerated"])
+
+
+def test_fixed_attitude_scan(solved):
+    """PROTO's KTF < 0 (FIXATG): the correction held along MFG's direction, its size stepped by
+    a quarter of MFG's |DV|: at zero it is the uncorrected arrival, at four steps MFG's (2838.126
+    km, 116.498 deg), and the fuel budget is least there (22.82 kg; measured 48.46 and 50.24 kg
+    a step either side). No targeting: the scan's status is "completed"."""
+    b = solved["minimum-fuel"].block
+    dv = np.array(b["dv"])
+    size = float(np.linalg.norm(dv))
+    ra, dec = math.degrees(math.atan2(dv[1], dv[0])), math.degrees(math.asin(dv[2] / size))
+    text = TEXT.replace("  jet: false", f"  jet: false\n  fixed_attitude_count: 6\n  dv_step: {size / 4!r} m/s\n"
+                                        f"  right_ascension: {ra!r} deg\n  declination: {dec!r} deg")
+    res = run(loads_case(text, "m.yaml"))
+    assert res.status == "completed", res.message
+    rows = res.block["fixed_attitude_scan"]
+    assert len(rows) == 7 and all(r["reached"] for r in rows)
+    assert abs(rows[0]["radius_at_closest_approach"] - b["uncorrected"]["radius_at_closest_approach"]) < 1e-3
+    assert abs(rows[4]["radius_at_closest_approach"] - b["achieved"]["radius_at_closest_approach"]) < 1.0  # m
+    assert abs(rows[4]["inclination"] - b["achieved"]["inclination"]) < 1e-6  # rad
+    assert min(range(7), key=lambda k: rows[k]["total_fuel"]) == 4
+    assert abs(rows[4]["total_fuel"] - b["post"]["total_fuel"]) < 1e-3  # kg
+    assert rows[1]["below_surface"] and not rows[4]["below_surface"]  # 795 km < the Moon's 1737 km
+
+
+def test_the_two_scans_exclude_each_other():
+    text = TEXT.replace("  jet: false", "  jet: false\n  flight_time_count: 2\n  fixed_attitude_count: 3")
+    with pytest.raises(CaseError) as err:
+        loads_case(text, "m.yaml")
+    assert "m.yaml:" in str(err.value) and "fixed_attitude_count" in str(err.value)
+
+
+def test_the_solver_from_a_given_state(solved):
+    """``solve`` as a function of an execution state and the case, without files (the Monte
+    Carlo mode's use): from the case's own state it repeats the mode's MFG answer; from a state
+    displaced by 10 km it converges to the constraints with another correction."""
+    from wb_builtin.maestro.midcourse import Coast, solve
+
+    case = loads_case(TEXT, "m.yaml")
+    spec = dict(case.sections["midcourse"])
+    coast = Coast(case, default_registry(), spec)
+    y = coast.execution_state()
+    same = solve(coast, dict(spec), y_exec=y)
+    assert np.allclose(same["dv"], solved["minimum-fuel"].block["dv"], rtol=0, atol=1e-9)
+    y2 = y.copy()
+    y2[0] += 1.0e4
+    other = solve(coast, dict(spec), y_exec=y2)
+    assert other["converged"] and abs(other["achieved"]["radius_at_closest_approach"] - R_P) < 500.0
+    assert np.linalg.norm(np.array(other["dv"]) - np.array(same["dv"])) > 0.01  # m/s
+
+
+def test_fixed_attitude_scan_over_attitudes(solved):
+    """FIXATG's attitude grid (CONE, JRA, JDEC): 3 x 3 directions 1 deg apart centred on MFG's,
+    each at MFG's size: the centre reaches MFG's arrival, and a 1 deg pointing error moves it
+    (measured: declination +-1 deg, r_p +21.5 / -20.7 km and i -1.26 / +1.26 deg; right
+    ascension +-1 deg, r_p -4.4 / +3.8 km and i +0.25 / -0.26 deg)."""
+    b = solved["minimum-fuel"].block
+    dv = np.array(b["dv"])
+    size = float(np.linalg.norm(dv))
+    ra, dec = math.degrees(math.atan2(dv[1], dv[0])), math.degrees(math.asin(dv[2] / size))
+    text = TEXT.replace("  jet: false", f"  jet: false\n  fixed_attitude_count: 1\n  dv_step: {size!r} m/s\n"
+                                        f"  right_ascension: {ra!r} deg\n  declination: {dec!r} deg\n"
+                                        "  attitude_step: 1 deg\n  attitude_ra_steps: 3\n  attitude_dec_steps: 3")
+    rows = run(loads_case(text, "m.yaml")).block["fixed_attitude_scan"][1::2]  # the rows at MFG's size
+    assert len(rows) == 9
+    offsets = [(round(math.degrees(r["right_ascension"]) - ra, 9), round(math.degrees(r["declination"]) - dec, 9))
+               for r in rows]
+    assert offsets == [(i, j) for i in (-1.0, 0.0, 1.0) for j in (-1.0, 0.0, 1.0)]
+    centre = rows[4]
+    assert abs(centre["radius_at_closest_approach"] - b["achieved"]["radius_at_closest_approach"]) < 1.0  # m
+    assert abs(centre["inclination"] - b["achieved"]["inclination"]) < 1e-6  # rad
+    up, down = rows[5], rows[3]  # declination +-1 deg
+    assert 1.5e4 < up["radius_at_closest_approach"] - centre["radius_at_closest_approach"] < 3.0e4  # m
+    assert 1.5e4 < centre["radius_at_closest_approach"] - down["radius_at_closest_approach"] < 3.0e4
+    assert math.radians(1.0) < centre["inclination"] - up["inclination"] < math.radians(1.5)
