@@ -1,7 +1,7 @@
-"""Tracking and lighting: station visibility (VISIB), range rate and Doppler (DOPLER), the
-sunlit part of a planet's disk (VIEW) and the least spin-axis-to-Sun angle of a
-reorientation (SUNMIN); MAESTRO, CR-132910 l. 3067-3142, 8006-8045, 9080-9242, inventory
-5.2, 5.3 and 5.11.
+"""Tracking and lighting: station visibility (VISIB), range rate and Doppler (DOPLER) and the
+sunlit part of a planet's disk (VIEW); MAESTRO, CR-132910 l. 3067-3142, 9080-9242, inventory
+5.2, 5.3 and 5.11. The least spin-axis-to-Sun angle of a reorientation (SUNMIN, l. 8006-8045)
+is :func:`workbench.sun_angles.sun_min`, shared with the targeting modes' POST.
 
 Frames and time. Spacecraft states are Earth-centred in the case's frame (``icrf``, the DE
 kernels' frame, or ``ecliptic``, the mean ecliptic and equinox of J2000) at TDB seconds past
@@ -378,7 +378,7 @@ def bin_durations(sky: Sky, st: Station, tol: float = 1e-3) -> list[float]:
     return [above[k] - above[k + 1] for k in range(9)]
 
 
-# --- VIEW and SUNMIN ---------------------------------------------------------------------------
+# --- VIEW (SUNMIN is workbench.sun_angles.sun_min) ---------------------------------------------
 def lit_fraction(x, y, radius: float, alpha: float | None = None, sun_radius: float = 6.957e8) -> float:
     """VIEW (l. 9080-9199): the sunlit fraction (0 to 1) of a planet's disk seen from the
     spacecraft. ``x``: the vector from the spacecraft to the planet, ``y`` from the Sun to
@@ -426,24 +426,3 @@ def lit_fraction(x, y, radius: float, alpha: float | None = None, sun_radius: fl
     phi1, psi1 = math.acos(c_star), math.acos(q)
     area = rc * rc * psi1 + xs * rs * st * math.sin(phi1) + rs * rs * ct * (math.pi - phi1)
     return min(1.0, max(0.0, area / (math.pi * rc * rc)))
-
-
-def sun_angle_min(x, y, z) -> float:
-    """SUNMIN (l. 8006-8045): the least angle (rad) between ``z`` (the Sun's direction) and
-    the spin axis turning from ``x`` to ``y`` along the shorter great circle. With R = x X y
-    normalized (the manual's |X||Y| is |X x Y|) and S = R x X-hat: if z's longitude about R
-    lies between 0 and y's, the answer is |asin(R . z-hat)| (the manual's asin without the
-    absolute value is a signed angle); otherwise the nearer end of the arc."""
-    x, y, z = (np.asarray(a, float) for a in (x, y, z))
-    xh, yh, zh = x / np.linalg.norm(x), y / np.linalg.norm(y), z / np.linalg.norm(z)
-    ends = min(math.acos(max(-1.0, min(1.0, float(zh @ xh)))), math.acos(max(-1.0, min(1.0, float(zh @ yh)))))
-    n = np.cross(xh, yh)
-    if np.linalg.norm(n) < 1e-15:  # x and y parallel: no turn (antiparallel: the circle is undefined)
-        return ends
-    R = n / np.linalg.norm(n)
-    S = np.cross(R, xh)
-    lon_y = math.atan2(float(yh @ S), float(yh @ xh))
-    lon_z = math.atan2(float(zh @ S), float(zh @ xh))
-    if 0.0 <= lon_z <= lon_y:
-        return abs(math.asin(max(-1.0, min(1.0, float(R @ zh)))))
-    return ends

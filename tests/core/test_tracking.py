@@ -16,6 +16,7 @@ from scipy.optimize import brentq
 from workbench import tracking as T
 from workbench.astro import Elements, kepler, state_from_elements
 from workbench.frames import et_minus_ut, mjd_from_tdb_seconds
+from workbench.sun_angles import sun_min
 
 MU_EARTH = 3.986004418e14  # m^3/s^2 (any value: the orbit only has to be the same for both sides)
 T0 = -838158420.0  # 1973-06-10T14:13:00 TDB, s past J2000 (the RAE-B cases' epoch)
@@ -286,7 +287,7 @@ def test_sunmin_against_brute_force():
         lo, hi = lam[max(k - 1, 0)], lam[min(k + 1, len(lam) - 1)]
         brute = min(float(angle(lam[k])), minimize_scalar(lambda v: float(angle(np.array(v))), bounds=(lo, hi),
                                                           method="bounded", options={"xatol": 1e-13}).fun)
-        got = T.sun_angle_min(x, y, z)
+        got = sun_min(x, y, z)
         assert got == pytest.approx(brute, abs=1e-9)
         inside += 0 < k < len(lam) - 1
     assert inside >= 5  # both branches (the perpendicular foot inside the arc, and an end) are exercised

@@ -34,6 +34,7 @@ import time
 import numpy as np
 
 from workbench.plugin import IR, IV, Key, Section
+from workbench.sun_angles import sun_min
 
 from .common import result, vec
 
@@ -226,7 +227,7 @@ def analyse(case, model, flight, spec: dict) -> dict:
         a, b = np.asarray(spec["spin_axis_from"], float), np.asarray(spec["spin_axis_to"], float)
         block["reorientation"] = {"time": spec["reorientation_time"], "from": vec(a), "to": vec(b),
                                   "sun_direction": vec(sun / np.linalg.norm(sun)),
-                                  "sun_angle_min": T.sun_angle_min(a, b, sun)}
+                                  "sun_angle_min": sun_min(a, b, sun)}
     return block
 
 
