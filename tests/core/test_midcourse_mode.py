@@ -174,6 +174,9 @@ def test_verification_with_the_finite_burn():
                   math.cos(e["thrust_declination"]) * math.sin(e["thrust_right_ascension"]),
                   math.sin(e["thrust_declination"])])
     assert np.linalg.norm(u - dv / np.linalg.norm(dv)) < 1e-12
+    # the stations' view at ignition (12 h out, 1.6e8 m from the Earth: some of the eight see it)
+    views = e["stations_at_ignition"]
+    assert len(views) == 8 and any(w["visible"] for w in views) and not all(w["visible"] for w in views)
     assert all(abs(e["minus_closed_form"][k]) < 1.0 for k in ("b_t", "b_r", "radius_at_closest_approach"))  # m
     assert abs(e["minus_closed_form"]["flight_time"]) < 0.01  # s
     assert abs(r - e["achieved"]["radius_at_closest_approach"]) < 2.0 and abs(t - e["closest_approach_time"]) < 0.1

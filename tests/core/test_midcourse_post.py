@@ -183,3 +183,31 @@ def test_inclination_about_the_lunar_true_equator():
     assert abs(math.acos(h @ iau / np.linalg.norm(h)) - got["inclination"]) < math.radians(0.03)
     icrf = math.acos(h[2] / np.linalg.norm(h))
     assert abs(icrf - got["inclination"]) > math.radians(10.0)
+
+
+def test_station_views_at_the_midcourse_and_the_retro(mfg):
+    """POST's station elevations (KEL, KELR): Table I's eight stations see the spacecraft at
+    the retro (closest approach, 2838 km from the Moon's centre) within the angle that 2838 km
+    subtends at the Moon's distance (0.46 deg) of where they see the Moon's centre; at the
+    midcourse the views are of the state after the correction. The views themselves are
+    checked against pyerfa's alt-az in tests/core/test_tracking.py."""
+    from workbench import tracking
+
+    case, res = mfg
+    post = res.block["post"]
+    retro, mid = post["stations_at_retro"], post["stations_at_midcourse"]
+    assert [s["name"] for s in retro] == [s.name for s in tracking.MANUAL_STATIONS] and len(mid) == 8
+    t_ca = post["retro_ignition_time"]
+    from workbench.engine.flight import FlightModel
+    from workbench.registry import default_registry
+
+    model = FlightModel(case, default_registry())
+    epoch = float(case.inputs["epoch"])
+    moon = model.body_state("moon", "earth", epoch + t_ca)
+    centre = tracking.views(epoch + t_ca, moon[:3], moon[3:], model.ephemeris, center="earth")
+    for s, c in zip(retro, centre):
+        assert abs(s["elevation"] - c["elevation"]) < math.radians(0.5)
+        assert s["visible"] == (s["elevation"] > 0.0 and not s["occulted_by"])
+    r_ca = res.block["achieved"]["radius_at_closest_approach"]
+    for s, c in zip(retro, centre):
+        assert abs(s["range"] - c["range"]) <= r_ca + 1.0  # m

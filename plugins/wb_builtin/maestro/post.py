@@ -13,6 +13,10 @@ l. 2193-2325, SUNMIN l. 8006-8047, SHORB2 l. 7703-7810; inventory 2.3, 5.1, 5.9)
   approach against the velocity, the spin axis along the velocity since the retro thrust is
   anti-parallel to it, l. 7113), its right ascension and declination, the Sun angle there
   and the least Sun angle turning from the midcourse attitude to it;
+* :func:`station_views`: the tracking stations' view of a state (elevation, azimuth, range,
+  range rate, VISIB's bin, occultation by the Moon; :func:`workbench.tracking.views`, Table
+  I's eight stations) at the midcourse, at the retro (POST's KEL, KELR) and at mode 5's
+  ignition (MCVERF l. 4676);
 * :func:`shadow_summary`: the umbra and penumbra of the target on the post-retro orbit
   (SHORB2's crossings by :func:`workbench.shadow.orbit_shadow`, the Sun fixed at its
   direction at the retro), with the time spent in each per revolution;
@@ -116,6 +120,19 @@ def attitude_angles(sun_mc, sun_retro, before, dv, v_periapsis, attitude_fuel: f
     out["sun"] = {"midcourse": angle(mc, sun_mc), "least_turning_to_midcourse": sun_min(before, mc, sun_mc),
                   "retro": angle(axis_retro, sun_retro), "least_turning_to_retro": sun_min(mc, axis_retro, sun_retro)}
     return out
+
+
+def station_views(coast, t: float, r, v) -> list[dict] | None:
+    """The manual's stations' view (:func:`workbench.tracking.views`) of the state ``r``, ``v``
+    (m, m/s, about ``coast.central`` in the case's frame) at ``t`` s after the case's epoch;
+    None without an ephemeris in a frame the tracking geometry takes (ICRF, the J2000
+    ecliptic)."""
+    from workbench import tracking
+
+    eph = getattr(coast.model, "ephemeris", None)
+    if eph is None or getattr(eph, "frame", None) not in tracking.FRAMES:
+        return None
+    return tracking.views(coast.epoch + t, r, v, eph, center=coast.central)
 
 
 def shadow_summary(mu: float, r, v, sun_from_body, radius: float) -> dict | None:
@@ -227,7 +244,10 @@ def midcourse_geometry(coast, spec: dict, block: dict) -> dict:
     sun_retro = sun_direction(model, coast.central, epoch + t_ca, xb[:3] + rel)
     before = thrust_direction(spec["right_ascension"], spec["declination"])
     out = {"retro_ignition_time": t_ca,
-           **attitude_angles(sun_mc, sun_retro, before, block["dv"], v_rel, spec["attitude_fuel"])}
+           **attitude_angles(sun_mc, sun_retro, before, block["dv"], v_rel, spec["attitude_fuel"]),
+           "stations_at_midcourse": station_views(coast, coast.t_exec, y_exec[:3],
+                                                  y_exec[3:6] + np.asarray(block["dv"], dtype=float)),
+           "stations_at_retro": station_views(coast, t_ca, xb[:3] + rel, xb[3:] + np.asarray(v_rel, dtype=float))}
     budget = block["post"]
     out["shadow"] = None
     if sun_retro is not None and budget.get("captured"):

@@ -10,7 +10,7 @@ craft; :mod:`wb_builtin.controls.inertial`) for the burn time of BURND, then the
 closest approach. The block gives the conditions at ignition (time, state, mass, the
 thrust's right ascension and declination in the case's frame) and at burnout, the fuel
 spent, and the state and constraints at closest approach, with their shifts from the
-impulsive answer. The tracking stations' view at ignition is not computed here.
+impulsive answer, and the tracking stations' view at ignition (:func:`.post.station_views`).
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ import numpy as np
 from workbench.plugin import IR, IV
 
 from .common import G0, vec
+from .post import station_views
 
 
 def burn_case(case, coast_after: bool = True):
@@ -98,6 +99,7 @@ def verify_engine(coast, spec: dict, dv, t_b: float, impulsive: dict, measures) 
             "thrust_declination": inputs["stage[1].declination"],
             "mass_at_burnout": float(burnout.m_end), "fuel": float(y_ig[6] - burnout.m_end),
             "delta_v": c * math.log(float(y_ig[6]) / float(burnout.m_end)),
+            "stations_at_ignition": station_views(coast, t_ig, y_ig[:3], y_ig[3:6]),
             "closest_approach_time": t_ca, "closest_approach_state": vec(np.concatenate([rel, v_rel])),
             "achieved": m,
             "shift": {k: m[k] - impulsive[k] for k in ("b_t", "b_r", "radius_at_closest_approach", "inclination",
