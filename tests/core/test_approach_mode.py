@@ -186,3 +186,30 @@ def test_mode_1_on_the_engine_equals_scipy():
     assert de < 1e-9
     a, b = np.array(engine["best"]["state_after_retro"]), np.array(scipy["best"]["state_after_retro"])
     assert np.max(np.abs(a[:3] - b[:3])) < 1e-4 and np.max(np.abs(a[3:] - b[3:])) < 1e-6
+
+
+def test_the_stations_that_see_the_firing_points(impulsive):
+    """POST's station elevations at the retro (KEL): the spacecraft on the approach conic is
+    within 2 hours' flight (at most ~3e7 m, less than 0.1 of the Earth-Moon distance) of the Moon's
+    centre, so each of Table I's stations whose elevation of the Moon's centre is above 6 deg
+    (arctan of 3e7 / 3.6e8 m, plus margin) sees it and each below -6 deg does not; the
+    best trial's views are those of its own firing point."""
+    from workbench import tracking
+    from workbench.engine.flight import FlightModel
+    from workbench.registry import default_registry
+
+    case = loads_case(TEXT, "rae_b_approach.yaml")
+    model = FlightModel(case, default_registry())
+    t_ca = float(case.inputs["epoch"]) + 10 * 3600.0 + impulsive["approach_conic"]["time_to_closest_approach"]
+    seen = impulsive["stations_seeing_firing_points"]
+    assert len(seen) == len(impulsive["firing_times"])
+    for names, t in zip(seen, impulsive["firing_times"]):
+        moon = model.body_state("moon", "earth", t_ca + t)
+        for w in tracking.views(t_ca + t, moon[:3], moon[3:], model.ephemeris, center="earth"):
+            if w["elevation"] > math.radians(6.0):
+                assert w["name"] in names
+            elif w["elevation"] < math.radians(-6.0):
+                assert w["name"] not in names
+    best = impulsive["best"]["stations_at_firing"]
+    k = int(np.argmin([abs(t - impulsive["best"]["time"]) for t in impulsive["firing_times"]]))
+    assert [w["name"] for w in best if w["visible"]] == seen[k]

@@ -27,7 +27,9 @@ about its z (``equator: frame``, the default) or the central body's true equator
 (``equator: body``: MAESTRO's lunar true equator for the Moon). With ``model.ephemeris`` the
 block also has the spin-axis-Sun angle at the retro (the spin axis anti-parallel to the
 retro's thrust) and the shadows of the post-retro orbit (:mod:`wb_builtin.maestro.post`),
-per attitude of the grids and for the best trial.
+per attitude of the grids and for the best trial, and Table I's stations that see the
+spacecraft at each firing point (their full views at the best trial's:
+:func:`station_visibility`).
 """
 
 from __future__ import annotations
@@ -219,6 +221,30 @@ def lighting(mu: float, grid, sun, radius: float, best: dict | None) -> dict:
     return out
 
 
+def station_visibility(case, registry, mu: float, block: dict, t_ca_abs: float) -> dict:
+    """Table I's stations' view of the spacecraft at the firing points on the approach conic
+    (before the retro; POST's KEL): the names of the stations that see it at each firing
+    point, and the full views (:func:`workbench.tracking.views`) at the best trial's."""
+    from workbench import retro, tracking
+    from workbench.engine.flight import FlightModel
+
+    eph = FlightModel(case, registry).ephemeris
+    if getattr(eph, "frame", None) not in tracking.FRAMES:
+        return {}
+    conic = block["approach_conic"]
+    r_ca, v_ca = conic["closest_approach_position"], conic["closest_approach_velocity"]
+
+    def views(nu, t):
+        r, v = retro._state_on_conic(mu, r_ca, v_ca, nu)
+        return tracking.views(t_ca_abs + t, r, v, eph, center=case.central_body)
+
+    out = {"stations_seeing_firing_points": [[w["name"] for w in views(nu, t) if w["visible"]]
+                                             for nu, t in zip(block["firing_true_anomalies"], block["firing_times"])]}
+    if block["best"] is not None:
+        block["best"]["stations_at_firing"] = views(block["best"]["true_anomaly"], block["best"]["time"])
+    return out
+
+
 def retro_on_engine(case, registry, spec, t_ca: float, mass: float):
     """Mode 1's retro flown by the engine: fly(t, r, v, u, mdot) -> (r, v) at burnout, the burn
     of ``spec['burn_time']`` s from (r, v) at ``t`` s from closest approach (``t_ca``, s from
@@ -282,6 +308,10 @@ class ApproachMode:
                 el = elements(mu, y[:3], y[3:6])
                 fly = retro_on_engine(case, registry, spec, flight.final_t - _time_of(mu, el, el.nu), float(y[IM]))
             block = analyse(mu, y[:3], y[3:6], float(y[IM]), spec, pole, sun, BODIES[case.central_body][2], fly)
+            if case.ephemeris is not None:
+                el = elements(mu, y[:3], y[3:6])
+                t_ca_abs = float(case.inputs.get("epoch", 0.0)) + flight.final_t - _time_of(mu, el, el.nu)
+                block.update(station_visibility(case, registry, mu, block, t_ca_abs))
         except ValueError as exc:
             return result(case, "approach", "failed", f"approach: {exc}", t0, {}, flight, flown.trajectories)
         best = block["best"]
