@@ -26,6 +26,11 @@ axis a, eccentricity e, inclination i, node Omega and longitude of perihelion va
 mean ecliptic and equinox of date, and the Sun's GM; an elliptic orbit about the Sun
 (Kepler's equation by Newton's method). A body with a = 0 is the Sun.
 
+MAESTRO's analytic Sun and Moon (:mod:`workbench.kernels.sun_moon`): geocentric, native
+frame the ecliptic of J2000; a body is ``[kind, printed]`` (kind 0 the Earth, else a
+sun_moon kind; printed 1 takes LUNA's rates as printed) and, for the osculating Moon,
+``[mu, a, e, i, Omega, omega, M0, t0]`` (J2000 ecliptic, m, rad, s).
+
 Frames: FRAME_ICRF (the DE kernels' frame), FRAME_ECLIPTIC (the mean ecliptic and equinox
 of J2000: ICRF rotated about x by the obliquity 84381.448 arcsec, IAU 1976) and
 FRAME_OF_DATE (the mean ecliptic and equinox of date, NBODY's; from the J2000 ecliptic by
@@ -35,10 +40,12 @@ Algorithms*, eq. (21.5)).
 
 import math
 
+from . import sun_moon as SM
 from .jit import njit  # deferred: compiled when the first flight needs it
 
 MODEL_CHEBYSHEV = 1
 MODEL_ELEMENTS = 2
+MODEL_SUN_MOON = 3
 FRAME_ICRF = 0
 FRAME_ECLIPTIC = 1
 FRAME_OF_DATE = 2
@@ -143,12 +150,43 @@ def _elements_body(p, b, t):
 
 
 @njit(cache=True, error_model="numpy")
+def _sun_moon_position(kind, t, printed):
+    x, y, z = SM.of_date_position(kind, t, printed)
+    return _convert(x, y, z, t, FRAME_OF_DATE, FRAME_ECLIPTIC)
+
+
+@njit(cache=True, error_model="numpy")
+def _sun_moon_body(p, b, t):
+    """State of an analytic Sun or Moon about the Earth, J2000 ecliptic; the velocity by the
+    fourth-order central difference (f(-2h) - 8 f(-h) + 8 f(h) - f(2h)) / 12h."""
+    kind = int(p[b])
+    if kind == 0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    if kind == SM.MOON_OSCULATING:
+        mu, a = p[b + 2], p[b + 3]
+        M = p[b + 8] + math.sqrt(mu / (a * a * a)) * (t - p[b + 9])
+        return kepler_state(mu, a, p[b + 4], p[b + 5], p[b + 6], p[b + 7], M)
+    printed = p[b + 1] != 0.0
+    h = 1000.0
+    x, y, z = _sun_moon_position(kind, t, printed)
+    a1, a2, a3 = _sun_moon_position(kind, t - 2.0 * h, printed)
+    b1, b2, b3 = _sun_moon_position(kind, t - h, printed)
+    c1, c2, c3 = _sun_moon_position(kind, t + h, printed)
+    d1, d2, d3 = _sun_moon_position(kind, t + 2.0 * h, printed)
+    f = 1.0 / (12.0 * h)
+    return (x, y, z, (a1 - 8.0 * b1 + 8.0 * c1 - d1) * f, (a2 - 8.0 * b2 + 8.0 * c2 - d2) * f,
+            (a3 - 8.0 * b3 + 8.0 * c3 - d3) * f)
+
+
+@njit(cache=True, error_model="numpy")
 def _native(p, e, k, t):
     """State of body k in the data's own frame and origin (SSB for DE, the Sun for the
-    mean elements)."""
+    mean elements, the Earth for the analytic Sun and Moon)."""
     b = e + int(p[e + HEADER + k])
     if int(p[e]) == MODEL_ELEMENTS:
         return _elements_body(p, b, t)
+    if int(p[e]) == MODEL_SUN_MOON:
+        return _sun_moon_body(p, b, t)
     nl = int(p[b])
     b += 1
     x = y = z = vx = vy = vz = 0.0
