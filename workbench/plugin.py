@@ -46,7 +46,8 @@ force term (:class:`ForceKernels`)
     the 7-tuple d(lam . a)/d(R, V, m), a fast path for the adjoint equations;
     ``time_partial(t, y, u, lam, p, o, d, od)`` -> the 6-tuple d a/d epoch and
     d[(da/dR)^T lam]/d epoch of a term that reads an ephemeris at epoch + t (without it the
-    epoch is not an integrated unknown). A missing Jacobian or Hessian is replaced by
+    epoch is not an integrated unknown); ``mass_rate(t, y, p, o, d, od)`` -> kg/s added to
+    the mass rate, for a term that burns its own propellant (a function of t alone). A missing Jacobian or Hessian is replaced by
     compiled central differences (with a notice).
 control law (:class:`ControlKernels`)
     ``direction(t, y, p, o, d, od) -> (ux, uy, uz)`` and optionally
@@ -164,6 +165,9 @@ class ForceKernels:
     # (t, y, u, lam, p, o, d, od) -> 6-tuple: d a/d epoch and d[(da/dR)^T lam]/d epoch, for a
     # term that reads the planets at epoch + t (the epoch's sensitivity column)
     time_partial: Callable | None = None
+    # (t, y, p, o, d, od) -> kg/s added to m' (<= 0): a term that burns its own propellant (a
+    # thrust table); a function of t alone (its state derivatives are taken as zero)
+    mass_rate: Callable | None = None
 
 
 @dataclass(frozen=True)
@@ -210,6 +214,10 @@ class EventDecl:
     tag: str = ""
     message: str = ""  # for stop events: why the segment ended
     services: tuple[str, ...] = ()
+    # a stop event tagged "impulse": (t, y, k, p, o) changes the state y (and its k
+    # sensitivity columns) in place where it stopped, then the stage goes on (an impulsive
+    # burn: Delta-v and the rocket equation's mass)
+    jump: Callable | None = None
 
 
 @dataclass(frozen=True)

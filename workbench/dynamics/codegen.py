@@ -358,6 +358,9 @@ class _Writer:
             s.formulation.emit_rates(self.emit, I)
         else:
             s.formulation.emit_rates(self.emit, I, self.ref)
+        for pl in s.forces:  # a force term with its own propellant (a thrust table): m' += its flow
+            if getattr(pl.c.kernels, "mass_rate", None) is not None:
+                self.emit(f"dy[{IM}] += {self.ref(pl.c.kernels.mass_rate)}(t, y, {self.ctx(pl)})", I)
         if s.costates:
             self.emit(f"L = (y[{ILV}], y[{ILV + 1}], y[{ILV + 2}])\nlm = y[{ILM}]", I)
             self.emit("h0 = 0.0\nh1 = 0.0\nh2 = 0.0\nh3 = 0.0\nh4 = 0.0\nh5 = 0.0\nh6 = 0.0\nhc = 0.0", I)

@@ -622,6 +622,16 @@ class FlightModel:
                     seg = Segment(dyn, ys, t, t_end, p, d, ks, rec, print_dt=case.output_interval,
                                   t_print=_next_print(t, case.output_interval), groups=self._groups(d))
                     continue
+                if tag == "impulse":  # an impulsive burn (a force term's stop): its jump, then on
+                    slot = dyn.structure.events[int(rec.counters[L.C_EVENT])]
+                    if elemental and d[L.D_MODE]:  # the jump works on R, V
+                        self._switch_mode(ys, p, d)
+                    slot.decl.jump(t, ys, ks, p, slot.owner.o)
+                    if elemental:
+                        self._set_mode(ys, p, d)
+                    seg = Segment(dyn, ys, t, t_end, p, d, ks, rec, print_dt=case.output_interval,
+                                  t_print=_next_print(t, case.output_interval), groups=self._groups(d))
+                    continue
                 if tag != "origin-shift":
                     break
                 if elemental and d[L.D_MODE]:  # the shift works on R, V
