@@ -357,6 +357,14 @@ class Trajectory:
                 out[inside] = CubicSpline(t, v)(ts[inside]) if len(t) >= 4 else np.interp(ts[inside], t, v)
         return _value(name, out)
 
+    def states(self, times, points: int = 3) -> np.ndarray:
+        """(n, 6) positions (m) and velocities (m/s) at ``times`` (s) by MAESTRO's Hermite
+        interpolation on the records (positions, velocities and accelerations at ``points``
+        records about each time, never across an event; :func:`workbench.interpolation.states`)."""
+        from .interpolation import states
+
+        return states(self.flight, times.si if isinstance(times, Value) else times, points)
+
     def table(self, names: Iterable[str] = ("r", "v", "gamma", "theta", "mass")) -> dict[str, Value]:
         """``time`` and each quantity of ``names`` at every record."""
         return {"time": self.time, **{n: self[n] for n in names}}
