@@ -159,3 +159,58 @@ EME1950_TO_J2000 = (_k.rot3(-1153.04066200330 * ARCSEC) @ _k.rot2(1002.261084391
 J2000_TO_ICRF = np.asarray(erfa.bp00(2451545.0, 0.0)[0]).T  # the frame bias: ICRF -> J2000 mean is rb
 EME1950_TO_ICRF = J2000_TO_ICRF @ EME1950_TO_J2000
 ICRF_TO_EME1950 = EME1950_TO_ICRF.T
+
+
+def moon_true_equator(mjd_tdb: float) -> np.ndarray:
+    """EME1950 -> the Moon's true equator and its ascending node on the ecliptic of date
+    (M50LEQ without the turn tau' to the prime meridian; MAESTRO's KINPT 6 frame)."""
+    d = days_since_1950(mjd_tdb)
+    epsm, node, _ = _k.moon_angles(d)
+    eps = math.radians(_k.fundamental_arguments(d)[5])
+    return _k.rot1(epsm) @ _k.rot3(node + math.pi) @ _k.rot1(eps) @ _k.precession(d / 36525.0)
+
+
+#: the integration frames (a case's ephemeris frame) with a fixed orientation
+INTEGRATION_FRAMES = ("icrf", "ecliptic", "eme1950")
+
+
+def integration_to_eme1950(frame: str) -> np.ndarray:
+    """The fixed rotation from an integration frame (icrf, ecliptic of J2000: the ICRF
+    turned by the IAU 1976 obliquity 84381.448", or eme1950) to EME1950."""
+    if frame == "eme1950":
+        return np.eye(3)
+    if frame == "icrf":
+        return ICRF_TO_EME1950
+    if frame == "ecliptic":
+        return ICRF_TO_EME1950 @ np.array(_k.rot1(-84381.448 * ARCSEC))
+    raise ValueError(f"frame: expected an integration frame of fixed orientation ({', '.join(INTEGRATION_FRAMES)}), "
+                     f"got {frame!r}")
+
+
+#: output frames (MAESTRO's KOUTPT, l. 1011, 6468-6474, and the modern ones)
+OUTPUT_FRAMES = ("icrf", "j2000", "eme1950", "mean-of-date", "true-of-date", "ecliptic-of-date",
+                 "moon-true-equator", "body-fixed")
+
+
+def output_matrix(frame: str, mjd_tdb: float, body: str = "earth", etc: float | None = None) -> np.ndarray:
+    """EME1950 -> an output frame at the TDB MJD: icrf, j2000, eme1950 (KOUTPT 3),
+    mean-of-date (M50MDT), true-of-date (KOUTPT 4), ecliptic-of-date (the mean ecliptic and
+    equinox of date, KOUTPT 1), moon-true-equator, or body-fixed (``body``'s true equator
+    and prime meridian, KOUTPT 2)."""
+    if frame == "eme1950":
+        return np.eye(3)
+    if frame == "icrf":
+        return EME1950_TO_ICRF
+    if frame == "j2000":
+        return EME1950_TO_J2000
+    if frame == "mean-of-date":
+        return precession(mjd_tdb)
+    if frame == "true-of-date":
+        return true_of_date(mjd_tdb)
+    if frame == "ecliptic-of-date":
+        return ecliptic_to_equator(mjd_tdb).T @ precession(mjd_tdb)
+    if frame == "moon-true-equator":
+        return moon_true_equator(mjd_tdb)
+    if frame == "body-fixed":
+        return body_fixed(body, mjd_tdb, etc)
+    raise ValueError(f"frame: expected one of {', '.join(OUTPUT_FRAMES)}, got {frame!r}")

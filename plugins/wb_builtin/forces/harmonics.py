@@ -106,11 +106,7 @@ class SphericalHarmonics(ForceTerm):
         # here, when a flight is built, so listing and validating plugins loads no numba
         from workbench import frames as _frames
 
-        if frame == "eme1950":
-            return np.eye(3)
-        if frame == "icrf":
-            return _frames.ICRF_TO_EME1950
-        return _frames.ICRF_TO_EME1950 @ np.array(_frames._k.rot1(-84381.448 * _frames.ARCSEC))  # ecliptic -> ICRF
+        return _frames.integration_to_eme1950(frame)
 
     def block(self, values, epoch: float, frame: str) -> list[float]:
         body = values["body_frame"] or self.data.body
