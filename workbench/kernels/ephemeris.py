@@ -270,9 +270,28 @@ def relative_state(p, e, kb, kc, t):
 
 
 @njit(cache=True, error_model="numpy")
-def relative_position(p, e, kb, kc, t):
-    s = relative_state(p, e, kb, kc, t)
+def _native_position(p, e, k, t):
+    """Position of body k in the data's own frame and origin: the analytic Sun and Moon
+    without the four evaluations of their velocity's difference."""
+    if int(p[e]) == MODEL_SUN_MOON:
+        b = e + int(p[e + HEADER + k])
+        kind = int(p[b])
+        if kind == 0:
+            return 0.0, 0.0, 0.0
+        if kind != SM.MOON_OSCULATING:
+            return _sun_moon_position(kind, t, p[b + 1] != 0.0)
+    s = _native(p, e, k, t)
     return s[0], s[1], s[2]
+
+
+@njit(cache=True, error_model="numpy")
+def relative_position(p, e, kb, kc, t):
+    """Position of body kb about body kc (kc < 0: the data's origin) at t, the block's frame."""
+    x, y, z = _native_position(p, e, kb, t)
+    if kc >= 0:
+        c = _native_position(p, e, kc, t)
+        x, y, z = x - c[0], y - c[1], z - c[2]
+    return _convert(x, y, z, t, int(p[e + 3]), int(p[e + 2]))
 
 
 @njit(cache=True, error_model="numpy")

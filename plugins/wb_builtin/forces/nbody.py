@@ -31,7 +31,7 @@ import math
 
 from workbench.constants import BODIES, mu_of
 from workbench.ephemerides import NBODY_INDEX
-from workbench.kernels.ephemeris import relative_state
+from workbench.kernels.ephemeris import relative_position, relative_state
 from workbench.kernels.gravity import add_gradient, add_hessian, gradient_times, hessian_times
 from workbench.plugin import EV_RECORD, EventDecl, ForceKernels, ForceTerm, Option, kernel
 
@@ -47,6 +47,12 @@ def _body(t, p, o, k):
 
 
 @kernel
+def _position(t, p, o, k):
+    """R_k alone (the accelerations need no velocity of the bodies)."""
+    return relative_position(p, int(p[o]), k, int(p[o + 4]), p[o + 1] + t)
+
+
+@kernel
 def acceleration(t, y, u, p, o, d, od):
     xm, nb, kc = p[o + 2], int(p[o + 3]), int(p[o + 4])
     ax = ay = az = 0.0
@@ -54,7 +60,7 @@ def acceleration(t, y, u, p, o, d, od):
         if k == kc:
             continue
         mu = xm * p[o + HEAD + 3 * k]
-        b = _body(t, p, o, k)
+        b = _position(t, p, o, k)
         dx, dy, dz = y[0] - b[0], y[1] - b[1], y[2] - b[2]
         d2 = dx * dx + dy * dy + dz * dz
         d3 = d2 * math.sqrt(d2)
@@ -73,7 +79,7 @@ def vjp(t, y, u, L, p, o, d, od):
     h0 = h1 = h2 = 0.0
     for k in range(nb):
         if k != kc:
-            b = _body(t, p, o, k)
+            b = _position(t, p, o, k)
             v = gradient_times(xm * p[o + HEAD + 3 * k], y[0] - b[0], y[1] - b[1], y[2] - b[2], L)
             h0, h1, h2 = h0 + v[0], h1 + v[1], h2 + v[2]
     return h0, h1, h2, 0.0, 0.0, 0.0, 0.0
@@ -84,7 +90,7 @@ def jacobian(t, y, u, p, o, d, od, J):
     xm, nb, kc = p[o + 2], int(p[o + 3]), int(p[o + 4])
     for k in range(nb):
         if k != kc:
-            b = _body(t, p, o, k)
+            b = _position(t, p, o, k)
             add_gradient(xm * p[o + HEAD + 3 * k], y[0] - b[0], y[1] - b[1], y[2] - b[2], J)
 
 
@@ -93,7 +99,7 @@ def hessian(t, y, u, L, p, o, d, od, H):
     xm, nb, kc = p[o + 2], int(p[o + 3]), int(p[o + 4])
     for k in range(nb):
         if k != kc:
-            b = _body(t, p, o, k)
+            b = _position(t, p, o, k)
             add_hessian(xm * p[o + HEAD + 3 * k], y[0] - b[0], y[1] - b[1], y[2] - b[2], L, H)
 
 
@@ -124,7 +130,7 @@ def soi_event(t, y, p, o, d, od, i):
     rs = p[o + HEAD + 3 * i + 1]
     if i == int(p[o + 4]):
         return rs - math.sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2])
-    b = _body(t, p, o, i)
+    b = _position(t, p, o, i)
     dx, dy, dz = y[0] - b[0], y[1] - b[1], y[2] - b[2]
     return math.sqrt(dx * dx + dy * dy + dz * dz) - rs
 
@@ -137,7 +143,7 @@ def soi_action(t, y, p, o, d, od, i):
 
 @kernel
 def q_distance(t, y, c, p, o, d, od, i):
-    b = _body(t, p, o, i)
+    b = _position(t, p, o, i)
     dx, dy, dz = y[0] - b[0], y[1] - b[1], y[2] - b[2]
     return math.sqrt(dx * dx + dy * dy + dz * dz)
 
