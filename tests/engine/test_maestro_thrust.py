@@ -194,7 +194,8 @@ def test_sensitivity_columns_through_the_engines(engine, tmp_path):
 
 
 def test_bad_tables_and_options(tmp_path):
-    """A bad table names its file and line; a missing table or time is a case error."""
+    """A bad table names its file and line; a missing table or time, or an impulse at the
+    start, is a case error."""
     bad = tmp_path / "bad.txt"
     bad.write_text("0 100 0.1\n10 100\n")
     with pytest.raises(CaseError, match=r"bad.txt:2: expected 'time_s thrust_N flow_kg_s'"):
@@ -206,3 +207,5 @@ def test_bad_tables_and_options(tmp_path):
         _case("    - use: tabular-thrust")
     with pytest.raises(CaseError, match="time"):
         _case("    - use: impulsive-thrust\n      delta_v: 10 m/s")
+    with pytest.raises(CaseError, match=r"time: the impulse must come after the flight's start"):
+        _case("    - use: impulsive-thrust\n      time: 0 s\n      delta_v: 10 m/s")

@@ -622,8 +622,9 @@ class FlightModel:
                     seg = Segment(dyn, ys, t, t_end, p, d, ks, rec, print_dt=case.output_interval,
                                   t_print=_next_print(t, case.output_interval), groups=self._groups(d))
                     continue
-                if tag == "impulse":  # an impulsive burn (a force term's stop): its jump, then on
-                    slot = dyn.structure.events[int(rec.counters[L.C_EVENT])]
+                slot = dyn.structure.events[int(rec.counters[L.C_EVENT])] if status == L.EVENT else None
+                if tag == "impulse" and slot.decl is not None and slot.decl.jump is not None:
+                    # an impulsive burn (a force term's stop): its jump, then on
                     if elemental and d[L.D_MODE]:  # the jump works on R, V
                         self._switch_mode(ys, p, d)
                     slot.decl.jump(t, ys, ks, p, slot.owner.o)

@@ -77,6 +77,12 @@ class ImpulsiveThrust(ForceTerm):
     kernels = ForceKernels(acceleration, jacobian, depends=("r",))
     category = "thrust"
 
+    def __init__(self, **options):
+        super().__init__(**options)
+        if self.time is not None and not self.time > 0.0:
+            # at the start itself the stop event could not cross zero: it would never fire
+            raise ValueError(f"time: the impulse must come after the flight's start (> 0 s), got {self.time}")
+
     def parameters(self, values):
         t = values["time"] if values["time"] is not None else 0.0
         return [t, values["delta_v"], G0 * values["isp"]] + attitude.block(values, "impulsive-thrust")
