@@ -220,3 +220,50 @@ def test_a_case_selects_it_and_flies_about_the_moon():
     diff = np.linalg.norm(runs["jpl-de"] - runs["maestro-sun-moon"])
     print("lunar orbit, 2 days, jpl-de vs maestro-sun-moon:", diff)
     assert 20.0 < diff < 200.0
+
+
+SOI_CASE = """
+schema: 1
+name: leaving the Earth's sphere of influence on the analytic ephemeris
+epoch: 1973-06-15T00:00:00 TDB
+model:
+  dimensions: 3
+  ephemeris: {use: maestro-sun-moon, frame: icrf}
+  forces:
+    - use: point-mass
+      body: earth
+    - use: n-body
+      bodies: [sun, moon]
+      origin_shifts: true
+  integrator: {use: dop853, rtol: 1.0e-12, atol: 1.0e-6}
+vehicle:
+  stages:
+    - duration: 5 d
+      mass: 1000 kg
+      steering: none
+initial_state:
+  position: [-3.26101797e7 m, -4.88758989e8 m, -1.00255808e8 m]
+  velocity: [-706.8 m/s, -9703.1 m/s, -1551.6 m/s]
+"""
+
+
+def test_origin_shift_on_the_analytic_ephemeris():
+    """Leaving the Earth's sphere of influence (9.25e8 m) the flight moves its origin to the
+    Sun through the engine's origin shift: the heliocentric state after the shift is the
+    geocentric one before it plus the maestro-sun-moon Earth about the Sun (1e-3 m, 1e-9
+    m/s), and the shift is on the sphere (1 m)."""
+    from workbench.case import loads_case
+    from workbench.engine.flight import FlightModel
+
+    case = loads_case(SOI_CASE, "soi.yaml")
+    model = FlightModel(case)
+    fl = model.fly(dict(case.inputs))
+    assert fl.ok, fl.message
+    assert [(a, b) for _, a, b in fl.shifts] == [("earth", "sun")]
+    t = fl.shifts[0][0]
+    i = np.flatnonzero(fl.t == t)
+    before, after = fl.y[i[0], :6], fl.y[i[-1], :6]
+    assert abs(np.linalg.norm(before[:3]) - 9.25e8) < 1.0
+    earth = _ephem("maestro-sun-moon", frame="icrf").state("earth", "sun", case.inputs["epoch"] + t)
+    assert np.linalg.norm(after[:3] - (before[:3] + earth[:3])) < 1e-3
+    assert np.linalg.norm(after[3:] - (before[3:] + earth[3:])) < 1e-9
