@@ -37,6 +37,8 @@ class Cowell:
 
 import math  # noqa: E402
 
+import numpy as np  # noqa: E402
+
 from workbench.kernels import elements as EL  # noqa: E402
 from workbench.kernels.layout import D_MODE, NY, P_MU  # noqa: E402
 from workbench.options import Option  # noqa: E402
@@ -128,6 +130,25 @@ class OrbitElements:
         emit(f"dy[{IR}] = y[{IV}]\ndy[{IR + 1}] = y[{IV + 1}]\ndy[{IR + 2}] = y[{IV + 2}]", indent + 1)
         emit(f"dy[{IV}] = ax\ndy[{IV + 1}] = ay\ndy[{IV + 2}] = az", indent + 1)
         emit(f"dy[{IM}] = eps * mdot\ndy[{IC}] = 0.0\ndy[{IMD}] = 0.0", indent)
+
+    # the engine's hooks of a non-Cartesian formulation (workbench.engine.flight)
+    def enter(self, t, y, p, d) -> None:
+        """At a segment start (y Cartesian): integrate the elements where they are well defined."""
+        d[D_MODE] = 0
+        if self.margin(y, p[P_MU]) > 0.0:
+            self.to_elements(y, p[P_MU])
+            d[D_MODE] = 1
+
+    def leave(self, t, y, p, d) -> None:
+        """At a segment end: back to rectangular coordinates (in place)."""
+        if d[D_MODE]:
+            self.from_elements(y, p[P_MU])
+            d[D_MODE] = 0
+
+    def records_to_cartesian(self, t, Y, D, mu) -> None:
+        """The records integrated in element mode, as Cartesian states (in place)."""
+        for r in np.flatnonzero(D[:, D_MODE] == 1):
+            self.from_elements(Y[r], mu[r])
 
     # the Python side of a mode switch (workbench.engine.flight)
     def margin(self, y, mu) -> float:

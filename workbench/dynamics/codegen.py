@@ -560,6 +560,9 @@ class _Writer:
             return [f"return {y}[{IM}] - p[{s.o_core}]"]
         if slot.core == "formulation":  # the formulation's switch of integration mode
             return [f"return {self.ref(s.formulation.kernels.mode_event)}(t, {y}, p, {s.o_form}, d)"]
+        if slot.core == "formulation-reset":  # g > 0: the formulation's state is due for a reset
+            ye = y if getattr(s.formulation, "cartesian", True) else "ye"
+            return [f"return {self.ref(s.formulation.kernels.reset_event)}(t, {ye}, {y}, p, {s.o_form}, d)"]
         raise AssertionError(slot)
 
     def events(self):
@@ -596,6 +599,9 @@ class _Writer:
                 body.append(f"if y[{IR}] < 0.0:\n    d[{D_REVS}] += 1 if y[{IR + 1}] < 0.0 else -1")
             elif slot.core in ("mass-floor", "formulation"):
                 body.append("return 1")
+            elif slot.core == "formulation-reset":  # resets the integration state in place, goes on
+                ye = "y" if cart else "ye"
+                body.append(f"return {self.ref(s.formulation.kernels.reset)}(t, {ye}, y, p, {s.o_form}, d)")
             if body:
                 self.emit(f"if j == {j}:", 1)
                 for b in body:

@@ -142,7 +142,7 @@ def place(formulation, adjoints: str, services, forces, propulsion, control,
     for pl in owners:
         for e in pl.c.events:
             slots.append(EventSlot(e, pl, -1, e.kind, e.direction, e.name, e.tag, e.message))
-    from ..kernels.layout import EV_COUNTER, EV_RECORD, EV_STOP
+    from ..kernels.layout import EV_COUNTER, EV_RECORD, EV_STOP, EV_SWITCH
 
     for j, ue in enumerate(s.user_events):
         slots.append(EventSlot(None, ue.owner, -1, EV_STOP if ue.stop else EV_RECORD, 0, ue.name,
@@ -153,6 +153,10 @@ def place(formulation, adjoints: str, services, forces, propulsion, control,
     slots.append(EventSlot(None, None, -1, EV_COUNTER, 0, "theta revolution", "theta", core="theta"))
     for name in getattr(formulation, "event_names", ()):  # e.g. the orbit elements' mode switch
         slots.append(EventSlot(None, None, -1, EV_RECORD, -1, name, "mode-switch", core="formulation"))
+    reset = getattr(formulation, "reset_event_name", None)
+    if reset:  # a state reset in flight (Encke's rectification): a switch whose action resets y
+        slots.append(EventSlot(None, None, -1, EV_SWITCH, -1, reset, "formulation-reset",
+                               core="formulation-reset"))
     if s.thrusting:
         slots.append(EventSlot(None, None, -1, EV_STOP, -1, "mass floor", "mass-floor",
                                "the vehicle mass reached zero (thrust too long or too strong)",

@@ -542,6 +542,9 @@ class FlightModel:
     # -- flying -----------------------------------------------------------------------
     def fly(self, inputs: Mapping[str, float], sens: Sequence[str] = ()) -> Flight:
         """Integrate one trajectory; ``sens`` lists inputs whose sensitivities are carried."""
+        flies = getattr(self.composer.formulation, "fly", None)
+        if flies is not None:  # a formulation with its own compiled loop (MAESTRO's averaging)
+            return flies(self, self._complete(inputs), tuple(sens))
         case = self.case
         sens = tuple(sens)
         k = len(sens)
@@ -574,12 +577,13 @@ class FlightModel:
         shifts: list[tuple[float, str, str]] = []
         center = case.central_body
         bvp_record, sens_start = 0, None
-        elemental = not getattr(self.composer.formulation, "cartesian", True)
+        form = self.composer.formulation
+        elemental = not getattr(form, "cartesian", True)
         epoch_column = float(sens.index("epoch")) if "epoch" in sens else -1.0
         mode_switches: list[tuple[float, str]] = []
         if elemental and k:
-            raise WorkbenchError("model.formulation: orbit elements carry no sensitivity columns (NBODY: "
-                                 "non-variational problems only, l. 1019); level 1 uses finite differences")
+            raise WorkbenchError(f"model.formulation: {self.case.formulation.name} carries no sensitivity columns "
+                                 "(NBODY: non-variational problems only, l. 1019); level 1 uses finite differences")
         ok, message = True, "ok"
         for i, st in enumerate(case.stages, start=1):
             dyn = self.dynamics[i - 1]
@@ -598,8 +602,8 @@ class FlightModel:
             t_end = t_start + duration
             d = dyn.discrete(d_prev)
             dyn.module.initialize(t, y, p, d)
-            if elemental:  # orbit elements where they are well defined (the state stays Cartesian before)
-                self._set_mode(y, p, d)
+            if elemental:  # e.g. orbit elements where they are well defined (the state stays Cartesian before)
+                form.enter(t, y, p, d)
             stage_starts.append(rec.n)
             if i == self.costate_stage:  # where the boundary-value problem starts (NBVP)
                 bvp_record = rec.n
@@ -624,8 +628,8 @@ class FlightModel:
                     continue
                 if tag != "origin-shift":
                     break
-                if elemental and d[L.D_MODE]:  # the shift works on R, V
-                    self._switch_mode(ys, p, d)
+                if elemental:  # the shift works on R, V
+                    form.leave(t, ys, p, d)
                 # a sphere-of-influence crossing (l. 981): move the origin, go on to the stage's end
                 slot = dyn.structure.events[int(rec.counters[L.C_EVENT])]
                 new = self._dominant(slot, center, inputs, t, ys[:NY])
@@ -636,11 +640,11 @@ class FlightModel:
                 centers.append(center)
                 param_starts.append(rec.n)
                 if elemental:
-                    self._set_mode(ys, p, d)
+                    form.enter(t, ys, p, d)
                 seg = Segment(dyn, ys, t, t_end, p, d, ks, rec, print_dt=case.output_interval,
                               t_print=_next_print(t, case.output_interval), groups=self._groups(d))
-            if elemental and d[L.D_MODE]:  # stages meet in rectangular coordinates
-                self._switch_mode(ys, p, d)
+            if elemental:  # stages meet in rectangular coordinates
+                form.leave(t, ys, p, d)
             if ys is not y:
                 y[:NY] = ys
             end_flight = False
@@ -671,10 +675,9 @@ class FlightModel:
         param_of = np.zeros(n, dtype=np.int64)
         for s_i, first in enumerate(param_starts):
             param_of[first:] = s_i
-        if elemental:  # records in element mode hold elements: the flight's records are Cartesian
-            form = self.composer.formulation
-            for r in np.flatnonzero(rec.d[:n, L.D_MODE] == 1):
-                form.from_elements(rec.y[r], params[int(param_of[r])][L.P_MU])
+        if elemental:  # records hold the formulation's variables: the flight's records are Cartesian
+            mus = np.array([q[L.P_MU] for q in params])[param_of]
+            form.records_to_cartesian(rec.t[:n], rec.y[:n], rec.d[:n], mus)
         ints = rec.i[:n].copy()
         kinds, evs = ints[:, L.RI_KIND], ints[:, L.RI_EVENT]
         events, switches = [], 0
@@ -718,14 +721,6 @@ class FlightModel:
         return flight
 
     # -- orbit-element integration (eqs. (109)-(125)) -------------------------------------------
-    def _set_mode(self, y: np.ndarray, p: np.ndarray, d: np.ndarray) -> None:
-        """At a segment start: integrate the elements where they are well defined (in place)."""
-        form = self.composer.formulation
-        d[L.D_MODE] = 0
-        if form.margin(y, p[L.P_MU]) > 0.0:
-            form.to_elements(y, p[L.P_MU])
-            d[L.D_MODE] = 1
-
     def _switch_mode(self, y: np.ndarray, p: np.ndarray, d: np.ndarray) -> None:
         """Elements <-> rectangular coordinates at the state y (in place), eqs. (115)-(125)."""
         form = self.composer.formulation

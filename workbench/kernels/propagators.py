@@ -83,6 +83,48 @@ def u_set_rates(mu, s, ax, ay, az, out):
 
 
 @njit
+def true_set_from_cartesian(mu, x, y, z, vx, vy, vz):
+    """(p, e, f, omega, i, Omega) of a state: METH 3's set (NICE/True)."""
+    p, e, inc, node, om, nu = conic.to_elements(mu, x, y, z, vx, vy, vz)
+    return p, e, nu, om, inc, node
+
+
+@njit
+def true_set_to_cartesian(mu, p, e, f, om, inc, node):
+    return conic.from_elements(mu, p, e, inc, node, om, f)
+
+
+@njit
+def true_set_rates(mu, s, ax, ay, az, out):
+    """METH 3's variation of parameters in Gauss's form (l. 3355-3372, with the inventory's
+    correction of f' to sqrt(mu p)/r^2): R, C, W as in :func:`u_set_rates`, u = omega + f,
+    r = p/(1 + e cos f),
+
+    p' = 2 r sqrt(p/mu) C,  e' = sqrt(p/mu) {R sin f + (r/p)[2 cos f + e(1 + cos^2 f)] C},
+    omega' = sqrt(p/mu) {(sin f/e)(1 + r/p) C - (cos f/e) R - (r/p) sin u cot i W},
+    f' = sqrt(mu p)/r^2 + (1/e) sqrt(p/mu) {cos f R - sin f (1 + r/p) C},
+    i' = r cos u W/sqrt(mu p),  Omega' = r sin u W/(sin i sqrt(mu p)).
+    Singular at e = 0 and i = 0 (METH 7's set is regular at e = 0)."""
+    p, e, f, om, inc, node = s[0], s[1], s[2], s[3], s[4], s[5]
+    u = om + f
+    cu, su, ci, si, cn, sn = math.cos(u), math.sin(u), math.cos(inc), math.sin(inc), math.cos(node), math.sin(node)
+    R = ax * (cn * cu - sn * su * ci) + ay * (sn * cu + cn * su * ci) + az * su * si
+    C = ax * (-cn * su - sn * cu * ci) + ay * (-sn * su + cn * cu * ci) + az * cu * si
+    W = ax * sn * si - ay * cn * si + az * ci
+    cf, sf = math.cos(f), math.sin(f)
+    r = p / (1.0 + e * cf)
+    q = math.sqrt(p / mu)
+    h = math.sqrt(mu * p)
+    k = r / p
+    out[0] = 2.0 * r * q * C
+    out[1] = q * (sf * R + k * (2.0 * cf + e * (1.0 + cf * cf)) * C)
+    out[2] = h / (r * r) + q / e * (cf * R - sf * (1.0 + k) * C)
+    out[3] = q * (sf / e * (1.0 + k) * C - cf / e * R - k * su * ci / si * W)
+    out[4] = r * cu * W / h
+    out[5] = r * su * W / (si * h)
+
+
+@njit
 def _encke_derivs(rhs, t, s, p, d, w, ctx, y, dy, out):
     """(xi', xi'') at t; ctx = [t_ref, R0, V0, ...]."""
     mu = p[P_MU]
