@@ -41,19 +41,33 @@ class Propagation:
 
 
 class CaseDynamics:
-    """Stage 1's compiled right-hand side of a case with its parameters at the start."""
+    """Stage 1's compiled right-hand side of a case with its parameters at the start
+    (``model``, ``inputs``: those of a :class:`~workbench.engine.flight.FlightModel` already
+    built, e.g. by a formulation that flies itself; else the case's own)."""
 
-    def __init__(self, case, registry=None):
-        from .dynamics.compose import Composer
+    def __init__(self, case, registry=None, model=None, inputs=None):
         from .engine.flight import FlightModel
-        from .registry import default_registry
 
         self.case = case
-        self.inputs = dict(case.inputs)
-        sd = Composer(case, registry or default_registry()).stage(case.stages[0])
-        self.y0 = FlightModel(case).initial_state(self.inputs)[:NY].copy()
+        self.inputs = dict(case.inputs if inputs is None else inputs)
+        if model is None:
+            if case.formulation.name != "cowell":  # the loops take the total acceleration from Cowell's right-hand side
+                from dataclasses import replace
+
+                from .case.model import PluginUse
+
+                case = replace(case, formulation=PluginUse("cowell"))
+            from .dynamics.compose import Composer
+            from .registry import default_registry
+
+            sd = Composer(case, registry or default_registry()).stage(case.stages[0])
+            self.y0 = FlightModel(case).initial_state(self.inputs)[:NY].copy()
+        else:
+            sd = model.dynamics[0]
+            self.y0 = model.initial_state(self.inputs)[:NY].copy()
+        self.stage = sd
         self.p = sd.pack(self.inputs, self.y0)
-        self.d = sd.discrete()
+        self.d = sd.discrete(np.zeros(2, dtype=np.int64))
         sd.module.initialize(0.0, self.y0, self.p, self.d)
         self.rhs = sd.module.compiled("rhs")
         self.mu = float(self.p[P_MU])
@@ -182,15 +196,19 @@ def running_mean(t: np.ndarray, elements: np.ndarray, t_mid: float, span: float)
     return np.trapezoid(el, tt, axis=0) / (tt[-1] - tt[0])
 
 
-def mean_start(case, dyn: CaseDynamics | None = None, points: int = 400) -> tuple[float, np.ndarray]:
+def mean_start(case, dyn: CaseDynamics | None = None, points: int = 400,
+               arc: list | None = None) -> tuple[float, np.ndarray]:
     """MAESTRO's AVSTRT (l. 1974-1995): integrate the osculating motion for one revolution
     (Encke here, at rtol 1e-12) and take the time average of the elements; the mean
-    elements hold at half the period. Returns (t, mean elements)."""
+    elements hold at half the period. Returns (t, mean elements); ``arc``, if given,
+    receives the osculating start-up's (t, Cartesian states, steps)."""
     dyn = dyn or CaseDynamics(case)
     period = _period(dyn)
     ctx = np.zeros(10)
     ctx[1:7] = dyn.y0[:6]
-    t, s, _, _ = _run(K.ENCKE, dyn, np.zeros(6), ctx, 0.0, period, 1e-12, 1e-9, 1e-3, h_max=period / 16.0)
+    t, s, n, _ = _run(K.ENCKE, dyn, np.zeros(6), ctx, 0.0, period, 1e-12, 1e-9, 1e-3, h_max=period / 16.0)
+    if arc is not None:
+        arc.extend((t, s, n))
     # resample on a uniform grid by the conic through the nearest record (short arcs)
     from .astro import kepler
 
@@ -202,3 +220,36 @@ def mean_start(case, dyn: CaseDynamics | None = None, points: int = 400) -> tupl
         r, v = kepler(dyn.mu, s[i, :3], s[i, 3:], tk - t[i])
         states[k, :3], states[k, 3:] = r, v
     return 0.5 * period, running_mean(grid, osculating(states, dyn.mu), 0.5 * period, period)
+
+
+def mean_states(run: Propagation, mu: float) -> np.ndarray:
+    """(n, 6) Cartesian states of an averaged run's mean elements (the mean conic's)."""
+    return np.array([EL.to_cartesian(*map(float, e), mu) for e in run.states])
+
+
+def as_flight(model, inputs, t: np.ndarray, states: np.ndarray, steps: int, message: str = "ok",
+              evaluations: int = 0):
+    """A one-stage coasting :class:`~workbench.engine.flight.Flight` from a library loop's
+    Cartesian records (t from departure, s; (n, 6) states), with the stage's parameters, so
+    that quantities, reports and the JSON result read it like an engine flight."""
+    from .engine.flight import Flight, StageSummary
+    from .kernels import layout as L
+
+    dyn = model.dynamics[0]
+    n = len(t)
+    y0 = model.initial_state(inputs)[:NY]
+    y = np.tile(y0, (n, 1))
+    y[:, :6] = states
+    p = dyn.pack(inputs, y0)
+    d = np.tile(dyn.discrete(np.zeros(2, dtype=np.int64)), (n, 1))
+    kind = np.full(n, L.REC_STEP, dtype=np.int64)
+    kind[0], kind[-1] = L.REC_START, L.REC_END
+    z = np.zeros(n, dtype=np.int64)
+    h = np.concatenate([[0.0], np.diff(t)])
+    m = float(y0[L.IM])
+    stage = StageSummary(1, 0.0, float(t[-1]), m, m, float(y0[L.IC]), model.case.stages[0].beta)
+    return Flight(ok=True, message=message, t=np.asarray(t, dtype=float), y=y, d=d, kind=kind, event=z - 1,
+                  step=np.arange(n, dtype=np.int64), cuts=z, h=h, stage_of=z, stages=[stage], params=[p],
+                  dynamics=model._views[:1], sens=None, sens_names=(), switches=0, steps=int(steps), cutbacks=0,
+                  rhs_evaluations=int(evaluations), inputs=dict(inputs), param_of=z.copy(),
+                  centers=[model.case.central_body], epoch=inputs.get("epoch"))

@@ -31,7 +31,7 @@ from workbench.plugin import kernel
 
 
 @kernel
-def _u_cartesian(t, ye, y, p, d):
+def _u_cartesian(t, ye, y, p, o, d):
     st = K.u_set_to_cartesian(p[P_MU], ye[0], ye[1], ye[2], ye[3], ye[4], ye[5])
     for i in range(NY):
         y[i] = ye[i]
@@ -40,7 +40,7 @@ def _u_cartesian(t, ye, y, p, d):
 
 
 @kernel
-def _true_cartesian(t, ye, y, p, d):
+def _true_cartesian(t, ye, y, p, o, d):
     st = K.true_set_to_cartesian(p[P_MU], ye[0], ye[1], ye[2], ye[3], ye[4], ye[5])
     for i in range(NY):
         y[i] = ye[i]

@@ -37,7 +37,7 @@ REF = ILV  # t_ref at REF, R0 at REF+1..REF+3, V0 at REF+4..REF+6 (the adjoint s
 
 
 @kernel
-def to_cartesian(t, ye, y, p, d):
+def to_cartesian(t, ye, y, p, o, d):
     """The Cartesian state of the integration state: R, V = the reference conic at t plus
     the deviation; the reference's slots read as zero (no adjoints)."""
     ref = conic.kepler(p[P_MU], ye[REF + 1], ye[REF + 2], ye[REF + 3], ye[REF + 4], ye[REF + 5], ye[REF + 6],

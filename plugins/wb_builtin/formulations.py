@@ -46,7 +46,7 @@ from workbench.plugin import kernel  # noqa: E402
 
 
 @kernel
-def to_cartesian(t, ye, y, p, d):
+def to_cartesian(t, ye, y, p, o, d):
     """The Cartesian state of the integration state: a copy, with R, V from the elements in
     element mode (eqs. (115)-(118), the central body's mu from the header)."""
     for i in range(NY):

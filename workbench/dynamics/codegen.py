@@ -335,7 +335,9 @@ class _Writer:
         self.emit(f"def {name}(t, {'y' if cart else 'ye'}, p, d, k, dy, w):")
         I = 1  # noqa: E741
         if not cart:  # the force, control and propulsion kernels see the Cartesian state
-            self.emit(f"y = w[{W_YC}:{W_YC + NY}]\n{self.ref(s.formulation.kernels.to_cartesian)}(t, ye, y, p, d)", I)
+            # fo: the formulation's parameter block, for its emitted rates and its kernels
+            self.emit(f"fo = {s.o_form}\ny = w[{W_YC}:{W_YC + NY}]\n"
+                      f"{self.ref(s.formulation.kernels.to_cartesian)}(t, ye, y, p, fo, d)", I)
         # services once per evaluation
         svc_var = {}
         for pl in s.services:
@@ -572,7 +574,7 @@ class _Writer:
         self.emit("@njit(EVENT, cache=True, error_model='numpy')")
         self.emit(f"def event(j, t, {'y' if cart else 'ye'}, p, d, w):")
         if not cart:
-            self.emit(f"y = w[{W_YC}:{W_YC + NY}]\n{to_cart}(t, ye, y, p, d)", 1)
+            self.emit(f"y = w[{W_YC}:{W_YC + NY}]\n{to_cart}(t, ye, y, p, {s.o_form}, d)", 1)
         for j, slot in enumerate(s.events):
             self.emit(f"if j == {j}:  # {slot.name}", 1)
             for line in self.event_value(slot):
@@ -582,7 +584,7 @@ class _Writer:
         self.emit("@njit(APPLY, cache=True, error_model='numpy')")
         self.emit(f"def apply(j, t, {'y' if cart else 'ye'}, p, d):")
         if not cart:
-            self.emit(f"y = np.empty({NY})\n{to_cart}(t, ye, y, p, d)", 1)
+            self.emit(f"y = np.empty({NY})\n{to_cart}(t, ye, y, p, {s.o_form}, d)", 1)
         for j, slot in enumerate(s.events):
             body = []
             if slot.decl is not None:

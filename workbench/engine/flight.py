@@ -620,6 +620,10 @@ class FlightModel:
                 status = self.integrator.integrate(seg)
                 t = float(rec.floats[L.F_T])
                 tag = dyn.structure.events[int(rec.counters[L.C_EVENT])].tag if status == L.EVENT else ""
+                if tag == "formulation-reset":  # a reset that changed the error test's groups: go on
+                    seg = Segment(dyn, ys, t, t_end, p, d, ks, rec, print_dt=case.output_interval,
+                                  t_print=_next_print(t, case.output_interval), groups=self._groups(d))
+                    continue
                 if tag == "mode-switch":  # orbit elements <-> rectangular (l. 1024), then on
                     self._switch_mode(ys, p, d)
                     mode_switches.append((t, "elements" if d[L.D_MODE] else "rectangular"))
@@ -734,9 +738,15 @@ class FlightModel:
     def _groups(self, d: np.ndarray):
         """The error test's groups in element mode (the formulation's), else the stage's."""
         form = self.composer.formulation
-        if getattr(form, "cartesian", True) or not d[L.D_MODE]:
+        hook = getattr(form, "groups_for", None)
+        if hook is not None:  # the formulation's own rule (the method table's current row)
+            g = hook(d)
+            if g is None:
+                return None
+        elif getattr(form, "cartesian", True) or not d[L.D_MODE]:
             return None
-        g = form.element_error_groups
+        else:
+            g = form.element_error_groups
         return np.array([a for a, _ in g], dtype=np.int64), np.array([b for _, b in g], dtype=np.int64)
 
     # -- end values as functions of the inputs and the two ends of the trajectory ----------------
