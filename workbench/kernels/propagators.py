@@ -39,21 +39,21 @@ COWELL = 2  # R, V directly (for the method table's segments; the engine's fligh
 ELEMENTS_U = 3  # METH 7: p, e cos omega, e sin omega, u = omega + nu, i, Omega
 
 
-@njit
+@njit(cache=True)
 def u_set_from_cartesian(mu, x, y, z, vx, vy, vz):
     """(p, e cos omega, e sin omega, u, i, Omega) of a state: METH 7's set, regular at e = 0."""
     p, e, inc, node, om, nu = conic.to_elements(mu, x, y, z, vx, vy, vz)
     return p, e * math.cos(om), e * math.sin(om), om + nu, inc, node
 
 
-@njit
+@njit(cache=True)
 def u_set_to_cartesian(mu, p, ec, es, u, inc, node):
     e = math.sqrt(ec * ec + es * es)
     om = math.atan2(es, ec) if e > 0.0 else 0.0
     return conic.from_elements(mu, p, e, inc, node, om, u - om)
 
 
-@njit
+@njit(cache=True)
 def u_set_rates(mu, s, ax, ay, az, out):
     """METH 7's variation of parameters (l. 3375-3397, with the inventory's corrections):
     R, C, W the radial, circumferential and normal components of the perturbing
@@ -82,19 +82,19 @@ def u_set_rates(mu, s, ax, ay, az, out):
     out[5] = r * su * W / (si * h)
 
 
-@njit
+@njit(cache=True)
 def true_set_from_cartesian(mu, x, y, z, vx, vy, vz):
     """(p, e, f, omega, i, Omega) of a state: METH 3's set (NICE/True)."""
     p, e, inc, node, om, nu = conic.to_elements(mu, x, y, z, vx, vy, vz)
     return p, e, nu, om, inc, node
 
 
-@njit
+@njit(cache=True)
 def true_set_to_cartesian(mu, p, e, f, om, inc, node):
     return conic.from_elements(mu, p, e, inc, node, om, f)
 
 
-@njit
+@njit(cache=True)
 def true_set_rates(mu, s, ax, ay, az, out):
     """METH 3's variation of parameters in Gauss's form (l. 3355-3372, with the inventory's
     correction of f' to sqrt(mu p)/r^2): R, C, W as in :func:`u_set_rates`, u = omega + f,
@@ -124,7 +124,7 @@ def true_set_rates(mu, s, ax, ay, az, out):
     out[5] = r * su * W / (si * h)
 
 
-@njit
+@njit(cache=True)
 def _encke_derivs(rhs, t, s, p, d, w, ctx, y, dy, out):
     """(xi', xi'') at t; ctx = [t_ref, R0, V0, ...]."""
     mu = p[P_MU]
@@ -139,7 +139,7 @@ def _encke_derivs(rhs, t, s, p, d, w, ctx, y, dy, out):
         out[3 + i] = dy[3 + i] + k * ref[i]
 
 
-@njit
+@njit(cache=True)
 def _averaged_derivs(rhs, t, s, p, d, w, ctx, y, dy, out):
     """<d elements/dt> at t; ctx = [.., n_nodes, int, nodes..., weights...] from slot 8."""
     mu = p[P_MU]
@@ -177,7 +177,7 @@ def _averaged_derivs(rhs, t, s, p, d, w, ctx, y, dy, out):
     out[4] += n
 
 
-@njit
+@njit(cache=True)
 def _cowell_derivs(rhs, t, s, p, d, w, y, dy, out):
     for i in range(6):
         y[i] = s[i]
@@ -186,7 +186,7 @@ def _cowell_derivs(rhs, t, s, p, d, w, y, dy, out):
         out[i] = dy[i]
 
 
-@njit
+@njit(cache=True)
 def _u_set_derivs(rhs, t, s, p, d, w, y, dy, out):
     mu = p[P_MU]
     st = u_set_to_cartesian(mu, s[0], s[1], s[2], s[3], s[4], s[5])
@@ -198,7 +198,7 @@ def _u_set_derivs(rhs, t, s, p, d, w, y, dy, out):
     u_set_rates(mu, s, dy[3] + k * st[0], dy[4] + k * st[1], dy[5] + k * st[2], out)
 
 
-@njit
+@njit(cache=True)
 def _derivs(method, rhs, t, s, p, d, w, ctx, y, dy, out):
     if method == ELEMENTS_U:
         _u_set_derivs(rhs, t, s, p, d, w, y, dy, out)
@@ -210,7 +210,7 @@ def _derivs(method, rhs, t, s, p, d, w, ctx, y, dy, out):
         _averaged_derivs(rhs, t, s, p, d, w, ctx, y, dy, out)
 
 
-@njit
+@njit(cache=True)
 def _total(p, ctx, t, s, out):
     """The total Cartesian state of Encke's deviation s at t."""
     ref = conic.kepler(p[P_MU], ctx[1], ctx[2], ctx[3], ctx[4], ctx[5], ctx[6], t - ctx[0])
@@ -218,7 +218,7 @@ def _total(p, ctx, t, s, out):
         out[i] = ref[i] + s[i]
 
 
-@njit
+@njit(cache=True)
 def _scale(method, t, s, ctx, p, rtol, atol, sc):
     """Error scales per vector: of the total position and velocity (Encke), or of the
     elements (e, the three angles, M, p) for the averaged equations."""
@@ -243,7 +243,7 @@ def _scale(method, t, s, ctx, p, rtol, atol, sc):
         sc[5] = atol + rtol * abs(s[5])
 
 
-@njit
+@njit(cache=True)
 def _record(method, p, ctx, t, s, out):
     """What a record holds: the Cartesian state (Encke, the element set), the averaged
     method's mean elements."""
@@ -258,7 +258,7 @@ def _record(method, p, ctx, t, s, out):
             out[i] = s[i]
 
 
-@njit
+@njit(cache=True)
 def integrate(method, rhs, t0, s0, t_end, p, d, ctx, y_template, rtol, atol, h0, h_max, max_steps, rect, out_t, out_s):
     """Integrate the method's 6 variables from t0 to t_end (adaptive RK8(7)); Encke
     rectifies into ``ctx`` in place. Records every accepted step in out_t/out_s (as many as
