@@ -1,18 +1,21 @@
-"""MAESTRO's propagation methods on cases/maestro/lunar_orbit_l1.yaml (the L1 field, the
-Earth and the Sun about a lunar orbit), one year by default.
+"""MAESTRO's propagation methods on the lunar orbit cases (the L1 field, the Earth and the
+Sun about a 1838 x 2638 km lunar orbit), one year by default, each flown from its case file:
 
-Prints, measured in this run (every method warm: each is run once first to compile):
-wall time, steps and right-hand-side work of
-
-* Cowell with DOP853 at rtol 1e-12 (the engine's flight; the reference),
-* Cowell with MAESTRO's Sarafyan RK7(4) (``maestro-rk7``) at rtol 1e-9 (its error test is
+* cases/maestro/lunar_orbit_l1.yaml: Cowell with DOP853 at rtol 1e-12 (the reference),
+* the same with MAESTRO's Sarafyan RK7(4) (``maestro-rk7``) at rtol 1e-9 (its error test is
   the 4th-order estimate's, so a looser tolerance buys a comparable accuracy),
-* Encke with rectification (workbench.propagation.encke, RK8(7) at rtol 1e-12),
-* the averaged mean elements (Gauss-Legendre 6 x 3, after the AVSTRT start-up),
+* cases/maestro/lunar_orbit_l1_encke.yaml: ``formulation: encke`` (DOP853, atol 1e-8 m on
+  the deviation, rectified at |xi|^2/|R_ref|^2 = 0.001),
+* lunar_orbit_l1.yaml with ``formulation: {use: elements, set: u}`` (METH 7, atol 1e-14),
+* lunar_orbit_l1.yaml with a method table (Cowell, Encke, METH 7 by thirds of the span),
+* cases/maestro/lunar_orbit_l1_averaged.yaml: ``formulation: averaged`` (Gauss-Legendre
+  6 x 3 after the AVSTRT start-up),
+* and, for comparison, Encke in the library loop (workbench.propagation.encke, RK8(7)).
 
-the ratio of each time to Cowell + DOP853's, and each end state's difference from it
-(position; for the averaged method the mean elements against the running one-revolution
-mean of Cowell's osculating elements over the last revolution).
+Prints, measured in this run (every method run once first, to compile): wall time, the
+ratio to Cowell + DOP853's, steps, and the end state's distance from Cowell's (for the
+averaged method the mean elements against the running one-revolution mean of Cowell's
+osculating elements over the last revolution).
 
 Usage: python benchmarks/bench_maestro.py [DAYS]
 """
@@ -27,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-CASE = ROOT / "cases" / "maestro" / "lunar_orbit_l1.yaml"
+CASES = ROOT / "cases" / "maestro"
 
 
 def timed(fn, repeat=1):
@@ -42,50 +45,71 @@ def main(days: float) -> None:
     from workbench import propagation as P
     from workbench.case import loads_case
     from workbench.engine.flight import FlightModel
-
     from workbench.engine.segment import RecordBuffer
 
-    text = CASE.read_text().replace("365.25 d", f"{days} d")
-    case = loads_case(text, CASE.name)
-    rk7 = loads_case(text.replace("use: dop853\n    rtol: 1.0e-12", "use: maestro-rk7\n    rtol: 1.0e-9")
-                     .replace("max_steps: 400000", "max_steps: 2000000"), CASE.name)
-    dyn = P.CaseDynamics(case)
+    def case_text(name: str) -> str:
+        return (CASES / name).read_text().replace("365.25 d", f"{days} d")
 
-    def fly(c):
-        model = FlightModel(c)  # every step is recorded: room for a year's
+    base = case_text("lunar_orbit_l1.yaml")
+    third = days / 3.0
+    variants = [
+        ("Cowell + DOP853 rtol 1e-12", "lunar_orbit_l1.yaml", base),
+        ("Cowell + Sarafyan RK7 rtol 1e-9", "lunar_orbit_l1.yaml",
+         base.replace("use: dop853\n    rtol: 1.0e-12", "use: maestro-rk7\n    rtol: 1.0e-9")
+         .replace("max_steps: 400000", "max_steps: 2000000")),
+        ("Encke (formulation: encke)", "lunar_orbit_l1_encke.yaml", case_text("lunar_orbit_l1_encke.yaml")),
+        ("METH 7 elements (formulation)", "lunar_orbit_l1.yaml",
+         base.replace("  integrator:\n", "  formulation: {use: elements, set: u}\n  integrator:\n")
+         .replace("atol: 1.0e-6", "atol: 1.0e-14")),
+        ("method table cowell/encke/elements", "lunar_orbit_l1.yaml",
+         base.replace("  integrator:\n", f"  formulation: {{use: method-table, table: [cowell until {third} d, "
+                                         f"encke until {2 * third} d, elements]}}\n  integrator:\n")
+         .replace("atol: 1.0e-6", "atol: 1.0e-10")),
+        ("averaged (formulation: averaged)", "lunar_orbit_l1_averaged.yaml", case_text("lunar_orbit_l1_averaged.yaml")),
+    ]
+
+    def flier(text, name):
+        case = loads_case(text, name)
+        model = FlightModel(case)  # every step is recorded: room for a year's
         model.records = RecordBuffer(capacity=2000000, nd=model.records.d.shape[1])
-        flight = model.fly(dict(c.inputs))
-        if not flight.ok:
-            raise SystemExit(f"{c.name}: {flight.message}")
-        return flight
 
-    t_cow, cow = timed(lambda: fly(case))
-    t_rk7, f7 = timed(lambda: fly(rk7))
-    t_enc, enc = timed(lambda: P.encke(case, dyn=dyn))
-    tm, m0 = P.mean_start(case, dyn=dyn)
-    t_avg, avg = timed(lambda: P.averaged(case, dyn=dyn, mean0=m0, t0=tm))
+        def fly():
+            flight = model.fly(dict(case.inputs))
+            if not flight.ok:
+                raise SystemExit(f"{name}: {flight.message}")
+            return flight
+        return case, fly
 
-    print(f"lunar orbit, L1 field + Earth + Sun (DE421), {days} days ({case.name})")
-    print(f"{'method':34s} {'wall s':>9s} {'ratio':>7s} {'steps':>8s} {'end difference':>22s}")
-    ref = cow.final_y[:6]
-    print(f"{'Cowell + DOP853 rtol 1e-12':34s} {t_cow:9.3f} {1.0:7.2f} {cow.steps:8d} {'(reference)':>22s}")
-    d7 = np.linalg.norm(f7.final_y[:3] - ref[:3])
-    print(f"{'Cowell + Sarafyan RK7 rtol 1e-9':34s} {t_rk7:9.3f} {t_rk7 / t_cow:7.2f} {f7.steps:8d} {d7:19.3f} m")
-    de = np.linalg.norm(enc.final[:3] - ref[:3])
-    print(f"{'Encke (rectified %d times)' % enc.rectifications:34s} {t_enc:9.3f} {t_enc / t_cow:7.2f} "
-          f"{enc.steps:8d} {de:19.3f} m")
-    osc = P.osculating(cow.y[:, :6], dyn.mu)
-    period = 2 * math.pi * math.sqrt((m0[5] / (1 - m0[0] ** 2)) ** 3 / dyn.mu)
-    tq = cow.final_t - period / 2
-    cm = P.running_mean(cow.t, osc, tq, period)
-    am = np.array([np.interp(tq, avg.t, np.unwrap(avg.states[:, j]) if j in (1, 2, 3) else avg.states[:, j])
-                   for j in range(6)])
-    d = am - cm
-    d[1:5] = (d[1:5] + math.pi) % (2 * math.pi) - math.pi
-    print(f"{'averaged (GL 6 x 3)':34s} {t_avg:9.3f} {t_avg / t_cow:7.2f} {avg.steps:8d} "
-          f"{'de %.1e, dp %.1f m' % (d[0], d[5]):>22s}")
-    print(f"  averaged mean elements against Cowell's running mean at t_end - P/2: e {d[0]:.2e}, "
-          f"omega {d[1]:.2e} rad, Omega {d[2]:.2e} rad, i {d[3]:.2e} rad, M {d[4]:.2e} rad, p {d[5]:.2f} m")
+    print(f"lunar orbit, L1 field + Earth + Sun (DE421), {days} days, each from its case file")
+    print(f"{'method':38s} {'wall s':>9s} {'ratio':>7s} {'steps':>8s} {'end difference':>24s}")
+    t_ref = ref = None
+    cowell = None
+    for label, name, text in variants:
+        case, fly = flier(text, name)
+        t, f = timed(fly)
+        if ref is None:
+            t_ref, ref, cowell, ref_case = t, f.final_y[:6], f, case
+            print(f"{label:38s} {t:9.3f} {1.0:7.2f} {f.steps:8d} {'(reference)':>24s}")
+            continue
+        if name == "lunar_orbit_l1_averaged.yaml":
+            mu = P.CaseDynamics(case).mu
+            tm, mean = f.mean_elements
+            osc = P.osculating(cowell.y[:, :6], mu)
+            period = 2 * math.pi * math.sqrt((mean[0, 5] / (1 - mean[0, 0] ** 2)) ** 3 / mu)
+            tq = cowell.final_t - period / 2
+            cm = P.running_mean(cowell.t, osc, tq, period)
+            am = np.array([np.interp(tq, tm, np.unwrap(mean[:, j]) if j in (1, 2, 3) else mean[:, j])
+                           for j in range(6)])
+            d = am - cm
+            d[1:5] = (d[1:5] + math.pi) % (2 * math.pi) - math.pi
+            diff = "de %.1e, dp %.1f m" % (d[0], d[5])
+        else:
+            diff = "%.3f m" % np.linalg.norm(f.final_y[:3] - ref[:3])
+        print(f"{label:38s} {t:9.3f} {t / t_ref:7.2f} {f.steps:8d} {diff:>24s}")
+    dyn = P.CaseDynamics(ref_case)
+    t_lib, enc = timed(lambda: P.encke(ref_case, dyn=dyn))
+    print(f"{'Encke, library loop (RK8(7), %d rect.)' % enc.rectifications:38s} {t_lib:9.3f} {t_lib / t_ref:7.2f} "
+          f"{enc.steps:8d} {'%.3f m' % np.linalg.norm(enc.final[:3] - ref[:3]):>24s}")
 
 
 if __name__ == "__main__":

@@ -2,10 +2,10 @@
 rectification, the element equations (METH 7 and METH 3), the averaged mean elements and
 the method table, flown by the engine from case text.
 
-References: the engine's Cowell flight with DOP853 at rtol 1e-12 of
+References: the engine's Cowell flight with DOP853 at rtol 1e-13 of
 cases/maestro/lunar_orbit_l1.yaml cut to 30 days (Cowell itself moves 0.58 m between rtol
-1e-12 and 1e-13 over these 30 days, so agreement within 2 m is agreement to the truth's
-own accuracy), the two-body conic of workbench.astro (point mass alone), and the running
+1e-12 and 1e-13 over these 30 days: the 2 m bound below is three times that), the
+two-body conic of workbench.astro (point mass alone), and the running
 one-revolution mean of Cowell's osculating elements for the averaged method.
 """
 
@@ -41,7 +41,8 @@ def fly(text: str, name: str = "lunar_orbit_l1.yaml"):
 
 @pytest.fixture(scope="module")
 def cowell():
-    return fly(lunar_text())[1]
+    """Cowell + DOP853 at rtol 1e-13 (15 123 steps; the case's rtol 1e-12 takes 13 458)."""
+    return fly(lunar_text().replace("rtol: 1.0e-12", "rtol: 1.0e-13"))[1]
 
 
 def _event_records(flight, name: str) -> int:
@@ -52,8 +53,8 @@ def _event_records(flight, name: str) -> int:
 
 def test_encke_formulation_lunar_30_days(cowell):
     """``formulation: encke`` (DOP853 at rtol 1e-12, atol 1e-8 m on the deviation): within
-    2 m and 1 mm/s of Cowell after 30 days (measured 0.31 m against Cowell at rtol 1e-12,
-    0.65 m against rtol 1e-13), rectified about 20 times, and its records are Cartesian
+    2 m and 1 mm/s of Cowell after 30 days (measured 0.65 m, 0.48 mm/s; 1.23 m from Cowell
+    at the case's rtol 1e-12), rectified 19 times (11 424 steps), and its records are Cartesian
     states on the same trajectory (the record at day 15 within 1 m of Cowell's there)."""
     _, enc = fly(lunar_text("  formulation: {use: encke, rect: 1.0e-3}\n", "1.0e-8"))
     assert enc.final_t == pytest.approx(cowell.final_t)
@@ -70,21 +71,22 @@ def test_encke_formulation_lunar_30_days(cowell):
 
 def test_encke_on_another_integrator(cowell):
     """The formulation is the integrator's business as little as Cowell is: Encke with the
-    Prince-Dormand RK8(7) (``dp87``) ends within 2 m of Cowell + DOP853 too (measured 0.31 m
-    against rtol 1e-13)."""
+    Prince-Dormand RK8(7) (``dp87``) ends within 2 m of Cowell + DOP853 too (measured
+    0.31 m)."""
     text = lunar_text("  formulation: encke\n", "1.0e-8").replace("use: dop853", "use: dp87")
     _, enc = fly(text)
     assert np.linalg.norm(enc.final_y[:3] - cowell.final_y[:3]) < 2.0
 
 
-@pytest.mark.parametrize("element_set, measured", [("u", 0.31), ("true-anomaly", 0.32)])
-def test_element_equations_formulation_lunar_30_days(cowell, element_set, measured):
+@pytest.mark.parametrize("element_set", ["u", "true-anomaly"])
+def test_element_equations_formulation_lunar_30_days(cowell, element_set):
     """``formulation: {use: elements, set: u}`` (METH 7) and ``set: true-anomaly`` (METH 3),
-    DOP853 at rtol 1e-12 and atol 1e-14 in the elements' units: within 2 m of Cowell after 30
-    days (measured 0.31 m and 0.32 m against rtol 1e-13), METH 7 in fewer steps (9709
-    against 13 458)."""
+    DOP853 at rtol 1e-12 and atol 1e-14 in the elements' units: within 2 m and 1 mm/s of
+    Cowell after 30 days (measured 0.31 m, 0.23 mm/s and 0.32 m, 0.24 mm/s), METH 7 in fewer
+    steps (9709 against 15 123; METH 3 12 431)."""
     _, el = fly(lunar_text(f"  formulation: {{use: elements, set: {element_set}}}\n", "1.0e-14"))
     assert np.linalg.norm(el.final_y[:3] - cowell.final_y[:3]) < 2.0
+    assert np.linalg.norm(el.final_y[3:6] - cowell.final_y[3:6]) < 1e-3
     if element_set == "u":
         assert el.steps < cowell.steps
 
@@ -92,8 +94,7 @@ def test_element_equations_formulation_lunar_30_days(cowell, element_set, measur
 def test_method_table_formulation_lunar_30_days(cowell):
     """``formulation: {use: method-table, table: [cowell until 10 d, encke until 20 d,
     elements]}``: the switches are located exactly at days 10 and 20 (event records there),
-    and the end is within 2 m of Cowell alone (measured 0.56 m with the table [encke, elements,
-    cowell])."""
+    and the end is within 2 m of Cowell alone (measured 0.080 m)."""
     form = "  formulation: {use: method-table, table: [cowell until 10 d, encke until 20 d, elements]}\n"
     _, tab = fly(lunar_text(form, "1.0e-10"))
     switches = tab.t[(tab.kind == L.REC_EVENT) & (np.abs(tab.t - np.round(tab.t / DAY) * DAY) < 1e-6)]
@@ -163,9 +164,12 @@ def test_averaged_formulation_lunar_30_days(cowell):
     d = am - cm
     d[1:5] = (d[1:5] + math.pi) % (2 * math.pi) - math.pi
     assert np.all(np.abs(d) < np.array([5e-6, 3e-4, 2e-4, 4e-5, 3e-3, 5.0])), d
-    # the first records are the osculating start-up's: on Cowell's trajectory to 1 m
-    assert np.linalg.norm(avg.y[1, :3] - np.array([np.interp(avg.t[1], cowell.t, cowell.y[:, k])
-                                                   for k in range(3)])) < 5e3
+    # the first records are the osculating start-up's (Encke, rtol 1e-12): on Cowell's
+    # trajectory to 1 m (measured 0.12 m: the conic that carries the record to Cowell's
+    # nearest record time, tens of seconds away, leaves out the field's pull)
+    j = int(np.argmin(np.abs(cowell.t - avg.t[3])))
+    r = astro.kepler(mu, avg.y[3, :3], avg.y[3, 3:6], cowell.t[j] - avg.t[3])[0]
+    assert avg.t[3] < tm[0] and np.linalg.norm(r - cowell.y[j, :3]) < 1.0
 
 
 J2 = KEPLER.replace("FORMULATION", "    - use: oblate-earth\n      j3: 0\n      j4: 0\n  formulation: "
