@@ -119,7 +119,26 @@ class Formulation(Protocol):
     ``eps * mdot`` (``emit(code, indent)`` adds lines). ``cartesian`` says whether the state
     block is Cartesian (else the engine hands the force kernels a Cartesian copy, and
     ``ref`` names it); ``error_groups`` are the (start, length) vectors of the state block
-    whose relative errors the step control measures."""
+    whose relative errors the step control measures.
+
+    Optional members (the built-in ``orbit-elements``, ``encke``, ``elements``,
+    ``method-table`` and ``averaged`` use them):
+
+    * ``parameters()``: values of the formulation's block of ``p``; the generated right-hand
+      side of a non-Cartesian formulation names its offset ``fo``.
+    * non-Cartesian (``cartesian = False``): ``kernels.to_cartesian(t, ye, y, p, o, d)``
+      writes the Cartesian copy y of the integration state ye; the engine calls
+      ``enter(t, y, p, d)`` at a segment start (Cartesian y to the formulation's variables,
+      in place), ``leave(t, y, p, d)`` before stage ends and origin shifts, and
+      ``records_to_cartesian(t, Y, D, mu)`` on the flight's records (mu per record).
+    * a state reset in flight (Encke's rectification, the method table's switches):
+      ``reset_event_name`` declares one event of kind switch, located where
+      ``kernels.reset_event(t, ye, y, p, o, d)`` turns positive; its compiled action
+      ``kernels.reset(t, ye, y, p, o, d)`` rewrites ye (and d) in place and returns 0 to go
+      on, or 1 to end the integrator's segment, which the engine restarts with
+      ``groups_for(d)`` (the error test's groups, None for the structure's).
+    * ``fly(model, inputs, sens) -> Flight``: a formulation that is no right-hand side the
+      integrators can step (averaging) flies the stage itself."""
 
     description: ClassVar[str]
     options: ClassVar[tuple[Option, ...]]

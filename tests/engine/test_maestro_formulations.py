@@ -238,3 +238,52 @@ def test_workbench_run_flies_a_formulation_case(tmp_path):
     assert main(["run", str(path), "--quiet", "--json", str(out)]) == 0
     result = json.loads(out.read_text())
     assert result["stages"][0]["t_end"] == pytest.approx(10 * DAY)
+
+
+MULTICONIC = ROOT / "cases" / "maestro" / "translunar_multiconic.yaml"
+
+
+def _multiconic_text(step: str = "600 s", oblateness: str = "true") -> str:
+    return MULTICONIC.read_text().replace("step: 600 s", f"step: {step}").replace("oblateness: true",
+                                                                                f"oblateness: {oblateness}")
+
+
+@pytest.fixture(scope="module")
+def translunar_cowell():
+    """The same coast by Cowell + DOP853 (rtol 1e-12): the case without its formulation."""
+    text = MULTICONIC.read_text()
+    start = text.index("  formulation:")
+    return fly(text[:start] + text[text.index("  integrator:"):], "translunar.yaml")[1]
+
+
+@pytest.mark.parametrize("step, oblateness, km, mps", [
+    ("600 s", "true", 2.0, 0.05),
+    ("3600 s", "true", 10.0, 0.5),
+])
+def test_multiconic_against_cowell_through_the_lunar_flyby(translunar_cowell, step, oblateness, km, mps):
+    """cases/maestro/translunar_multiconic.yaml: 3.4 days from injection, past the Moon at
+    about 6900 km, Earth J2 + Moon + Sun (DE421). Multiconic with 10-minute steps ends within
+    2 km and 5 cm/s of Cowell + DOP853 (measured 0.83 km, 0.021 m/s; with hour steps 5.7 km,
+    0.24 m/s: the error falls with the step)."""
+    _, mc = fly(_multiconic_text(step, oblateness), "translunar.yaml")
+    assert mc.final_t == pytest.approx(translunar_cowell.final_t)
+    assert np.linalg.norm(mc.final_y[:3] - translunar_cowell.final_y[:3]) < km * 1e3
+    assert np.linalg.norm(mc.final_y[3:6] - translunar_cowell.final_y[3:6]) < mps
+
+
+def test_multiconic_j2_correction_matters(translunar_cowell):
+    """Without the J2 correction the same multiconic coast misses Cowell's (with J2) by about
+    19 600 km past the Moon (the perigee passage's J2 pull turned by the flyby): the
+    correction is what brings it to the kilometre."""
+    _, mc = fly(_multiconic_text("600 s", "false"), "translunar.yaml")
+    assert np.linalg.norm(mc.final_y[:3] - translunar_cowell.final_y[:3]) > 1e6
+
+
+def test_multiconic_refuses_a_force_model_it_does_not_fly():
+    """Multiconic is its own force model: a case with other terms gets a message naming them."""
+    from workbench.engine.flight import FlightModel
+
+    text = _multiconic_text().replace("      bodies: [moon, sun]\n", "      bodies: [moon, sun]\n    - use: solar-pressure\n")
+    case = loads_case(text, "mc.yaml")
+    with pytest.raises(WorkbenchError, match="multiconic is its own force model"):
+        FlightModel(case).fly(dict(case.inputs))

@@ -1,0 +1,88 @@
+"""MAESTRO's multiconic method (METH 6) as a case-selectable formulation that flies itself
+(:mod:`workbench.multiconic`): fixed steps of central conics, the secondary body's pull by
+Byrnes and Hooper's straight-line-back, conic-forward device, the other bodies' terms as
+step-averaged accelerations and (with ``oblateness``) the central J2 term in sub-steps of
+the central conic (:mod:`workbench.multiconic`).
+
+Multiconic is its own force model (MULCON's eq. (1)): the case's force terms must be a
+``point-mass`` for the central body, an ``n-body`` term listing the secondary (and any
+other bodies, e.g. the Sun) and, for ``oblateness: true``, the ``oblate-earth`` term, whose
+J2 and radius it takes; the flight is one coasting stage and ``model.integrator`` is not
+used (a fixed step, MAESTRO's compute interval DELT).
+"""
+
+from __future__ import annotations
+
+from workbench.errors import WorkbenchError
+from workbench.options import Option
+
+from .formulations import Cowell
+
+
+class Multiconic:
+    """Multiconic (METH 6): sums of conics in fixed steps (l. 5172-5264)."""
+
+    description = ("multiconic (MAESTRO METH 6): central conics in fixed steps, the secondary's pull by the "
+                   "straight-line-back, conic-forward device, averaged third-body and J2 terms (l. 5172-5264)")
+    options = (
+        Option("step", float, 3600.0, "s", low=1.0, description="the fixed step, MAESTRO's compute interval DELT"),
+        Option("secondary", str, "moon", description="the close body flown by its own conic (an n-body body)"),
+        Option("oblateness", bool, False,
+               description="the central body's J2 (the oblate-earth term's) in sub-steps of the central conic (KOBLE)"),
+        Option("j2_fraction", float, 0.01, "1", low=1e-4, high=1.0,
+               description="the J2 sub-step as a fraction of the local dynamical time sqrt(r^3/mu)"),
+    )
+    cartesian = True  # the generated right-hand side is Cowell's (unused by the flight: multiconic is its own model)
+    supports_costates = False
+    error_groups = Cowell.error_groups
+    emit_rates = Cowell.emit_rates
+
+    def __init__(self, step=3600.0, secondary="moon", oblateness=False, j2_fraction=0.01):
+        self.step, self.secondary, self.oblateness, self.j2_fraction = step, secondary, oblateness, j2_fraction
+
+    def fly(self, model, inputs, sens=()):
+        """One coasting stage by :func:`workbench.multiconic.propagate`."""
+
+        from workbench import multiconic, propagation as P
+        from workbench.constants import mu_of
+
+        case = model.case
+        if sens or len(case.stages) != 1 or model.dynamics[0].structure.thrusting or case.events:
+            raise WorkbenchError("model.formulation: multiconic flies one coasting stage without events or partials")
+        names = [f.name for f in case.forces]
+        allowed = {"point-mass", "n-body", "oblate-earth"}
+        if set(names) - allowed or "n-body" not in names:
+            raise WorkbenchError(f"model.forces: multiconic is its own force model (point-mass, n-body with the "
+                                 f"secondary, oblate-earth for J2); the case has {', '.join(names)}")
+        nb = next(f for f in case.forces if f.name == "n-body")
+        xmass = float(nb.options.get("xmass", 1.0))
+        bodies = [(b, xmass * mu_of(b)) for b in nb.options["bodies"] if b != case.central_body]
+        if self.secondary not in dict(bodies):
+            raise WorkbenchError(f"model.formulation.secondary: {self.secondary!r} is not among the n-body term's "
+                                 f"bodies ({', '.join(b for b, _ in bodies)})")
+        j2 = None
+        if self.oblateness:
+            ob = next((f for f in case.forces if f.name == "oblate-earth"), None)
+            if ob is None:
+                raise WorkbenchError("model.formulation.oblateness: needs the oblate-earth force term (its J2 and "
+                                     "radius)")
+            from workbench.kernels.oblate_earth import AE, J2
+
+            j2 = (float(ob.options.get("j2", J2)), float(ob.options.get("radius", AE)))
+        dyn = P.CaseDynamics(case, model=model, inputs=inputs)
+        epoch = float(inputs.get("epoch", 0.0))
+        center = case.central_body
+
+        def ephemeris(body, t):
+            # the window opens a second early: the ephemeris' state() of a window starting a
+            # rounding error before a granule boundary finds no data (its first granule's
+            # index is rounded up)
+            s = model.ephemeris.state(body, center, [epoch + t - 1.0, epoch + t])[1].copy()
+            if case.dimensions == 2:
+                s[2] = s[5] = 0.0
+            return s
+
+        t, states = multiconic.propagate(dyn.mu, dyn.y0, dyn.duration, self.step, bodies, ephemeris,
+                                         secondary=self.secondary, j2=j2, j2_fraction=self.j2_fraction)
+        n = len(t) - 1
+        return P.as_flight(model, inputs, t, states, n, "ok", evaluations=0)
