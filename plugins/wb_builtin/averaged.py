@@ -49,6 +49,15 @@ class Averaged:
 
     emit_rates = Cowell.emit_rates
 
+    @staticmethod
+    def check_case(case) -> str | None:
+        """Why the averaged equations cannot fly ``case`` (None: they can)."""
+        if len(case.stages) != 1 or case.stages[0].steering != "none" or case.stages[0].thrust_input != "none":
+            return "averaged flies one coasting stage (steering: none, no thrust)"
+        if case.events:
+            return "averaged locates no events (the mean elements step over revolutions); remove events: or fly cowell"
+        return None
+
     def fly(self, model, inputs, sens=()):
         """One coasting stage by the averaged equations: a Flight of Cartesian records."""
         import numpy as np
@@ -60,11 +69,9 @@ class Averaged:
         if sens:
             raise WorkbenchError("model.formulation: averaged carries no sensitivity columns; level 1 uses finite "
                                  "differences")
-        if len(case.stages) != 1 or model.dynamics[0].structure.thrusting:
-            raise WorkbenchError("model.formulation: averaged flies one coasting stage (no thrust)")
-        if case.events:
-            raise WorkbenchError("model.formulation: averaged locates no events (the mean elements step over "
-                                 "revolutions); remove events: or fly cowell")
+        problem = self.check_case(case)
+        if problem or model.dynamics[0].structure.thrusting:
+            raise WorkbenchError(f"model.formulation: {problem or 'averaged flies one coasting stage (no thrust)'}")
         dyn = P.CaseDynamics(case, model=model, inputs=inputs)
         if self.start == "mean":
             t0, mean0, head = 0.0, np.array(EL.from_cartesian(*map(float, dyn.y0[:6]), dyn.mu)), None

@@ -109,7 +109,7 @@ class Encke:
     description = ("Encke with rectification (MAESTRO METH 2): the deviation from a two-body conic, "
                    "rectified where |xi|^2/|R_ref|^2 > rect (l. 3309-3335)")
     options = (
-        Option("rect", float, 1e-3, "1", low=1e-12, high=1.0,
+        Option("rect", float, 1e-3, low=1e-12, high=1.0,
                description="rectify where |xi|^2/|R_ref|^2 exceeds this (MAESTRO: 0.001, l. 3333)"),
     )
     cartesian = False

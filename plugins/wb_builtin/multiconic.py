@@ -23,13 +23,13 @@ class Multiconic:
     """Multiconic (METH 6): sums of conics in fixed steps (l. 5172-5264)."""
 
     description = ("multiconic (MAESTRO METH 6): central conics in fixed steps, the secondary's pull by the "
-                   "straight-line-back, conic-forward device, averaged third-body and J2 terms (l. 5172-5264)")
+                   "straight-line-back, conic-forward device, averaged third-body terms, J2 in sub-steps of the conic (l. 5172-5264)")
     options = (
         Option("step", float, 3600.0, "s", low=1.0, description="the fixed step, MAESTRO's compute interval DELT"),
         Option("secondary", str, "moon", description="the close body flown by its own conic (an n-body body)"),
         Option("oblateness", bool, False,
                description="the central body's J2 (the oblate-earth term's) in sub-steps of the central conic (KOBLE)"),
-        Option("j2_fraction", float, 0.01, "1", low=1e-4, high=1.0,
+        Option("j2_fraction", float, 0.01, low=1e-4, high=1.0,
                description="the J2 sub-step as a fraction of the local dynamical time sqrt(r^3/mu)"),
     )
     cartesian = True  # the generated right-hand side is Cowell's (unused by the flight: multiconic is its own model)
@@ -40,6 +40,26 @@ class Multiconic:
     def __init__(self, step=3600.0, secondary="moon", oblateness=False, j2_fraction=0.01):
         self.step, self.secondary, self.oblateness, self.j2_fraction = step, secondary, oblateness, j2_fraction
 
+    @staticmethod
+    def check_case(case, form=None) -> str | None:
+        """Why the multiconic method cannot fly ``case`` (None: it can)."""
+        st = case.stages
+        if len(st) != 1 or st[0].steering != "none" or st[0].thrust_input != "none" or case.events:
+            return "multiconic flies one coasting stage (steering: none, no thrust, no events)"
+        names = [f.name for f in case.forces]
+        if set(names) - {"point-mass", "n-body", "oblate-earth"} or "n-body" not in names:
+            return (f"multiconic is its own force model (point-mass, n-body with the secondary, oblate-earth for "
+                    f"J2); the case has {', '.join(names)}")
+        opts = dict(case.formulation.options) if form is None else {"secondary": form.secondary,
+                                                                    "oblateness": form.oblateness}
+        bodies = next(f for f in case.forces if f.name == "n-body").options["bodies"]
+        secondary = opts.get("secondary", "moon")
+        if secondary not in bodies or secondary == case.central_body:
+            return f"secondary {secondary!r} is not among the n-body term's bodies ({', '.join(bodies)})"
+        if opts.get("oblateness") and "oblate-earth" not in names:
+            return "oblateness needs the oblate-earth force term (its J2 and radius)"
+        return None
+
     def fly(self, model, inputs, sens=()):
         """One coasting stage by :func:`workbench.multiconic.propagate`."""
 
@@ -47,25 +67,15 @@ class Multiconic:
         from workbench.constants import mu_of
 
         case = model.case
-        if sens or len(case.stages) != 1 or model.dynamics[0].structure.thrusting or case.events:
-            raise WorkbenchError("model.formulation: multiconic flies one coasting stage without events or partials")
-        names = [f.name for f in case.forces]
-        allowed = {"point-mass", "n-body", "oblate-earth"}
-        if set(names) - allowed or "n-body" not in names:
-            raise WorkbenchError(f"model.forces: multiconic is its own force model (point-mass, n-body with the "
-                                 f"secondary, oblate-earth for J2); the case has {', '.join(names)}")
+        problem = self.check_case(case, self)
+        if problem or sens or model.dynamics[0].structure.thrusting:
+            raise WorkbenchError(f"model.formulation: {problem or 'multiconic flies one coasting stage, no partials'}")
         nb = next(f for f in case.forces if f.name == "n-body")
         xmass = float(nb.options.get("xmass", 1.0))
         bodies = [(b, xmass * mu_of(b)) for b in nb.options["bodies"] if b != case.central_body]
-        if self.secondary not in dict(bodies):
-            raise WorkbenchError(f"model.formulation.secondary: {self.secondary!r} is not among the n-body term's "
-                                 f"bodies ({', '.join(b for b, _ in bodies)})")
         j2 = None
         if self.oblateness:
-            ob = next((f for f in case.forces if f.name == "oblate-earth"), None)
-            if ob is None:
-                raise WorkbenchError("model.formulation.oblateness: needs the oblate-earth force term (its J2 and "
-                                     "radius)")
+            ob = next(f for f in case.forces if f.name == "oblate-earth")
             from workbench.kernels.oblate_earth import AE, J2
 
             j2 = (float(ob.options.get("j2", J2)), float(ob.options.get("radius", AE)))

@@ -215,14 +215,16 @@ def test_bad_formulation_options_are_located(form, key, text):
 
 
 def test_averaged_refuses_events_and_partials():
-    """Averaging steps over revolutions: a case with events, or a flight asked for
-    sensitivity columns, gets a message naming model.formulation."""
+    """Averaging steps over revolutions: a case with events gets a located message at its
+    formulation block; a flight asked for sensitivity columns one naming model.formulation."""
     from workbench.engine.flight import FlightModel
 
-    src = J2.replace("ATOL", "1.0e-9") + "events:\n  - {quantity: r, equals: 7000 km, action: end-flight}\n"
-    case = loads_case(src, "ev.yaml")
-    with pytest.raises(WorkbenchError, match="model.formulation: averaged locates no events"):
-        FlightModel(case).fly(dict(case.inputs))
+    src = J2.replace("ATOL", "1.0e-9")
+    with pytest.raises(CaseError, match=r"^ev.yaml:11: model.formulation: averaged locates no events"):
+        loads_case(src + "events:\n  - {quantity: r, equals: 7000 km, action: end-flight}\n", "ev.yaml")
+    case = loads_case(src, "j2.yaml")
+    with pytest.raises(WorkbenchError, match="model.formulation: averaged carries no sensitivity columns"):
+        FlightModel(case).fly(dict(case.inputs), sens=("stage[1].duration",))
 
 
 def test_workbench_run_flies_a_formulation_case(tmp_path):
@@ -279,11 +281,17 @@ def test_multiconic_j2_correction_matters(translunar_cowell):
     assert np.linalg.norm(mc.final_y[:3] - translunar_cowell.final_y[:3]) > 1e6
 
 
-def test_multiconic_refuses_a_force_model_it_does_not_fly():
-    """Multiconic is its own force model: a case with other terms gets a message naming them."""
-    from workbench.engine.flight import FlightModel
-
-    text = _multiconic_text().replace("      bodies: [moon, sun]\n", "      bodies: [moon, sun]\n    - use: solar-pressure\n")
-    case = loads_case(text, "mc.yaml")
-    with pytest.raises(WorkbenchError, match="multiconic is its own force model"):
-        FlightModel(case).fly(dict(case.inputs))
+@pytest.mark.parametrize("old, new, message", [
+    ("      bodies: [moon, sun]\n", "      bodies: [moon, sun]\n    - use: solar-pressure\n",
+     "multiconic is its own force model (point-mass, n-body with the secondary, oblate-earth for J2); the case "
+     "has point-mass, oblate-earth, n-body, solar-pressure"),
+    ("bodies: [moon, sun]", "bodies: [sun]", "secondary 'moon' is not among the n-body term's bodies (sun)"),
+])
+def test_multiconic_refuses_a_case_it_does_not_fly(old, new, message):
+    """Multiconic is its own force model: a case with other terms, or a secondary the n-body
+    term does not list, gets a located message at the formulation block."""
+    text = _multiconic_text().replace(old, new)
+    with pytest.raises(CaseError) as err:
+        loads_case(text, "mc.yaml")
+    line = 1 + text[:text.index("  formulation:")].count("\n")
+    assert str(err.value).startswith(f"mc.yaml:{line}: model.formulation: ") and message in str(err.value)

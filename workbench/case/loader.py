@@ -492,6 +492,12 @@ def _case(data, marks, file, registry) -> Case:
                 initial=InitialSpec(initial_form, departure_body),
                 vehicle=VehicleSpec(electric, mach_tables), ephemeris=ephemeris,
                 sections=MappingProxyType({k: MappingProxyType(v) for k, v in extra.items()}))
+    # a formulation that flies only some cases says why it cannot fly this one (averaging
+    # and multiconic: one coasting stage, their own force model), located at its block
+    check = getattr(registry.get("formulations", formulation.name), "check_case", None)
+    problem = check(case) if check is not None else None
+    if problem:
+        ctx.fail(model, "formulation", "model.formulation", problem)
     return _with_mode(ctx, data, case, registry)
 
 
