@@ -25,7 +25,7 @@ import numpy as np
 
 from workbench.kernels import propagators as K
 from workbench.kernels.jit import njit
-from workbench.kernels.layout import IC, IM, IMD, IR, IV, NY, P_MU
+from workbench.kernels.layout import D_MODE, IC, IM, IMD, IR, IV, NY, P_MU
 from workbench.options import Option
 from workbench.plugin import kernel
 
@@ -116,13 +116,22 @@ class ElementSets:
 
     # the engine's hooks of a non-Cartesian formulation (workbench.engine.flight)
     def enter(self, t, y, p, d) -> None:
+        """At a segment start: the elements of the Cartesian state (d[D_MODE] = 1 marks them)."""
         mu, s = float(p[P_MU]), tuple(map(float, y[IR:IV + 3]))
         y[:6] = K.u_set_from_cartesian(mu, *s) if self._code == 0 else K.true_set_from_cartesian(mu, *s)
+        d[D_MODE] = 1
 
     def leave(self, t, y, p, d) -> None:
+        if not d[D_MODE]:
+            return
         row = np.ascontiguousarray(y[:NY]).reshape(1, NY).copy()
         _to_cartesian_rows(self._code, row, np.array([float(p[P_MU])]))
         y[:NY] = row[0]
+        d[D_MODE] = 0
 
     def records_to_cartesian(self, t, Y, D, mu) -> None:
-        _to_cartesian_rows(self._code, Y, np.ascontiguousarray(mu, dtype=float))
+        """The records that hold elements (d[D_MODE] = 1) as Cartesian states, in place."""
+        rows = np.flatnonzero(D[:, D_MODE] == 1)
+        sub = np.ascontiguousarray(Y[rows])
+        _to_cartesian_rows(self._code, sub, np.ascontiguousarray(mu[rows], dtype=float))
+        Y[rows] = sub

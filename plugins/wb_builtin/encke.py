@@ -83,6 +83,8 @@ def _records_to_cartesian(t, Y, mu):
     out = np.empty(NY)
     for r in range(t.shape[0]):
         ye = Y[r]
+        if ye[REF + 1] == 0.0 and ye[REF + 2] == 0.0 and ye[REF + 3] == 0.0:
+            continue  # no reference: a Cartesian record (a lift-off)
         ref = conic.kepler(mu[r], ye[REF + 1], ye[REF + 2], ye[REF + 3], ye[REF + 4], ye[REF + 5], ye[REF + 6],
                            t[r] - ye[REF])
         for i in range(6):

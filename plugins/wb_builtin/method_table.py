@@ -43,12 +43,14 @@ METHODS = ("cowell", "encke", "elements")  # row codes 0, 1, 2
 COWELL, ENCKE, ELEMENTS = 0, 1, 2
 
 # the parameter block at o: rect, n rows, the n - 1 switch times, the n row codes
-#   p[o] = rect, p[o + 1] = n, p[o + 2 + k] = end of row k (k < n - 1), p[o + 1 + n + k] = code of row k
+#   p[o] = rect, p[o + 1] = n, p[o + 2 + k] = end of row k (k < n - 1), p[o + 1 + n + k] = code of row k;
+#   d[D_MODE] = the current row + 1 (0: the state is Cartesian, outside a segment)
 
 
 @njit(cache=True)
 def _code(p, o, d):
-    return int(p[o + 1 + int(p[o + 1]) + d[D_MODE]])
+    """The current row's method (d[D_MODE] is the row + 1; 0 outside a segment)."""
+    return int(p[o + 1 + int(p[o + 1]) + d[D_MODE] - 1])
 
 
 @kernel
@@ -80,7 +82,7 @@ def rates(ye, y, ax, ay, az, p, o, d, dy):
 @njit(cache=True)
 def _switch_value(t, p, o, d):
     """t - the current row's end (-1 on the last row: no switch left)."""
-    k = d[D_MODE]
+    k = d[D_MODE] - 1
     if k >= int(p[o + 1]) - 1:
         return -1.0
     return t - p[o + 2 + k]
@@ -130,7 +132,9 @@ def reset(t, ye, y, p, o, d):
 def _rows_to_cartesian(t, Y, D, mu, p_codes):
     y = np.empty(NY)
     for r in range(Y.shape[0]):
-        c = p_codes[D[r, D_MODE]]
+        if D[r, D_MODE] == 0:  # a Cartesian record (a lift-off)
+            continue
+        c = p_codes[D[r, D_MODE] - 1]
         if c == COWELL:
             continue
         if c == ENCKE:
@@ -222,13 +226,14 @@ class MethodTable:
 
     def groups_for(self, d):
         """The error test's groups of the current row (None: the structure's)."""
-        return ES.ElementSets.error_groups if self.codes[int(d[D_MODE])] == ELEMENTS else None
+        k = int(d[D_MODE]) - 1
+        return ES.ElementSets.error_groups if k >= 0 and self.codes[k] == ELEMENTS else None
 
     # the engine's hooks of a non-Cartesian formulation (workbench.engine.flight)
     def enter(self, t, y, p, d) -> None:
         """At a segment start: the row of time t, its variables from the Cartesian state."""
         k = int(np.searchsorted(np.array(self.ends), t, side="right"))
-        d[D_MODE] = k
+        d[D_MODE] = k + 1
         out = np.empty(NY)
         _from_cartesian(int(self.codes[k]), float(t), np.ascontiguousarray(y[:NY]), float(p[P_MU]), out)
         y[:NY] = out
@@ -238,6 +243,7 @@ class MethodTable:
         _rows_to_cartesian(np.array([float(t)]), row, d.reshape(1, -1).copy(), np.array([float(p[P_MU])]),
                            self.codes)
         y[:NY] = row[0]
+        d[D_MODE] = 0
 
     def records_to_cartesian(self, t, Y, D, mu) -> None:
         _rows_to_cartesian(np.ascontiguousarray(t), Y, np.ascontiguousarray(D), np.ascontiguousarray(mu, dtype=float),

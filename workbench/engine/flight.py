@@ -743,9 +743,9 @@ class FlightModel:
             g = hook(d)
             if g is None:
                 return None
-        elif getattr(form, "cartesian", True) or not d[L.D_MODE]:
+        elif getattr(form, "cartesian", True) or not d[L.D_MODE] or not hasattr(form, "element_error_groups"):
             return None
-        else:
+        else:  # the orbit elements' element mode
             g = form.element_error_groups
         return np.array([a for a, _ in g], dtype=np.int64), np.array([b for _, b in g], dtype=np.int64)
 
