@@ -62,6 +62,7 @@ class Multiconic:
 
     def fly(self, model, inputs, sens=()):
         """One coasting stage by :func:`workbench.multiconic.propagate`."""
+        import numpy as np
 
         from workbench import multiconic, propagation as P
         from workbench.constants import mu_of
@@ -84,10 +85,7 @@ class Multiconic:
         center = case.central_body
 
         def ephemeris(body, t):
-            # the window opens a second early: the ephemeris' state() of a window starting a
-            # rounding error before a granule boundary finds no data (its first granule's
-            # index is rounded up)
-            s = model.ephemeris.state(body, center, [epoch + t - 1.0, epoch + t])[1].copy()
+            s = np.array(model.ephemeris.state(body, center, epoch + t), dtype=float)
             if case.dimensions == 2:
                 s[2] = s[5] = 0.0
             return s
