@@ -7,17 +7,26 @@ Prints, measured in this run, the median wall time of a fresh process for each o
 * opening the TUI on ``cases/`` until its first screen is drawn, headless (target 0.3 s);
 * ``workbench run`` of NBODY Example 1's start problem, everything included (target 0.5 s);
 
-and next to each the time of ``python -c pass`` and of ``import numba``, so the figures
-read as ratios on this machine: what the interpreter itself costs, and what loading
-numba alone would cost if a command pulled it in. Usage: python benchmarks/bench_startup.py [repeats]
+and next to each the time of ``python -c pass``, ``import numpy`` and ``import numba``, so
+the figures read as ratios on this machine: what the interpreter itself costs, the floor
+of any command that reads a case (numpy), and what loading numba alone would cost if a
+command pulled it in. Besides the wall time, the CPU time (user + system) of each process
+is given: on a machine shared with other work it varies much less than the wall time.
+
+"Warm" means: kernels compiled and cached, files in the page cache, and Python's bytecode
+cached. The bytecode goes to a temporary folder (PYTHONPYCACHEPREFIX), also where the
+environment sets PYTHONDONTWRITEBYTECODE, because an installed package has its bytecode
+compiled at installation. Usage: python benchmarks/bench_startup.py [repeats]
 """
 
 from __future__ import annotations
 
 import os
+import resource
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -35,6 +44,7 @@ asyncio.run(main())
 
 COMMANDS = {
     "python -c pass": [sys.executable, "-c", "pass"],
+    "import numpy": [sys.executable, "-c", "import numpy"],
     "import numba": [sys.executable, "-c", "import numba"],
     "workbench --help": [sys.executable, "-m", "workbench", "--help"],
     "workbench validate EXAMPLE1": [sys.executable, "-m", "workbench", "validate", str(EXAMPLE1)],
@@ -47,27 +57,40 @@ TARGETS = {"workbench --help": 0.3, "workbench validate EXAMPLE1": 0.3, "workben
            "workbench quantities": 0.3, "TUI first screen": 0.3, "workbench run EXAMPLE1": 0.5}
 
 
-def wall(cmd) -> float:
+ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+ENV.update(COLUMNS="120", PYTHONPYCACHEPREFIX=str(Path(tempfile.gettempdir()) / "workbench-bench-pycache"))
+
+
+def wall(cmd) -> tuple[float, float]:
+    """(wall time, CPU time) of one fresh process, in seconds."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t = time.perf_counter()
-    subprocess.run(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True,
-                   env=dict(os.environ, COLUMNS="120"))
-    return time.perf_counter() - t
+    subprocess.run(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True, env=ENV)
+    elapsed = time.perf_counter() - t
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return elapsed, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 def main(repeats: int = 5) -> None:
     for cmd in COMMANDS.values():  # warm: compile and cache everything once
         wall(cmd)
     times = {name: [] for name in COMMANDS}
+    cpu = {name: [] for name in COMMANDS}
     for _ in range(repeats):  # interleaved, so every command sees the same machine load
         for name, cmd in COMMANDS.items():
-            times[name].append(wall(cmd))
+            w, c = wall(cmd)
+            times[name].append(w)
+            cpu[name].append(c)
     base = statistics.median(times["python -c pass"])
-    print(f"{'command':32s} {'median s':>9s} {'x python':>9s} {'target s':>9s}")
+    numpy = statistics.median(times["import numpy"])
+    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; medians of {repeats}")
+    print(f"{'command':30s} {'wall s':>7s} {'cpu s':>7s} {'x python':>9s} {'x numpy':>8s} {'target s':>9s}")
     for name, ts in times.items():
         med = statistics.median(ts)
         target = TARGETS.get(name)
         mark = "" if target is None else ("  ok" if med <= target else "  over")
-        print(f"{name:32s} {med:9.3f} {med / base:9.1f} {target if target else '':>9}{mark}")
+        print(f"{name:30s} {med:7.3f} {statistics.median(cpu[name]):7.3f} {med / base:9.1f} {med / numpy:8.2f} "
+              f"{target if target else '':>9}{mark}")
 
 
 if __name__ == "__main__":

@@ -18,12 +18,6 @@ import signal
 import sys
 from pathlib import Path
 
-from rich.console import Console
-from rich.markup import escape
-from rich.live import Live
-from rich.table import Table
-from rich.text import Text
-
 # the quantity catalogue, the report formats and the runners load their plugins and
 # numba kernels: imported where a command needs them, so `--help` starts at once
 from . import __version__, plotcmd
@@ -31,9 +25,39 @@ from .errors import WorkbenchError
 from .outfiles import check_writable, write_with_fallback
 from .registry import KINDS, default_registry
 
-# markup off: case names, titles ("[level1]") and loader messages ("[kg s/m]") are text
-out = Console(highlight=False, soft_wrap=True, markup=False)
-err = Console(stderr=True, highlight=False, soft_wrap=True, markup=False)
+
+
+class Stream:
+    """Standard output or error for the commands. Plain text is written as it is; Rich
+    loads only for what needs it (markup, tables, the live table, the terminal's width),
+    so that ``validate`` and ``run --quiet`` do not pay for importing it. Markup is off
+    unless asked for: case names, titles ("[level1]") and loader messages ("[kg s/m]")
+    are text."""
+
+    def __init__(self, stderr: bool = False):
+        self._stderr = stderr
+        self._console = None
+
+    @property
+    def console(self):
+        if self._console is None:
+            from rich.console import Console
+
+            self._console = Console(stderr=self._stderr, highlight=False, soft_wrap=True, markup=False)
+        return self._console
+
+    def print(self, *objects, end: str = "\n", markup: bool = False, highlight: bool = False, **kwargs) -> None:
+        if not markup and not highlight and not kwargs and all(isinstance(o, str) for o in objects):
+            (sys.stderr if self._stderr else sys.stdout).write(" ".join(objects) + end)
+            return
+        self.console.print(*objects, end=end, markup=markup, highlight=highlight, **kwargs)
+
+    def __getattr__(self, name):  # width, is_terminal, ...: the Rich console's
+        return getattr(self.console, name)
+
+
+out = Stream()
+err = Stream(stderr=True)
 
 
 def error(message) -> None:
@@ -132,6 +156,8 @@ def cmd_export_nbody(args) -> int:
 
 
 def cmd_plugins(args) -> int:
+    from rich.markup import escape
+
     from .case.schema import Section
 
     reg = default_registry()
@@ -168,6 +194,9 @@ def cmd_plugins(args) -> int:
 def cmd_quantities(args) -> int:
     """The catalogue as a table: names, kinds and units whole (never cut), the NBODY
     location and the description wrapped to the terminal's width."""
+    from rich.table import Table
+    from rich.text import Text
+
     from . import quantities as Q
 
     shown = [q for q in Q.all_quantities() if not args.kind or q.kind == args.kind]
@@ -219,12 +248,15 @@ def cmd_ephemeris(args) -> int:
     return 0
 
 
-def _summary_table(first, width: int) -> Table | None:
+def _summary_table(first, width: int):
     """The live one-line-summary table: headers wrapped at spaces (``name`` over
     ``[unit]``), every column at least as wide as the first record's cell, numbers never
     wrapped; a later, wider number that does not fit is cut with an ellipsis (marked).
     None when even the first record does not fit ``width`` columns: the records are then
     printed as plain lines, which the terminal wraps, so no number is cut."""
+    from rich.table import Table
+    from rich.text import Text
+
     from . import report
 
     headers = [_header_lines(h) for h in report.summary_header(first)]
@@ -391,12 +423,16 @@ def _run_case(case, args, json_path, csv_path) -> int:
         if table is None:
             table = _summary_table(rec, out.width) if out.is_terminal and not points_mode else None
             if table is not None:
+                from rich.live import Live
+
                 live = Live(table, console=out, refresh_per_second=8, transient=False)
                 live.start()
             else:
                 table = False
                 out.print("  ".join(report.summary_header(rec)), markup=False)
         if live is not None:
+            from rich.text import Text
+
             table.add_row(*map(Text, report.summary_row(rec)))
         else:
             out.print("  ".join(report.summary_row(rec)))

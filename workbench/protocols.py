@@ -7,9 +7,10 @@ as keyword arguments.
 
 from __future__ import annotations
 
-from typing import Callable, ClassVar, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Callable, ClassVar, Protocol, runtime_checkable
 
-import numpy as np
+if TYPE_CHECKING:  # annotations only: numpy loads with the first flight, not with the plugin list
+    import numpy as np
 
 from .options import Option
 

@@ -23,7 +23,6 @@ from __future__ import annotations
 import re
 import warnings
 from dataclasses import dataclass
-from importlib.metadata import entry_points
 from typing import Callable
 
 
@@ -147,6 +146,8 @@ def register_state(decl) -> Quantity:
 def load_providers() -> None:
     """Register the quantities of every ``workbench.quantities`` entry point; a broken
     provider warns and is skipped."""
+    from .registry import entry_points
+
     for ep in entry_points(group="workbench.quantities"):
         try:
             decls = ep.load()

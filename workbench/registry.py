@@ -8,7 +8,9 @@ Built-in plugins are registered exactly as a third-party package registers its o
     my-rk = "my_package.integrators:MyRK"
 
 Listing names reads only the entry-point metadata; a plugin is imported when it is used
-or described. A plugin that breaks is refused with its name and the reason, never a
+or described. The metadata of every installed distribution is scanned once and kept in
+the workbench's cache folder (:func:`entry_points`), so a command that flies nothing does
+not pay for reading it, nor for importing :mod:`importlib.metadata`. A plugin that breaks is refused with its name and the reason, never a
 traceback, and skipped where plugins are listed (:meth:`Registry.problems` lists them):
 
 * it fails to import (whatever it raises, ``SystemExit`` included);
@@ -23,9 +25,13 @@ traceback, and skipped where plugins are listed (:meth:`Registry.problems` lists
 
 from __future__ import annotations
 
+import json
+import os
+import re
 import sys
 import warnings
-from importlib.metadata import entry_points
+from importlib import import_module
+from pathlib import Path
 
 from .errors import PluginError
 
@@ -47,6 +53,106 @@ KINDS = {
     "exporters": "writers of results in other formats (output.export in a case)",
     "sections": "case sections declared by plugins (workbench.plugin.Section), beside an analysis mode's own",
 }
+
+
+def cache_root() -> Path:
+    """The workbench's cache folder: $WORKBENCH_CACHE_DIR, else the user's cache folder."""
+    env = os.environ.get("WORKBENCH_CACHE_DIR")
+    if env:
+        return Path(env)
+    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "workbench"
+
+
+class CachedEntryPoint:
+    """An entry point read back from the cache: what :class:`importlib.metadata.EntryPoint`
+    offers the registry (``name``, ``value``, ``group``, ``module``, ``dist.name``, ``load()``)."""
+
+    _VALUE = re.compile(r"(?P<module>[\w.]+)\s*(:\s*(?P<attr>[\w.]+)\s*)?")
+
+    class _Dist:
+        def __init__(self, name):
+            self.name = name
+
+    def __init__(self, name: str, value: str, group: str, dist: str | None):
+        self.name, self.value, self.group = name, value, group
+        self.dist = self._Dist(dist) if dist else None
+
+    @property
+    def module(self) -> str:
+        return self._VALUE.match(self.value).group("module")
+
+    def load(self):
+        match = self._VALUE.match(self.value)
+        obj = import_module(match.group("module"))
+        for attr in filter(None, (match.group("attr") or "").split(".")):
+            obj = getattr(obj, attr)
+        return obj
+
+
+def _path_mtimes() -> list:
+    """What the installed distributions depend on: the modification time of each folder on
+    sys.path (installing or removing a package, editable ones included, adds or removes a
+    ``.dist-info`` folder there)."""
+    out = []
+    for entry in sys.path:
+        try:
+            out.append(os.stat(entry or ".").st_mtime_ns)
+        except OSError:
+            out.append(None)
+    return out
+
+
+def _scan_metadata() -> dict[str, list]:
+    """{group: [[name, value, distribution], ...]} of the ``workbench.*`` groups, from the
+    metadata of every installed distribution (the first of a name wins, as in importlib)."""
+    from importlib.metadata import entry_points as metadata_entry_points
+
+    groups = metadata_entry_points()
+    # Python 3.11 returns SelectableGroups (a dict of groups), 3.12 one EntryPoints
+    eps = [ep for grp in dict.values(groups) for ep in grp] if isinstance(groups, dict) else list(groups)
+    out: dict[str, list] = {}
+    for ep in eps:
+        if ep.group.startswith("workbench."):
+            dist = getattr(ep, "dist", None)
+            out.setdefault(ep.group, []).append([ep.name, ep.value, dist.name if dist is not None else None])
+    return out
+
+
+_scanned: dict[str, list] | None = None
+
+
+def _all_entry_points() -> dict[str, list]:
+    """The scan of :func:`_scan_metadata`, from a cache file while the folders on sys.path are
+    unchanged (one file per interpreter and sys.path, so that ``python -m`` and a script do not
+    overwrite each other's)."""
+    global _scanned
+    if _scanned is None:
+        import hashlib
+
+        where = json.dumps([sys.executable, sys.version, sys.path])
+        path = cache_root() / f"entry_points-{hashlib.sha1(where.encode()).hexdigest()[:16]}.json"
+        mtimes = _path_mtimes()
+        try:
+            cached = json.loads(path.read_text())
+            if cached["where"] == where and cached["mtimes"] == mtimes:
+                _scanned = cached["groups"]
+        except (OSError, ValueError, KeyError, TypeError):
+            pass
+        if _scanned is None:
+            _scanned = _scan_metadata()
+            try:  # a cache that cannot be written costs only the next start-up's scan
+                path.parent.mkdir(parents=True, exist_ok=True)
+                tmp = path.with_name(f"{path.name}.{os.getpid()}.tmp")
+                tmp.write_text(json.dumps({"where": where, "mtimes": mtimes, "groups": _scanned}))
+                os.replace(tmp, path)
+            except OSError:
+                pass
+    return _scanned
+
+
+def entry_points(group: str) -> list:
+    """The installed entry points of one group (``workbench.forces``, ...), imports nothing."""
+    return [CachedEntryPoint(name, value, group, dist) for name, value, dist in _all_entry_points().get(group, ())]
 
 
 def api_problem(obj, module=None) -> str:

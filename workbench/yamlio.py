@@ -34,14 +34,30 @@ def _line(mark) -> int | None:
     return mark.line + 1 if mark is not None else None
 
 
-class _MarkedLoader(yaml.SafeLoader):
-    """SafeLoader that records the line of every mapping key and sequence item, and
-    refuses deep nesting and alias expansion beyond the limits while composing."""
+class _Marking:
+    """Records the line of every mapping key and sequence item (the constructors below)."""
 
     def __init__(self, stream):
         super().__init__(stream)
         self._marks = []
         self._objects = []
+
+    def construct_object(self, node, deep=False):
+        try:
+            return super().construct_object(node, deep)
+        except (CaseError, yaml.YAMLError):
+            raise
+        except (ValueError, OverflowError, TypeError, RecursionError) as exc:
+            # a scalar the YAML types cannot hold (e.g. a date like 2024-02-30)
+            raise CaseError(f"cannot read the value {_brief(node)}: {exc}", line=_line(node.start_mark)) from None
+
+
+class _MarkedLoader(_Marking, yaml.SafeLoader):
+    """SafeLoader that records the line of every mapping key and sequence item, and
+    refuses deep nesting and alias expansion beyond the limits while composing."""
+
+    def __init__(self, stream):
+        super().__init__(stream)
         self._depth = 0
         self._expanded = 0  # nodes composed so far, aliases counted by what they expand to
         self._sizes: dict[int, int] = {}  # id(node) -> expanded size of the node's subtree
@@ -76,14 +92,13 @@ class _MarkedLoader(yaml.SafeLoader):
         self._sizes[id(node)] = self._expanded - start
         return node
 
-    def construct_object(self, node, deep=False):
-        try:
-            return super().construct_object(node, deep)
-        except (CaseError, yaml.YAMLError):
-            raise
-        except (ValueError, OverflowError, TypeError, RecursionError) as exc:
-            # a scalar the YAML types cannot hold (e.g. a date like 2024-02-30)
-            raise CaseError(f"cannot read the value {_brief(node)}: {exc}", line=_line(node.start_mark)) from None
+
+# libyaml's parser (PyYAML built with it), with the same constructors: about ten times
+# faster than the pure-Python composer, which matters where many files are read (the
+# TUI's case browser) and at every keystroke of the form. It cannot check the limits while
+# composing, so it reads only texts that cannot reach them (see _fast_enough), and any error
+# is read again by _MarkedLoader, whose message and line are the ones reported.
+_FastLoader = type("_FastLoader", (_Marking, yaml.CSafeLoader), {}) if hasattr(yaml, "CSafeLoader") else None
 
 
 def _brief(node) -> str:
@@ -132,9 +147,29 @@ def _construct_int(loader, node):
     return yaml.SafeLoader.construct_yaml_int(loader, node)
 
 
-_MarkedLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
-_MarkedLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _construct_sequence)
-_MarkedLoader.add_constructor("tag:yaml.org,2002:int", _construct_int)
+for _loader in filter(None, (_MarkedLoader, _FastLoader)):
+    _loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+    _loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _construct_sequence)
+    _loader.add_constructor("tag:yaml.org,2002:int", _construct_int)
+
+
+def _fast_enough(text: str) -> bool:
+    """Whether ``text`` cannot reach the limits, so that libyaml may read it: no anchors or
+    aliases (``&``, ``*``), fewer characters than MAX_EXPANDED_NODES (a node takes at least
+    one), and a bound on the nesting under MAX_DEPTH. A level of nesting is opened by a
+    bracket, by an indicator (``-``, ``?``, ``:``) or by a deeper indentation, so the
+    brackets of the whole text plus, on the worst line, its indentation and indicators bound
+    the depth from above."""
+    if _FastLoader is None or len(text) >= MAX_EXPANDED_NODES or "&" in text or "*" in text:
+        return False
+    brackets = text.count("[") + text.count("{")
+    if brackets >= MAX_DEPTH:
+        return False
+    worst = 0
+    for line in text.splitlines():
+        body = line.lstrip(" ")
+        worst = max(worst, len(line) - len(body) + body.count("-") + body.count(":") + body.count("?"))
+    return worst + brackets + 2 < MAX_DEPTH
 
 
 class Marks:
@@ -168,6 +203,15 @@ def _reader_error(exc: yaml.reader.ReaderError, text: str) -> CaseError:
 
 def load(text: str, file: str | None = None):
     """Parse YAML text; returns (data, marks). Every malformed text becomes a CaseError."""
+    if _fast_enough(text):
+        loader = _FastLoader(text)
+        try:
+            data = loader.get_single_data()
+            return data, Marks(loader._marks, loader._objects)
+        except Exception:  # noqa: BLE001 - read again below, for the message and the line
+            pass
+        finally:
+            loader.dispose()
     loader = None
     try:
         loader = _MarkedLoader(text)  # the reader checks every character here

@@ -115,6 +115,33 @@ def test_an_alias_bomb_is_refused_in_bounded_memory():
     assert peak < 20e6  # bytes; the expansion would need tens of GB
 
 
+CASES = sorted(START.parents[1].rglob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", CASES, ids=lambda p: p.name)
+def test_libyaml_reads_what_the_marked_composer_reads(path, monkeypatch):
+    """The fast path (libyaml's parser, PyYAML's C extension) gives the same data and the
+    same line of every key as the pure-Python composer that checks the limits."""
+    from workbench import yamlio
+
+    text = path.read_text()
+    fast = yamlio.load(text)
+    monkeypatch.setattr(yamlio, "_FastLoader", None)
+    slow = yamlio.load(text)
+    assert fast[0] == slow[0]
+    assert sorted(fast[1]._lines.values()) == sorted(slow[1]._lines.values())
+
+
+def test_texts_that_could_reach_the_limits_take_the_checking_composer():
+    from workbench.yamlio import _fast_enough
+
+    assert _fast_enough(START.read_text())
+    assert not _fast_enough(BOMB)  # aliases
+    assert not _fast_enough("schema: 1\nname: " + "[" * 1000 + "]" * 1000 + "\n")  # brackets
+    assert not _fast_enough("".join(" " * i + "- \n" for i in range(MAX_DEPTH)))  # indentation
+    assert not _fast_enough("x: " + "- " * MAX_DEPTH + "1\n")  # compact sequences on one line
+
+
 def test_small_aliases_still_work():
     text = start_text("  tolerance: 1.0e-4", "  tolerance: &tol 1.0e-4\n  erstar: *tol")
     case = loads_case(text, "x.yaml")

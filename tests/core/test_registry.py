@@ -52,3 +52,31 @@ def test_options_validate_as_declared():
     with pytest.raises(ValueError):
         validate(opts, {"erefs": 1}, where)
     assert errors[-1] == ("erefs", "unknown option 'erefs' (options: eref, method)")
+
+
+def test_the_entry_point_scan_is_cached_until_a_folder_on_sys_path_changes(tmp_path, monkeypatch):
+    """The metadata of the installed distributions is read once; the cache file stands in
+    for it until installing or removing a package changes a folder on sys.path."""
+    import json
+    import os
+
+    import workbench.registry as R
+
+    site = tmp_path / "site"
+    site.mkdir()
+    monkeypatch.setattr(sys, "path", [*sys.path, str(site)])
+    monkeypatch.setenv("WORKBENCH_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setattr(R, "_scanned", None)
+    real = [ep.value for ep in R.entry_points("workbench.forces")]
+    assert "wb_builtin.forces.point_mass:PointMass" in real
+    [cache] = (tmp_path / "cache").glob("entry_points-*.json")
+    data = json.loads(cache.read_text())
+    data["groups"]["workbench.forces"] = [["marker", "marker_module:Marker", "marker-dist"]]
+    cache.write_text(json.dumps(data))
+    monkeypatch.setattr(R, "_scanned", None)
+    [marker] = R.entry_points("workbench.forces")  # read from the file, not from the metadata
+    assert (marker.name, marker.module, marker.dist.name) == ("marker", "marker_module", "marker-dist")
+    stat = site.stat()
+    os.utime(site, ns=(stat.st_atime_ns, stat.st_mtime_ns + 10**9))  # as an installation would
+    monkeypatch.setattr(R, "_scanned", None)
+    assert [ep.value for ep in R.entry_points("workbench.forces")] == real

@@ -34,7 +34,6 @@ from __future__ import annotations
 
 import hashlib
 import importlib
-import importlib.util
 import inspect
 import os
 import sys
@@ -70,12 +69,11 @@ WORK = 553
 
 
 def cache_dir() -> Path:
-    """Where generated modules live: $WORKBENCH_CACHE_DIR, else the user's cache folder."""
-    env = os.environ.get("WORKBENCH_CACHE_DIR")
-    if env:
-        return Path(env) / "dynamics"
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "workbench" / "dynamics"
+    """Where generated modules live: ``dynamics`` in the workbench's cache folder
+    ($WORKBENCH_CACHE_DIR, else the user's cache folder)."""
+    from ..registry import cache_root
+
+    return cache_root() / "dynamics"
 
 
 class _Refs:
@@ -775,12 +773,4 @@ def _import(source: str, files):
         with os.fdopen(fd, "w") as fh:
             fh.write(source)
         os.replace(tmp, path)
-    spec = importlib.util.spec_from_file_location(name, path)
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[name] = mod
-    try:
-        spec.loader.exec_module(mod)
-    except BaseException:
-        del sys.modules[name]
-        raise
-    return mod
+    return jit.module_from_file(name, path)

@@ -51,7 +51,53 @@ class Deferred:
         return f"<deferred kernel {self.__module__}.{self.__qualname__}>"
 
 
+def module_from_file(name: str, path):
+    """Import the module file ``path`` as ``name`` (in sys.modules; not left there if it fails)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    try:
+        spec.loader.exec_module(module)
+    except BaseException:
+        del sys.modules[name]
+        raise
+    return module
+
+
+def preload_blas() -> None:
+    """Load scipy's ``cython_blas`` and ``cython_lapack`` extension modules by themselves,
+    before numba is imported.
+
+    Importing numba imports ``numba.np.arraymath``, which checks that BLAS is there with
+    ``import scipy.linalg.cython_blas``; through ``scipy/linalg/__init__.py`` that costs
+    the whole of ``scipy.linalg`` (about as much as numba itself, 0.15-0.3 s), of which numba
+    then uses only these two modules (their function pointers). A submodule already in
+    ``sys.modules`` is imported without its parent package, so numba finds them and
+    ``scipy.linalg`` loads only when a solver asks for it (its ``__init__`` then binds the
+    same modules). Anything unexpected (another scipy layout, no scipy) leaves the ordinary
+    import to numba."""
+    import importlib.util
+    import os
+
+    if "numba" in sys.modules or "scipy.linalg" in sys.modules:
+        return
+    try:
+        spec = importlib.util.find_spec("scipy")
+        folder = os.path.join(spec.submodule_search_locations[0], "linalg")
+        for name in ("cython_blas", "cython_lapack"):
+            full = f"scipy.linalg.{name}"
+            if full in sys.modules:
+                continue
+            files = [f for f in os.listdir(folder) if f.startswith(name + ".") and f.endswith((".so", ".pyd"))]
+            module_from_file(full, os.path.join(folder, files[0]))
+    except Exception:  # noqa: BLE001 - only a start-up saving: numba imports scipy.linalg itself
+        return
+
+
 def _real_njit():
+    preload_blas()
     from numba import njit
 
     return njit

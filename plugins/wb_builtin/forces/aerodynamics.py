@@ -30,8 +30,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from workbench.plugin import ForceKernels, ForceTerm, Option, P_OMEGA, QuantityDecl, kernel
 
 TABLE_LEN = 50  # n and the NBODY words of one Mach table: at most 12 intervals (Table III)
@@ -270,6 +268,8 @@ class Aerodynamics(ForceTerm):
 
     def stage_parameters(self, case, stage_index, inputs):
         """[S_ref of the stage, the three Mach tables]."""
+        import numpy as np  # here, not at import: the quantity catalogue reads this module's QUANTITIES
+
         out = np.zeros(1 + 3 * TABLE_LEN)
         out[0] = inputs.get(f"stage[{stage_index}].reference_area", 0.0)
         for k, words in enumerate(case.mach_tables):

@@ -7,9 +7,10 @@ from __future__ import annotations
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Grid
-from textual_plotext import PlotextPlot
 
 from .. import plotdata
+
+NAMES = ("trajectory", "kappa", "mass")
 
 _COLORS = {"line": "cyan", "dashed": "orange", "dotted": "gray", "step": "green", "thin": "blue"}
 
@@ -37,21 +38,25 @@ class PlotsPane(Grid, can_focus=True):
         self.app.notify(f"Plots: {'every solved point' if self.points == 'all' else 'the final trajectory'}")
 
     def compose(self) -> ComposeResult:
-        yield PlotextPlot(id="plot-trajectory")
-        yield PlotextPlot(id="plot-kappa")
-        yield PlotextPlot(id="plot-mass")
+        # the plot widgets (and plotext) load the first time the pane is shown, not at start-up
+        return iter(())
 
-    def on_mount(self) -> None:
-        self.show([])
+    async def on_show(self) -> None:
+        if not self.children:
+            from textual_plotext import PlotextPlot
+
+            await self.mount(*(PlotextPlot(id=f"plot-{name}") for name in NAMES))
+        self.show(self.specs)
 
     def on_resize(self) -> None:
         self.show(self.specs)  # the legend depends on the plots' size
 
     def show(self, specs: list[plotdata.PlotSpec]) -> None:
+        """Keep the specs and draw them (once the pane has been shown: its plots exist)."""
         self.specs = specs
         by_name = {s.name: s for s in specs}
-        for name in ("trajectory", "kappa", "mass"):
-            widget = self.query_one(f"#plot-{name}", PlotextPlot)
+        for name in NAMES if self.children else ():
+            widget = self.query_one(f"#plot-{name}")
             # a legend covers the curves of a small plot: there the title names the lines
             draw(widget.plt, by_name.get(name), name, legend=widget.size.width >= 70)
             widget.refresh()
