@@ -26,11 +26,8 @@ from __future__ import annotations
 
 import glob
 import json
-import multiprocessing
 import os
 import time
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -277,6 +274,8 @@ class _LocalPool:
     a ``ProcessPoolExecutor`` and every case in it)."""
 
     def __init__(self, jobs: int):
+        import multiprocessing
+
         from .runners.grid import START_METHOD
 
         self.jobs, self.ctx = jobs, multiprocessing.get_context(START_METHOD)
@@ -284,6 +283,8 @@ class _LocalPool:
         self.executor = self._start()
 
     def _start(self):
+        from concurrent.futures import ProcessPoolExecutor
+
         return ProcessPoolExecutor(max_workers=self.jobs, mp_context=self.ctx, initializer=_init_worker,
                                    initargs=(os.getpid(), self.event))
 
@@ -308,6 +309,10 @@ def _on_executor(entries, runnable, keep, stop, jobs: int = 0, scheduler: str | 
     ``scheduler``; True if the batch was stopped. A local worker that dies takes the pool and
     its cases with it: the pool is started again and those cases run again (once); on a
     cluster the scheduler re-runs a dead worker's cases itself."""
+    # here, not at import: `workbench run` of one case reads only is_batch from this module
+    from concurrent.futures import FIRST_COMPLETED, wait
+    from concurrent.futures.process import BrokenProcessPool
+
     from .runners.faults import fault_text
 
     pool = None

@@ -110,7 +110,7 @@ class _Tools:
     screen_text = staticmethod(screen_text)
 
 
-@pytest.fixture
+@pytest.fixture(scope="session")
 def tui():
     """The helpers above, for the test modules (conftest is not imported by name)."""
     return _Tools

@@ -33,7 +33,7 @@ def test_open_and_run_example1(case_dir, tui):
         rows = _cells(app.query_one("#summary", DataTable))
         assert [r[0] for r in rows] == ["1", "2", "3"]  # RUN, as the manual numbers them
         assert all(r[1] == "N" for r in rows)  # linear correction throughout (flag N)
-        header = [str(c.label).replace("\n", " ") for c in app.query_one("#summary", DataTable).columns.values()]
+        header = [h.replace("\n", " ") for h in app.query_one("#summary").headers]  # as given, before wrapping
         assert header[:5] == ["RUN", "flag", "N", "ERROR", "TIME"]
         assert "r [m]" in header and "costate.lambda_v.x [kg s/m]" in header
         assert float(rows[-1][3]) < 1e-4  # converged error tau

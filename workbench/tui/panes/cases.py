@@ -10,15 +10,11 @@ from textual.binding import Binding
 from textual.containers import Vertical
 from textual.widgets import DataTable, Static
 
+from ..fit import clip
 from ..store import CaseEntry, short_result
 
 
 HEADERS = ("File", "Kind", "Last result", "Name")
-
-
-def clip(text: str, width: int) -> str:
-    """``text`` cut to ``width`` characters, the cut marked with an ellipsis."""
-    return text if len(text) <= width else text[:max(0, width - 1)] + "…"
 
 
 def fit_widths(rows, header_widths, total: int) -> list[int]:

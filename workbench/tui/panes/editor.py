@@ -203,6 +203,7 @@ class EditorPane(Vertical):
 
     async def load(self, path: Path, text: str) -> None:
         self.path, self.saved = path, text
+        _highlight_yaml(self.query_one("#yaml", TextArea))
         self._set_text(text)
         await self.refresh_form()
 
@@ -361,7 +362,14 @@ class DocumentChanged(Message):
 
 
 def _yaml_editor() -> TextArea:
-    try:
-        return TextArea.code_editor("", language="yaml", id="yaml")
-    except Exception:  # no tree-sitter YAML grammar: plain text still edits fine
-        return TextArea.code_editor("", id="yaml")
+    # no language yet: the YAML grammar (tree-sitter) loads with the first case opened, not
+    # at start-up (_highlight_yaml)
+    return TextArea.code_editor("", id="yaml")
+
+
+def _highlight_yaml(ta: TextArea) -> None:
+    if ta.language is None:
+        try:
+            ta.language = "yaml"
+        except Exception:  # no tree-sitter YAML grammar: plain text still edits fine
+            pass

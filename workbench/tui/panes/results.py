@@ -4,14 +4,14 @@ NBODY full-output blocks of the first and the converged trajectories."""
 
 from __future__ import annotations
 
-from rich.text import Text
 from textual.app import ComposeResult
 from textual.containers import Vertical, VerticalScroll
-from textual.widgets import DataTable, Log, Static
+from textual.widgets import Log, Static
 
 from ... import quantities as Q
 from ... import report, result_report
 from ..jobs import RunJob
+from .fit_table import FitTable
 
 
 def _unit(name: str) -> str:
@@ -33,40 +33,37 @@ def headline_text(job: RunJob) -> str:
 class ResultsPane(VerticalScroll):
     def compose(self) -> ComposeResult:
         yield Static("No results yet: run a case (Ctrl+R).", id="result-head", markup=False)
-        values = DataTable(id="values", cursor_type="row", zebra_stripes=True)
-        values.add_columns("Quantity", "Role", "Value", "Target", "Unit")
+        values = FitTable(id="values", cursor_type="row", zebra_stripes=True)
+        values.set_headers(("Quantity", "Role", "Value", "Target", "Unit"))
         yield values
         yield Static("History of this case", classes="section-title")
-        hist = DataTable(id="history", cursor_type="row", zebra_stripes=True)
-        hist.add_columns("When", "Status", "Payload ratio", "Delta-v m/s", "Runs", "Trajectories", "Wall s")
+        hist = FitTable(id="history", cursor_type="row", zebra_stripes=True)
+        hist.set_headers(("When", "Status", "Payload ratio", "Delta-v m/s", "Runs", "Trajectories", "Wall s"))
         yield hist
 
     def show(self, job: RunJob | None, history: list[dict]) -> None:
-        values = self.query_one("#values", DataTable)
-        values.clear()
+        rows = []
         if job is not None:
             self.query_one("#result-head", Static).update(headline_text(job))
             r = job.result
             if r is not None:
                 for name, v in r.solution.items():
-                    values.add_row(*map(Text, (name, "solution", report.g(report.shown(name, v)), "",
-                                               _unit(name))))
+                    rows.append((name, "solution", report.g(report.shown(name, v)), "", _unit(name)))
                 for name, v in r.achieved.items():
                     t = r.targets.get(name)
-                    values.add_row(*map(Text, (name, "achieved", report.g(report.shown(name, v)),
-                                               report.g(report.shown(name, t)) if t is not None else "",
-                                               _unit(name))))
+                    rows.append((name, "achieved", report.g(report.shown(name, v)),
+                                 report.g(report.shown(name, t)) if t is not None else "", _unit(name)))
+        self.query_one("#values", FitTable).set_text_rows(rows)
         self.show_history(history)
 
     def show_history(self, history: list[dict]) -> None:
-        hist = self.query_one("#history", DataTable)
-        hist.clear()
+        rows = []
         for e in reversed(history):  # newest first
             pr, dv = e.get("payload_ratio"), e.get("delta_v")
-            hist.add_row(*map(Text, (e.get("when", ""), e.get("status", ""),
-                                     f"{pr:.7f}" if pr is not None else "", f"{dv:.3f}" if dv is not None else "",
-                                     str(e.get("runs", "")), str(e.get("trajectories", "")),
-                                     f"{e.get('wall_s', 0):.2f}")))
+            rows.append((e.get("when", ""), e.get("status", ""),
+                         f"{pr:.7f}" if pr is not None else "", f"{dv:.3f}" if dv is not None else "",
+                         str(e.get("runs", "")), str(e.get("trajectories", "")), f"{e.get('wall_s', 0):.2f}"))
+        self.query_one("#history", FitTable).set_text_rows(rows)
 
 
 class OutputPane(Vertical):

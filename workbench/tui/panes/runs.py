@@ -6,7 +6,6 @@ quantity name with units) and cells, both from :mod:`workbench.report`.
 
 from __future__ import annotations
 
-from rich.text import Text
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
@@ -14,6 +13,7 @@ from textual.widgets import DataTable, Log, ProgressBar, Static
 
 from ... import report
 from ..jobs import RunJob
+from .fit_table import FitTable
 
 
 class RunsPane(Vertical):
@@ -24,13 +24,13 @@ class RunsPane(Vertical):
         self.pinned = False  # the user picked a job: do not follow the newest
 
     def compose(self) -> ComposeResult:
-        jobs = DataTable(id="jobs", cursor_type="row")
-        jobs.add_columns("#", "Status", "Progress", "Error tau", "Wall s", "Case")
+        jobs = FitTable(id="jobs", cursor_type="row")
+        jobs.set_headers(("#", "Status", "Progress", "Error tau", "Wall s", "Case"))
         yield jobs
         with Horizontal(id="progress-row"):
             yield ProgressBar(total=1, show_eta=False, id="progress")
             yield Static("No runs yet: Ctrl+R runs the open case.", id="progress-label", markup=False)
-        yield DataTable(id="summary", zebra_stripes=True, header_height=2)
+        yield FitTable(id="summary", zebra_stripes=True, header_height=2)
         yield Log(id="points-log", highlight=False)  # sweeps and level 2: one line per solution
 
     def on_mount(self) -> None:
@@ -39,16 +39,16 @@ class RunsPane(Vertical):
 
     # -- queue ---------------------------------------------------------------------
     def add_job(self, job: RunJob) -> None:
-        table = self.query_one("#jobs", DataTable)
-        table.add_row(*map(Text, self._job_cells(job)), key=str(job.id))
+        table = self.query_one("#jobs", FitTable)
+        table.add_text_row(self._job_cells(job), key=str(job.id))
         if not self.pinned:
             table.move_cursor(row=table.row_count - 1)  # the newest job in view
             self.show_job(job)
 
     def update_job(self, job: RunJob) -> None:
-        table = self.query_one("#jobs", DataTable)
-        for col, value in zip(table.columns, self._job_cells(job)):
-            table.update_cell(str(job.id), col, Text(value), update_width=True)
+        table = self.query_one("#jobs", FitTable)
+        for i, value in enumerate(self._job_cells(job)):
+            table.update_text_cell(str(job.id), i, value)
         if job is self.shown:
             self._progress(job)
 
@@ -61,8 +61,7 @@ class RunsPane(Vertical):
     # -- the shown job ---------------------------------------------------------------
     def show_job(self, job: RunJob) -> None:
         self.shown = job
-        table = self.query_one("#summary", DataTable)
-        table.clear(columns=True)
+        self.query_one("#summary", FitTable).set_headers(())
         for rec in job.records:
             self._add_record(rec)
         log = self.query_one("#points-log", Log)
@@ -86,14 +85,13 @@ class RunsPane(Vertical):
             self._progress(job)
 
     def _add_record(self, rec) -> None:
-        table = self.query_one("#summary", DataTable)
-        if not table.columns:
-            for h in report.summary_header(rec):
-                # "name [unit]" on two lines: the columns are as wide as their numbers
-                table.add_column(Text((h or "flag").replace(" [", "\n[")))
-        cells = report.summary_row(rec)
-        n = len(table.columns)  # the nested solutions of a sweep may vary other quantities
-        table.add_row(*map(Text, (cells + [""] * n)[:n]))  # Text: no markup
+        table = self.query_one("#summary", FitTable)
+        if not table.headers:
+            # "name [unit]" on two lines: the columns are as wide as their numbers
+            table.set_headers((h or "flag").replace(" [", "\n[") for h in report.summary_header(rec))
+        # (the nested solutions of a sweep may vary other quantities: cells beyond the
+        # first record's columns are left out, missing ones are blank)
+        table.add_text_row(report.summary_row(rec))
         table.move_cursor(row=table.row_count - 1)  # follow the iteration
 
     def _add_point(self, item) -> None:
@@ -138,7 +136,7 @@ class RunsPane(Vertical):
             self.app.select_job(int(event.row_key.value))
 
     def selected_job_id(self) -> int | None:
-        table = self.query_one("#jobs", DataTable)
+        table = self.query_one("#jobs", FitTable)
         if not table.row_count:
             return None
         return int(table.coordinate_to_cell_key(table.cursor_coordinate).row_key.value)
