@@ -16,7 +16,12 @@ is given: on a machine shared with other work it varies much less than the wall 
 "Warm" means: kernels compiled and cached, files in the page cache, and Python's bytecode
 cached. The bytecode goes to a temporary folder (PYTHONPYCACHEPREFIX), also where the
 environment sets PYTHONDONTWRITEBYTECODE, because an installed package has its bytecode
-compiled at installation. Usage: python benchmarks/bench_startup.py [repeats]
+compiled at installation. Usage: python benchmarks/bench_startup.py [repeats] [BASELINE]
+
+BASELINE, a folder holding another version of this repository (``git archive REV | tar -x
+-C DIR``), adds each workbench command run from there (``PYTHONPATH`` puts its workbench
+and plugins before the installed ones; the entry points are the installed ones), so an
+earlier version and this one are measured under the same machine load.
 """
 
 from __future__ import annotations
@@ -71,6 +76,27 @@ def wall(cmd) -> tuple[float, float]:
     return elapsed, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
+BOOT = """
+import os, runpy, sys
+# the working directory (this checkout) would come before PYTHONPATH
+sys.path[:] = [p for p in sys.path if p not in ("", os.getcwd())]
+if sys.argv[1] == "-m":
+    sys.argv = ["workbench", *sys.argv[3:]]
+    runpy.run_module("workbench", run_name="__main__", alter_sys=True)
+else:
+    exec(sys.argv[2])
+"""
+
+
+def with_baseline(folder: str) -> None:
+    """Add each workbench command as run from ``folder`` (see the module text)."""
+    base = Path(folder).resolve()
+    path = os.pathsep.join(str(p) for p in (base, base / "plugins", base / "plugins" / "example_thirdparty"))
+    for name, cmd in list(COMMANDS.items()):
+        if name.startswith(("workbench", "TUI")):
+            COMMANDS[f"{name} (baseline)"] = ["env", f"PYTHONPATH={path}", sys.executable, "-c", BOOT, *cmd[1:]]
+
+
 def main(repeats: int = 5) -> None:
     for cmd in COMMANDS.values():  # warm: compile and cache everything once
         wall(cmd)
@@ -84,14 +110,16 @@ def main(repeats: int = 5) -> None:
     base = statistics.median(times["python -c pass"])
     numpy = statistics.median(times["import numpy"])
     print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; medians of {repeats}")
-    print(f"{'command':30s} {'wall s':>7s} {'cpu s':>7s} {'x python':>9s} {'x numpy':>8s} {'target s':>9s}")
+    print(f"{'command':40s} {'wall s':>7s} {'cpu s':>7s} {'x python':>9s} {'x numpy':>8s} {'target s':>9s}")
     for name, ts in times.items():
         med = statistics.median(ts)
-        target = TARGETS.get(name)
+        target = TARGETS.get(name.removesuffix(" (baseline)"))
         mark = "" if target is None else ("  ok" if med <= target else "  over")
-        print(f"{name:30s} {med:7.3f} {statistics.median(cpu[name]):7.3f} {med / base:9.1f} {med / numpy:8.2f} "
+        print(f"{name:40s} {med:7.3f} {statistics.median(cpu[name]):7.3f} {med / base:9.1f} {med / numpy:8.2f} "
               f"{target if target else '':>9}{mark}")
 
 
 if __name__ == "__main__":
+    if len(sys.argv) > 2:
+        with_baseline(sys.argv[2])
     main(int(sys.argv[1]) if len(sys.argv) > 1 else 5)
