@@ -59,6 +59,7 @@ midcourse:
   nt: 20                   # NT
   ngropt: 20               # NGROPT
   jet: false               # MCKLUG
+  first_method: case       # KMETHP: multiconic targets first on multiconic flights (multiconic_step), then restarts here
   probability: 95          # KPROB: BELL's execution-error statistics at 95 % (PRX 1.96)
   sigma_pointing: 0.7 deg  # SIGATM
   sigma_magnitude: 0.02    # SIGDVM (a fraction)

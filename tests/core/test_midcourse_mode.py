@@ -364,3 +364,36 @@ def test_fixed_attitude_scan_over_attitudes(solved):
     assert 1.5e4 < up["radius_at_closest_approach"] - centre["radius_at_closest_approach"] < 3.0e4  # m
     assert 1.5e4 < centre["radius_at_closest_approach"] - down["radius_at_closest_approach"] < 3.0e4
     assert math.radians(1.0) < centre["inclination"] - up["inclination"] < math.radians(1.5)
+
+
+@pytest.mark.parametrize("law", ["minimum-fuel", "fixed-time-of-arrival"])
+def test_the_multiconic_first_pass_and_the_precise_restart(solved, law):
+    """KMETHP = 6 (MDCORS l. 4781): the law targeted first on multiconic flights (30 min
+    steps, workbench.multiconic), then the precise targeting restarted from that DV and its
+    partials. The multiconic answer is within 0.01 m/s of the precise one (measured: 4.5e-4 m/s
+    for MFG, 9.0e-4 m/s for FTA; the multiconic's Earth-Moon conics against DOP853 at rtol
+    1e-11), the restarted answer meets the same tolerances as the precise-only one (1 km,
+    10 s) and is within 0.01 m/s of it, with fewer precise flights (measured: 8 against 16 for
+    MFG, 8 against 25 for FTA)."""
+    precise = solved[law]
+    res = run(loads_case(_text(law).replace("first_method: case", "first_method: multiconic\n"
+                                            "  multiconic_step: 30 min"), "m.yaml"))
+    assert res.status == "converged", res.message
+    b, p = res.block, precise.block
+    fp = b["first_pass"]
+    assert fp["method"] == "multiconic" and fp["converged"] and fp["flights"] > 0
+    assert abs(fp["dv_size"] - p["dv_size"]) < 0.01  # m/s
+    assert np.linalg.norm(np.array(fp["dv"]) - np.array(p["dv"])) < 0.01  # m/s
+    assert abs(b["achieved"]["radius_at_closest_approach"] - R_P) < 1.0e3  # m, TOL(1)
+    if law == "fixed-time-of-arrival":
+        assert abs(b["achieved"]["flight_time"] - T_F) < 10.0  # s, TOL(3)
+    assert np.linalg.norm(np.array(b["dv"]) - np.array(p["dv"])) < 0.01  # m/s
+    assert res.trajectories < precise.trajectories
+    assert p["first_pass"] is None
+
+
+def test_the_multiconic_first_pass_needs_the_target_as_an_n_body():
+    text = TEXT.replace("first_method: case", "first_method: multiconic").replace(
+        "    - use: n-body\n      bodies: [moon]\n", "    - use: n-body\n      bodies: [sun]\n")
+    res = run(loads_case(text, "m.yaml"))
+    assert res.status == "failed" and "first_method: multiconic needs the target 'moon'" in res.message

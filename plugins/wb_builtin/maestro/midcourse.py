@@ -123,6 +123,11 @@ SECTION = Section("midcourse", "Midcourse guidance (MAESTRO mode 3)", (
     Key("nt", type="whole", low=1, high=200, default=20, doc="NT: the most trials"),
     Key("ngropt", type="whole", low=1, high=200, default=20, doc="NGROPT: trials with new partials"),
     Key("jet", type="flag", default=False, doc="MCKLUG: start from JET's patched-conic correction"),
+    Key("first_method", type="choice", choices=("case", "multiconic"), default="case",
+        doc="KMETHP: the trajectories of the first targeting pass; multiconic targets on multiconic flights "
+            "first, then restarts the case's precise targeting from that answer and its partials"),
+    Key("multiconic_step", unit="s", low=0.0, strict_low=True, default=600.0,
+        doc="the multiconic method's step (first_method: multiconic)"),
     Key("staged", type="flag", default=True, doc="a three-constraint law starts from the minimum-fuel solution (its "
         "partials reused), as MINTF starts from MFG's"),
     Key("soi", unit="km", low=0.0, strict_low=True, default=6.6e7, doc="JET's patch radius about the target"),
@@ -421,6 +426,11 @@ def solve(coast: Coast, spec: dict, start=None, y_exec=None) -> dict:
         return minimum_total_fuel(coast, spec, y_exec)
     own = y_exec is None  # mode 5 flies the burn from the case's own coast
     y_exec = coast.execution_state() if own else np.asarray(y_exec, float)
+    first_pass = None
+    if spec.get("first_method") == "multiconic" and start is None:
+        from .multiconic_start import first_pass as multiconic_pass
+
+        first_pass, start = multiconic_pass(coast, spec, solve, y_exec)
     nominal = coast.arrive(y_exec, np.zeros(3))
     if nominal is None:
         raise ValueError(f"the uncorrected flight does not reach closest approach of {spec['target']} within the "
@@ -477,7 +487,7 @@ def solve(coast: Coast, spec: dict, start=None, y_exec=None) -> dict:
         "law": law, "constraints": spec["constraints"], "target": spec["target"],
         "execution_time": coast.t_exec, "execution_state": vec(y_exec[:6]), "mass": mass,
         "converged": out.converged, "message": out.message, "trials": out.trials,
-        "jet": first, "minimum_fuel_start": stage, "dv": vec(out.dv), "dv_size": size,
+        "jet": first, "first_pass": first_pass, "minimum_fuel_start": stage, "dv": vec(out.dv), "dv_size": size,
         "history": [{"trial": k, "dv": vec(d), "psi": vec(p)} for k, d, p in out.history],
         "tolerances": vec(tolerances), "psi": vec(final), "uncorrected": before, "achieved": got,
         "desired": {"radius": spec["radius"], "inclination": spec["inclination"], "b_t": got["desired_b_t"],
