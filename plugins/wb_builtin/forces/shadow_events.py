@@ -23,19 +23,11 @@ from workbench.kernels.cones import cone_distance
 from workbench.kernels.ephemeris import relative_position
 from workbench.plugin import EV_RECORD, EventDecl, ForceKernels, ForceTerm, Option, kernel
 
+from .approach import acceleration, jacobian  # events only: the approach term's zero kernels
+
 HEAD = 4
 CONE = 5
 SUN_RADIUS = 6.957e8  # m (IAU 2015 nominal), as the solar-pressure term's umbra
-
-
-@kernel
-def acceleration(t, y, u, p, o, d, od):
-    return 0.0, 0.0, 0.0
-
-
-@kernel
-def jacobian(t, y, u, p, o, d, od, J):
-    return
 
 
 @kernel
