@@ -111,3 +111,45 @@ def validate(options: tuple[Option, ...], raw: dict, where) -> dict:
         else:
             out[opt.name] = opt.default
     return out
+
+
+def parse_intervals(entries, name: str = "intervals") -> list[tuple[float, float]]:
+    """A table of intervals by time, from entries ``"DT until T"`` (or a last ``"DT"``),
+    with units: [(DT s, T s)], T increasing, the last one infinite. MAESTRO's print table
+    (OUT1's TOUT/DTOUT) and compute-interval table (TIMEC's TCOMP/DELT); ``name`` names the
+    option in messages."""
+    table = []
+    for k, entry in enumerate(entries, 1):
+        text = str(entry).strip()
+        dt_text, _, until = text.partition(" until ")
+        try:
+            dt = parse_value(dt_text.strip(), "s")
+            end = parse_value(until.strip(), "s") if until else float("inf")
+        except Exception as exc:  # noqa: BLE001 - the message names the entry
+            raise ValueError(f"{name}[{k}]: expected 'DT until T' (e.g. '600 s until 1 d'), got {text!r}: {exc}") \
+                from None
+        if not dt > 0.0:
+            raise ValueError(f"{name}[{k}]: the interval must be > 0 s, got {text!r}")
+        if table and not end > table[-1][1]:
+            raise ValueError(f"{name}[{k}]: the switching times must increase ({text!r})")
+        if not until and k != len(entries):
+            raise ValueError(f"{name}[{k}]: only the last entry may omit 'until T' ({text!r})")
+        table.append((dt, end))
+    if not table:
+        raise ValueError(f"{name}: expected at least one entry 'DT until T'")
+    return table
+
+
+@dataclass(frozen=True)
+class IntervalTable(Option):
+    """An option holding a table of intervals by time (:func:`parse_intervals`), checked
+    when the case is read; the value is the list of entries as written."""
+
+    type: type = list
+
+    def convert(self, raw):
+        if not isinstance(raw, (list, tuple)) or not all(isinstance(x, str) for x in raw):
+            raise ValueError(f"expected a list of entries 'DT until T' and a last 'DT', got {raw!r}")
+        if raw:
+            parse_intervals(raw, self.name)
+        return tuple(raw)

@@ -26,38 +26,13 @@ import numpy as np
 
 from . import epochs, frames
 from .interpolation import states as hermite_states
-from .units import parse_value
+from .options import parse_intervals  # noqa: F401 - OUT1's table, read by the option
 
 # s, the fourth-order central difference of the frame rotation: truncation omega^5 h^4 / 30
 # below 1e-14 rad/s for the Earth's spin; long enough that the 1e-10 rad steps of the lunar
 # body frame's angles (a sawtooth of about 7.5 s in workbench.frames.moon_fixed) stay below
 # 2e-12 rad/s
 DERIVATIVE_STEP = 100.0
-
-
-def parse_intervals(entries: Sequence[str]) -> list[tuple[float, float]]:
-    """OUT1's print table from entries ``"DT until T"`` (or a last ``"DT"``), with units:
-    [(DTOUT s, TOUT s)], TOUT increasing, the last one infinite."""
-    table = []
-    for k, entry in enumerate(entries, 1):
-        text = str(entry).strip()
-        dt_text, _, until = text.partition(" until ")
-        try:
-            dt = parse_value(dt_text.strip(), "s")
-            end = parse_value(until.strip(), "s") if until else float("inf")
-        except Exception as exc:  # noqa: BLE001 - the message names the entry
-            raise ValueError(f"intervals[{k}]: expected 'DT until T' (e.g. '600 s until 1 d'), got {text!r}: {exc}") \
-                from None
-        if not dt > 0.0:
-            raise ValueError(f"intervals[{k}]: the interval must be > 0 s, got {text!r}")
-        if table and not end > table[-1][1]:
-            raise ValueError(f"intervals[{k}]: the switching times must increase ({text!r})")
-        if not until and k != len(entries):
-            raise ValueError(f"intervals[{k}]: only the last entry may omit 'until T' ({text!r})")
-        table.append((dt, end))
-    if not table:
-        raise ValueError("intervals: expected at least one entry 'DT until T'")
-    return table
 
 
 def print_times(t0: float, t1: float, table: Sequence[tuple[float, float]]) -> np.ndarray:

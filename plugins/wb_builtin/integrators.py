@@ -10,7 +10,7 @@ NBODY compatibility is not asked for; ``nbody-rk4`` reproduces the manual's runs
 from __future__ import annotations
 
 from workbench.kernels import tableaus as T
-from workbench.options import Option
+from workbench.options import IntervalTable, Option, parse_intervals
 
 _SENS = Option("error_test", str, "state", choices=("state", "all"),
                description="what the step-size test measures: the state block (the sensitivity columns "
@@ -102,25 +102,41 @@ class SarafyanRK7(_EmbeddedRK):
 
 class MaestroTwelve:
     """MAESTRO's TWELVE: the 12th-order summed Adams predictor-corrector with a fixed step
-    (the stage's ``step``, default t_f/100), started and restarted at every event by
-    Sarafyan's RK7 with half steps (:mod:`workbench.kernels.twelve`)."""
+    (the stage's ``step``, default t_f/100, or the ``compute_intervals`` table), started and
+    restarted at every event and table switch by Sarafyan's RK7 with half steps
+    (:mod:`workbench.kernels.twelve`)."""
 
-    description = ("MAESTRO TWELVE: 12th-order summed Adams predictor-corrector, fixed step (the stage's step), "
+    description = ("MAESTRO TWELVE: 12th-order summed Adams predictor-corrector, fixed step (the stage's step or "
+                   "the compute-interval table), "
                    "RK7 start-up and restarts at events, compiled")
     options = (
         Option("tol", float, 1e-12, low=0.0, high=1e-3,
                description="corrector convergence: the largest change relative to the state (TOL, INPUT 8)"),
         Option("iterations", int, 3, low=1, high=10, description="corrector iterations at most (3 in MAESTRO)"),
         Option("max_steps", int, 1000000, low=1, description="step limit per flight"),
+        IntervalTable("compute_intervals", default=(),
+                      description="the compute-interval table (TCOMP/DELT, INPUT 170-189): entries 'DELT until TCOMP' "
+                                  "and a last 'DELT' (times from departure), e.g. ['300 s until 1 h', '1800 s until "
+                                  "5 h', '5 h'] (CONTRL's table below 20000 km); default the stage's step throughout"),
     )
     uses_stage_step = True
 
-    def __init__(self, tol=1e-12, iterations=3, max_steps=1000000):
+    def __init__(self, tol=1e-12, iterations=3, max_steps=1000000, compute_intervals=()):
         self.tol, self.iterations, self.max_steps = tol, iterations, max_steps
+        self.compute_intervals = tuple(compute_intervals)
+        self._table = None
+        if self.compute_intervals:
+            import numpy as np
+
+            rows = parse_intervals(self.compute_intervals, "compute_intervals")
+            self._table = (np.array([end for _, end in rows]), np.array([dt for dt, _ in rows]))
 
     def integrate(self, seg):
+        import numpy as np
+
         from workbench.kernels import twelve  # the compiled loop: loaded by the first flight
 
         args = seg.args()
-        return twelve.integrate(*args[:11], seg.h, self.tol, self.iterations, self.max_steps, seg.print_dt,
-                                seg.t_print, *seg.buffers())
+        tcomp, delt = self._table if self._table is not None else (np.array([np.inf]), np.array([float(seg.h)]))
+        return twelve.integrate(*args[:11], seg.h, tcomp, delt, self.tol, self.iterations, self.max_steps,
+                                seg.print_dt, seg.t_print, *seg.buffers())

@@ -9,7 +9,7 @@ the state at OUT1's print times in a chosen output frame (:mod:`workbench.print_
 
 from __future__ import annotations
 
-from workbench.options import Option
+from workbench.options import IntervalTable, Option
 
 plugin_api = "1.0"
 
@@ -26,8 +26,8 @@ class PrintTable:
                description="output frame: icrf, j2000, eme1950, mean-of-date, true-of-date, ecliptic-of-date, "
                            "moon-true-equator, body-fixed (the central body's equator and prime meridian)"),
         Option("interval", float, 0.0, "s", low=0.0, description="a print every interval (0: at every record)"),
-        Option("intervals", list, (), description="OUT1's print table instead of interval: entries 'DT until T' "
-                                                  "(the last may be 'DT'), e.g. ['600 s until 1 d', '1 h']"),
+        IntervalTable("intervals", default=(), description="OUT1's print table instead of interval: entries "
+                      "'DT until T' (the last may be 'DT'), e.g. ['600 s until 1 d', '1 h']"),
         Option("points", int, 3, low=2, high=10, description="records per Hermite interpolation"),
     )
 

@@ -297,3 +297,39 @@ def test_twelve_plugin_through_switch_events():
     assert len(a.event_records("shadow")) == len(b.event_records("shadow")) >= 2
     assert np.abs(a.event_times("shadow") - b.event_times("shadow")).max() < 1e-4
     assert np.linalg.norm(a.final_y[:3] - b.final_y[:3]) < 1e-3
+
+
+def test_twelve_compute_interval_table_gives_its_exact_step_sequence():
+    """MAESTRO's compute-interval table (TCOMP/DELT, TIMEC l. 8314-8385; inventory item 35):
+    ['20 s until 610 s', '60 s'] over 1800 s. The step sequence is exact: the RK7 start-up's
+    18 half steps of 10 s, 20 s steps to 600 s, one RK7 step of 10 s onto TCOMP = 610 s, a new
+    start-up of 18 half steps of 30 s, 60 s steps to 1750 s and the last 50 s to the end; the
+    state ends within 1e-3 m of the conic (workbench.astro.kepler)."""
+    from workbench.constants import mu_of
+    from workbench.kernels.layout import REC_END, REC_STEP
+
+    flight = _twelve_flight("{use: maestro-twelve, compute_intervals: ['20 s until 610 s', '60 s']}", 5, 1800.0,
+                            forces="")
+    grid = (flight.kind == REC_STEP) | (flight.kind == REC_END)
+    t, h = flight.t[grid], flight.h[grid]
+    want_h = [10.0] * 18 + [20.0] * 21 + [10.0] + [30.0] * 18 + [60.0] * 10 + [50.0]
+    assert np.allclose(h, want_h, rtol=0, atol=1e-9), h
+    assert np.allclose(t, np.cumsum(want_h), rtol=0, atol=1e-9)
+    r, _ = astro.kepler(mu_of("moon"), [1.9e6, 0.0, 0.0], [100.0, 1400.0, 700.0], flight.final_t)
+    assert np.linalg.norm(flight.final_y[:3] - r) < 1e-3
+
+
+def test_twelve_compute_interval_table_is_checked():
+    """A table whose switching times do not increase is refused when the case is read, at
+    the integrator's line."""
+    from workbench.case import loads_case
+    from workbench.errors import CaseError
+
+    table = "['20 s until 1 h', '60 s until 30 min', '5 min']"
+    text = (_TWELVE_CASE.replace("INTEGRATOR", f"{{use: maestro-twelve, compute_intervals: {table}}}")
+            .replace("STEP", "5").replace("DURATION", "1800.0").replace("FORCES\n", "").replace("EPOCH", "")
+            .replace("EPHEMERIS", "").replace("VELOCITY", "[100 m/s, 1400 m/s, 700 m/s]"))
+    with pytest.raises(CaseError) as err:
+        loads_case(text, "twelve.yaml")
+    assert str(err.value).startswith("twelve.yaml:10: model.integrator.compute_intervals: compute_intervals[2]: "
+                                     "the switching times must increase")

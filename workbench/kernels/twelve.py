@@ -2,8 +2,10 @@
 on the whole integrated vector, with the Sarafyan RK7 start-up, compiled and physics-free
 (CR-132910 l. 8858-8978; the first-derivative form, NK = 6, of :mod:`.multistep`).
 
-Fixed step ``h``. A start-up (MAESTRO's KDIS = 1) at the segment's start and after every
-located event: 18 RK7 steps of h/2 give the ten back values f_0..f_9 (the event scan and
+Fixed step ``h``, or MAESTRO's compute-interval table (TCOMP/DELT, TIMEC l. 8314-8385):
+the step DELT(i) while TCOMP(i-1) <= t < TCOMP(i), each TCOMP reached exactly by an RK7
+step. A start-up (MAESTRO's KDIS = 1) at the segment's start, at every table switch and
+after every located event: 18 RK7 steps of h/2 give the ten back values f_0..f_9 (the event scan and
 the print records run on these steps as in :mod:`.erk`); the first sum from the
 Adams-Moulton corrector at the tenth point. Each multistep step: the Adams-Bashforth
 prediction, evaluation, the Adams-Moulton correction, repeated while the correction moves
@@ -33,13 +35,14 @@ _SIG = types.int64(
     types.int64[::1], types.int64[::1], types.int64[::1], types.int64[::1],
     types.float64[::1], types.float64, types.float64, types.float64[::1], types.int64[::1],
     types.int64, types.float64[::1],
-    types.float64, types.float64, types.int64, types.int64, types.float64, types.float64,  # h tol iter steps print
+    types.float64, types.float64[::1], types.float64[::1],  # h, the compute-interval table
+    types.float64, types.int64, types.int64, types.float64, types.float64,  # tol iter steps print
     types.float64[::1], types.float64[:, ::1], types.int64[:, ::1], types.int64[:, ::1],
     types.float64[::1], types.int64[::1], types.float64[::1])
 
 
 def _integrate(fp, ev_kind, ev_dir, ev_enable, y, t, t_end, p, d, k, w,
-               h, tol, iterations, max_steps, print_dt, t_print,
+               h, tcomp, delt, tol, iterations, max_steps, print_dt, t_print,
                rec_t, rec_y, rec_d, rec_i, rec_h, counters, floats):
     rhs = rhs_value(fp[0], fp[1])
     event = event_value(fp[2], fp[3])
@@ -71,10 +74,25 @@ def _integrate(fp, ev_kind, ev_dir, ev_enable, y, t, t_end, p, d, k, w,
     E.refresh(event, t, y, p, d, w, nev, ev_enable, g_prev)
     back = 0  # back values held since the last (re)start; the start-up's RK7 fills them
     half = 0  # half steps taken towards the next back value
+    # the compute-interval table (TIMEC): DELT(i) while TCOMP(i-1) <= t < TCOMP(i); an empty
+    # table keeps h. Each switch is reached exactly (an RK7 step) and restarts the back values.
+    ntab = tcomp.shape[0]
+    row = 0
+    while row < ntab - 1 and t >= tcomp[row] - 1e-12 * max(abs(t), 1.0):
+        row += 1
+    if ntab > 0:
+        h = delt[row]
     for i in range(n):
         F[0, i] = fcur[i]
     back = 1
     while True:
+        if row < ntab - 1 and t >= tcomp[row] - 1e-12 * max(abs(t), 1.0):
+            while row < ntab - 1 and t >= tcomp[row] - 1e-12 * max(abs(t), 1.0):
+                row += 1
+            h = delt[row]
+            for i in range(n):  # a new compute interval: start the back values again (KDIS = 1)
+                F[0, i] = fcur[i]
+            back, half = 1, 0
         floats[F_T] = t
         floats[F_H] = h
         remaining = t_end - t
@@ -90,12 +108,19 @@ def _integrate(fp, ev_kind, ev_dir, ev_enable, y, t, t_end, p, d, k, w,
             hs = remaining
             kind = REC_END
             exact = True
+        switch = False
+        if row < ntab - 1 and tcomp[row] - t < hs and tcomp[row] < t_end:
+            hs = tcomp[row] - t
+            kind = REC_STEP
+            exact = True
+            switch = True
         if print_dt > 0.0 and t_print - t <= 1e-9 * max(abs(t), 1.0):
             t_print += print_dt  # a print time on the step grid: the step's record is the print
         if print_dt > 0.0 and t + hs > t_print * (1.0 + 1e-15) and t_print - t < hs:
             hs = t_print - t
             kind = REC_PRINT
             exact = True
+            switch = False
         if not (hs > 1e-12 * max(abs(t), 1.0)) or not math.isfinite(hs):
             return FAILED
         if multistep and not exact:
@@ -150,6 +175,21 @@ def _integrate(fp, ev_kind, ev_dir, ev_enable, y, t, t_end, p, d, k, w,
             kind = REC_EVENT
         t_prev = t
         step = t_new - t
+        if switch and kind != REC_EVENT:
+            # a compute-interval switch: on to it, the next interval's step, a restart (KDIS = 1)
+            for i in range(n):
+                y[i] = ynew[i]
+                fcur[i] = fn[i]
+            t = t_new
+            counters[C_STEPS] += 1
+            if E.run_counters(apply, event, t_prev, g_prev, t, y, p, d, w, nev, ev_kind, ev_dir, ev_enable, g_new,
+                              True):
+                rhs(t, y, p, d, k, fcur, w)
+                counters[C_FEV] += 1
+            for j in range(nev):
+                g_prev[j] = g_new[j]
+            E.record(rec_t, rec_y, rec_d, rec_i, rec_h, counters, t, y, d, REC_STEP, E.NO_EVENT, step)
+            continue  # the loop's head takes the next row and restarts the back values
         if exact and kind != REC_EVENT:
             # a print or the end: record the RK7 point, keep integrating from the grid point
             for i in range(n):

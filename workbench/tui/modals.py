@@ -42,6 +42,10 @@ class _Modal(ModalScreen):
 class ErrorModal(_Modal):
     """The message of a failure, never a traceback."""
 
+    # focused by the screen when it becomes active (not in on_mount: a modal dismissed at once,
+    # while the app is busy, may mount after its children have gone)
+    AUTO_FOCUS = "#ok"
+
     def __init__(self, title: str, message: str) -> None:
         super().__init__()
         self.title_text, self.message = title, message
@@ -53,15 +57,14 @@ class ErrorModal(_Modal):
             with Horizontal(classes="buttons"):
                 yield Button("OK", variant="error", id="ok")
 
-    def on_mount(self) -> None:
-        self.query_one("#ok", Button).focus()
-
     def on_button_pressed(self, event: Button.Pressed) -> None:
         self.dismiss(None)
 
 
 class ConfirmModal(_Modal):
     """A yes/no question; the result is True for yes."""
+
+    AUTO_FOCUS = "#no"
 
     def __init__(self, question: str, yes: str = "Yes") -> None:
         super().__init__()
@@ -73,9 +76,6 @@ class ConfirmModal(_Modal):
             with Horizontal(classes="buttons"):
                 yield Button(self.yes, variant="warning", id="yes")
                 yield Button("Cancel", id="no")
-
-    def on_mount(self) -> None:
-        self.query_one("#no", Button).focus()
 
     def on_button_pressed(self, event: Button.Pressed) -> None:
         self.dismiss(event.button.id == "yes")

@@ -203,10 +203,9 @@ class Coast:
         self.last = self.last_state = None
         frame = getattr(self.model.ephemeris, "frame", None)
         try:
-            at = post_geometry.pole_function(spec["equator"], self.target, frame)
+            spec["pole_at"] = post_geometry.PoleAt(spec["equator"], self.target, frame, self.epoch)
         except ValueError as exc:
             raise ValueError(f"equator: {exc}") from None
-        spec["pole_at"] = lambda t: at(self.epoch + t)
 
     def fly(self, t_start: float, y, duration: float):
         inputs = dict(self.inputs)

@@ -77,12 +77,18 @@ def reference_pole(equator: str, body: str, frame: str | None, t_abs: float) -> 
     return frame_to_eme1950(frame or "icrf").T @ np.asarray(m[2], dtype=float)
 
 
-def pole_function(equator: str, body: str, frame: str | None):
-    """t_abs -> the reference pole (constant for ``equator: frame``)."""
-    if equator == "frame":
-        return lambda t_abs: np.array(_Z)
-    reference_pole(equator, body, frame, 0.0)  # fail early for a body or frame without a model
-    return lambda t_abs: reference_pole(equator, body, frame, t_abs)
+class PoleAt:
+    """t -> the reference pole at ``t`` s after ``epoch`` (TDB s past J2000): a plain object
+    (not a closure) so that a spec holding it pickles to a Monte Carlo worker."""
+
+    def __init__(self, equator: str, body: str, frame: str | None, epoch: float = 0.0):
+        self.equator, self.body, self.frame, self.epoch = equator, body, frame, float(epoch)
+        if equator != "frame":
+            reference_pole(equator, body, frame, 0.0)  # fail early for a body or frame without a model
+
+    def __call__(self, t: float) -> np.ndarray:
+        return reference_pole(self.equator, self.body, self.frame, self.epoch + t)
+
 
 
 def sun_direction(model, central: str, t_abs: float, r) -> np.ndarray | None:
