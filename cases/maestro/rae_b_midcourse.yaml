@@ -66,6 +66,7 @@ midcourse:
   equator: frame           # inclinations about z of the ICRF; body: the Moon's true equator of date (M50LEQ)
   # second_time: 36 h       # TMC2: BELL's expected second correction
   # verify: true            # mode 5: the burn of finite length, closed form and on the engine
-  # scan_count: 4           # JMC execution times, scan_step (DELTMC) apart (KTF = 0)
+  scan_count: 4            # JMC: the correction at 12, 24, 36 and 48 h (KTF = 0), as a mission analysis
+  scan_step: 12 h          # DELTMC
   # flight_time_count: 5    # KTF > 0: FTA at flight_time + j flight_time_step (1 h) at each execution time
   # fixed_attitude_count: 6 # KTF < 0 (FIXATG): |DV| = 0 .. 6 dv_step along right_ascension, declination (RAI, DECI)

@@ -21,7 +21,11 @@ from workbench.registry import default_registry
 from workbench.runners import run
 
 CASE = Path(__file__).resolve().parents[2] / "cases" / "maestro" / "rae_b_midcourse.yaml"
-TEXT = CASE.read_text()
+# the case scans four execution times; the tests but the scan's solve the first one
+SCAN = "  scan_count: 4            # JMC: the correction at 12, 24, 36 and 48 h (KTF = 0), as a mission analysis\n"
+CASE_TEXT = CASE.read_text()
+TEXT = CASE_TEXT.replace(SCAN, "  scan_count: 1\n")
+assert TEXT != CASE_TEXT
 R_P, INC = 2.838e6, math.radians(116.5)  # PSID(1), PSID(2)
 T_F, V_INF, EXCESS = 72 * 3600.0, 1000.0, 800.0  # the case's PSID(3)-(5)
 LAWS = ("minimum-fuel", "fixed-time-of-arrival", "fixed-target-energy", "variable-target-energy")
@@ -217,7 +221,7 @@ def test_b_plane_constraints_bvd():
 def test_scan_over_execution_times():
     """PROTO's scan (KTF = 0, JMC times DELTMC apart): every point meets the constraints and a
     later correction costs more (measured 32.14, 38.44, 49.48, 70.87 m/s at 12, 24, 36, 48 h)."""
-    res = run(loads_case(TEXT.replace("  jet: false", "  jet: false\n  scan_count: 4\n  scan_step: 12 h"), "m.yaml"))
+    res = run(loads_case(CASE_TEXT, "rae_b_midcourse.yaml"))  # the case as it is bundled
     assert res.status == "converged", res.message
     rows = res.block["scan"]
     assert [r["execution_time"] for r in rows] == [43200.0, 86400.0, 129600.0, 172800.0]

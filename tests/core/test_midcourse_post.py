@@ -18,7 +18,11 @@ from workbench.case import loads_case
 from workbench.runners import run
 
 CASE = Path(__file__).resolve().parents[2] / "cases" / "maestro" / "rae_b_midcourse.yaml"
-TEXT = CASE.read_text()
+# the case scans four execution times; the tests but the scan's solve the first one
+SCAN = "  scan_count: 4            # JMC: the correction at 12, 24, 36 and 48 h (KTF = 0), as a mission analysis\n"
+CASE_TEXT = CASE.read_text()
+TEXT = CASE_TEXT.replace(SCAN, "  scan_count: 1\n")
+assert TEXT != CASE_TEXT
 AU = 149597870700.0
 
 
