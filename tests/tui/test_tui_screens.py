@@ -105,19 +105,24 @@ def test_export_plots(case_dir, tui, tmp_path, monkeypatch):
         await pilot.press("enter", "ctrl+r")
         await tui.finish_runs(pilot)
         job = app.result_job
-        monkeypatch.setitem(sys.modules, "matplotlib", None)  # as if not installed
-        assert app._export(job, str(tmp_path / "none"), "png") is None
-        await pilot.pause()
-        out["missing"] = str(app.screen.query_one("#error-message").content)
-        await pilot.press("escape")
-        monkeypatch.delitem(sys.modules, "matplotlib")
+        with monkeypatch.context() as m:  # as if not installed; then matplotlib as it was before
+            m.setitem(sys.modules, "matplotlib", None)
+            assert app._export(job, str(tmp_path / "none"), "png") is None
+            await pilot.pause()
+            out["missing"] = str(app.screen.query_one("#error-message").content)
+        # with the error still on top: the export finds the plots pane of the tabs' screen
         if importlib.util.find_spec("matplotlib"):
             out["paths"] = app._export(job, str(tmp_path / "plots"), "svg")
+            await pilot.pause()
+            if out["paths"] is None:  # the export's own error, for the assertion's message
+                out["error"] = str(app.screen.query_one("#error-message").content)
+        await pilot.press("escape")
 
     tui.drive(app, script)
     assert out["missing"] == MISSING and "pip install 'trajectory-workbench[plots]'" in MISSING
     if "paths" not in out:
         pytest.skip("matplotlib is not installed (the 'plots' extra)")
+    assert out["paths"] is not None, out.get("error")
     names = sorted(p.name for p in out["paths"])
     assert names == [f"example1-jupiter-rendezvous-start-{n}.svg" for n in ("kappa", "mass", "trajectory")]
     assert all(p.stat().st_size > 5000 for p in out["paths"])

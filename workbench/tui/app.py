@@ -166,21 +166,28 @@ class WorkbenchApp(App):
 
     def on_mount(self) -> None:
         self.rescan()
-        self.query_one("#output-pane", OutputPane).show(None)
-        self.query_one("#case-table", DataTable).focus()
+        self.main_screen.query_one("#output-pane", OutputPane).show(None)
+        self.main_screen.query_one("#case-table", DataTable).focus()
         self._status()
 
     @property
+    def main_screen(self):
+        """The screen of the tabs, whatever is on top of it: a run that ends or an export
+        while a modal or the help screen is shown still finds its panes (App.query_one
+        would search the modal)."""
+        return self.screen_stack[0]
+
+    @property
     def editor(self) -> EditorPane:
-        return self.query_one("#editor", EditorPane)
+        return self.main_screen.query_one("#editor", EditorPane)
 
     @property
     def cases(self) -> CasesPane:
-        return self.query_one("#cases-pane", CasesPane)
+        return self.main_screen.query_one("#cases-pane", CasesPane)
 
     @property
     def runs(self) -> RunsPane:
-        return self.query_one("#runs-pane", RunsPane)
+        return self.main_screen.query_one("#runs-pane", RunsPane)
 
     def notify(self, message: str, *, title: str = "", severity="information", timeout=None,
                markup: bool = False) -> None:
@@ -206,12 +213,12 @@ class WorkbenchApp(App):
         self.push_screen(HelpModal(help_text()))
 
     def action_show_tab(self, tab: str) -> None:
-        self.query_one("#main", TabbedContent).active = tab
+        self.main_screen.query_one("#main", TabbedContent).active = tab
         focus = {"cases": "#case-table", "edit": "#form", "runs": "#summary", "results": "#values",
                  "output": "#full-output", "plots": "#plots-pane", "plugins": "#plugin-tree"}.get(tab)
         # move the focus into the shown tab: a focused widget left in a hidden tab pulls
         # its tab back to the front
-        self.query_one(focus or "#main > ContentTabs").focus()
+        self.main_screen.query_one(focus or "#main > ContentTabs").focus()
 
     def _status(self) -> None:
         ed = self.editor
@@ -228,7 +235,7 @@ class WorkbenchApp(App):
         if queued:
             parts.append(f"{len(queued)} queued")
         parts.append("F1 keys · Ctrl+P commands")
-        self.query_one("#status", Static).update("  ·  ".join(parts))
+        self.main_screen.query_one("#status", Static).update("  ·  ".join(parts))
 
     def on_document_changed(self, event: DocumentChanged) -> None:
         try:
@@ -268,12 +275,12 @@ class WorkbenchApp(App):
         if self.editor.path != path or not self.editor.modified:  # (re)read: the file may have changed
             await self.editor.load(path, path.read_text())
         if self.result_job is None:
-            self.query_one("#results-pane", ResultsPane).show(None, self.history.for_case(path))
+            self.main_screen.query_one("#results-pane", ResultsPane).show(None, self.history.for_case(path))
         self.action_show_tab("edit")
 
     def _selected_or_open(self):
         """(path, text, name) of the case the browser or editor points at."""
-        tab = self.query_one("#main", TabbedContent).active
+        tab = self.main_screen.query_one("#main", TabbedContent).active
         e = self.cases.selected_entry()
         if tab != "cases" and self.editor.path is not None:
             ed = self.editor
@@ -358,7 +365,7 @@ class WorkbenchApp(App):
     # -- runs --------------------------------------------------------------------------
     @guarded("Cannot start the run")
     async def action_run(self) -> None:
-        tab = self.query_one("#main", TabbedContent).active
+        tab = self.main_screen.query_one("#main", TabbedContent).active
         e = self.cases.selected_entry()
         if tab == "cases" and e is not None and e.path != self.editor.path:
             await self.open_case(e.path)
@@ -424,9 +431,9 @@ class WorkbenchApp(App):
     @guarded("Cannot show the result")
     def show_result(self, job: RunJob) -> None:
         self.result_job = job
-        self.query_one("#results-pane", ResultsPane).show(job, self.history.for_case(job.path) if job.path else [])
-        self.query_one("#output-pane", OutputPane).show(job)
-        self.query_one("#plots-pane", PlotsPane).show_result(job.case, job.result)
+        self.main_screen.query_one("#results-pane", ResultsPane).show(job, self.history.for_case(job.path) if job.path else [])
+        self.main_screen.query_one("#output-pane", OutputPane).show(job)
+        self.main_screen.query_one("#plots-pane", PlotsPane).show_result(job.case, job.result)
 
     def select_job(self, job_id: int) -> None:
         job = next(j for j in self.jobs if j.id == job_id)
@@ -463,7 +470,7 @@ class WorkbenchApp(App):
     def _export(self, job: RunJob, folder: str, fmt: str) -> list[Path] | None:
         stem = slug(job.path.stem if job.path else job.case.name)
         try:
-            shown = self.query_one("#plots-pane", PlotsPane).points
+            shown = self.main_screen.query_one("#plots-pane", PlotsPane).points
             paths = export(plotdata.specs(job.case, job.result, shown), folder, stem, fmt)
         except WorkbenchError as exc:
             title = "matplotlib is not installed" if str(exc) == MISSING else "Export failed"
