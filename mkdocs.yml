@@ -43,6 +43,7 @@ nav:
       - Quantities: reference/quantities.md
       - Results contract: reference/results.md
       - Python API: reference/api.md
+      - Astrodynamics building blocks: reference/astro.md
   - Plugin author's guide: plugins.md
   - From NBODY and MAESTRO:
       - NBODY inputs and COMMON: mapping/nbody.md
