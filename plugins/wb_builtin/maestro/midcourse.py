@@ -362,7 +362,8 @@ class MidcourseMode:
 
 def post_summary(p: dict) -> str:
     """POST's printed line: fuel budget, retro, Sun angles, shadow, BELL's dispersions."""
-    out = [f"POST: total correction fuel {p['total_fuel']:.3f} kg"]
+    out = [f"POST: total correction fuel {p['total_fuel']:.3f} kg" if p.get("captured", True)
+           else f"POST: not captured by the retro ({p['retro_dv']:.2f} m/s of retro_fuel at periapsis leaves no ellipse)"]
     if p.get("retro_ignition_time") is not None:
         out.append(f"retro at {p['retro_ignition_time'] / 3600:.3f} h (RA {math.degrees(p['retro_right_ascension']):.2f}"
                    f", Dec {math.degrees(p['retro_declination']):.2f} deg)")
