@@ -26,7 +26,6 @@ import numpy as np
 
 from . import epochs, frames
 from .interpolation import states as hermite_states
-from .options import parse_intervals  # noqa: F401 - OUT1's table, read by the option
 
 # s, the fourth-order central difference of the frame rotation: truncation omega^5 h^4 / 30
 # below 1e-14 rad/s for the Earth's spin; long enough that the 1e-10 rad steps of the lunar

@@ -35,7 +35,7 @@ class PrintTable:
         if interval and intervals:
             raise ValueError("print-table: give interval or intervals, not both")
         self.frame, self.interval, self.points = frame, float(interval), int(points)
-        from workbench.print_table import parse_intervals
+        from workbench.options import parse_intervals
 
         self.table = parse_intervals(list(intervals)) if intervals else (
             [(self.interval, float("inf"))] if self.interval > 0 else [])

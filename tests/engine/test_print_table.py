@@ -19,6 +19,7 @@ from workbench.api import load_case, run
 from workbench.case import loads_case
 from workbench.errors import CaseError
 from workbench.kernels.layout import REC_PRINT
+from workbench.options import parse_intervals
 
 ROOT = Path(__file__).resolve().parents[2]
 CASE = ROOT / "cases" / "maestro" / "lunar_orbit_tables.yaml"
@@ -30,7 +31,7 @@ def test_print_times_follow_out1():
     24 h, then every 3 h from there (the switch at the first print past TOUT), and the end."""
     t = P.print_times(0.0, 10 * 600.0 + 17.0, [(600.0, math.inf)])
     assert np.array_equal(t, np.array([600.0 * k for k in range(11)] + [6017.0]))
-    table = P.parse_intervals(["1 h until 1 d", "3 h"])
+    table = parse_intervals(["1 h until 1 d", "3 h"])
     assert table == [(HOUR, 86400.0), (3 * HOUR, math.inf)]
     t = P.print_times(0.0, 2 * 86400.0, table)
     expected = [HOUR * k for k in range(25)] + [86400.0 + 3 * HOUR * k for k in range(1, 9)]
@@ -38,7 +39,7 @@ def test_print_times_follow_out1():
     for bad, msg in ((["fast"], r"intervals\[1\]"), (["1 h until 2 h", "1 h until 1 h"], "increase"),
                      (["1 h", "2 h until 3 h"], "only the last"), (["0 s"], "> 0")):
         with pytest.raises(ValueError, match=msg):
-            P.parse_intervals(bad)
+            parse_intervals(bad)
 
 
 def _flight(interval="3 h"):

@@ -175,22 +175,7 @@ def _integrate(fp, ev_kind, ev_dir, ev_enable, y, t, t_end, p, d, k, w,
             kind = REC_EVENT
         t_prev = t
         step = t_new - t
-        if switch and kind != REC_EVENT:
-            # a compute-interval switch: on to it, the next interval's step, a restart (KDIS = 1)
-            for i in range(n):
-                y[i] = ynew[i]
-                fcur[i] = fn[i]
-            t = t_new
-            counters[C_STEPS] += 1
-            if E.run_counters(apply, event, t_prev, g_prev, t, y, p, d, w, nev, ev_kind, ev_dir, ev_enable, g_new,
-                              True):
-                rhs(t, y, p, d, k, fcur, w)
-                counters[C_FEV] += 1
-            for j in range(nev):
-                g_prev[j] = g_new[j]
-            E.record(rec_t, rec_y, rec_d, rec_i, rec_h, counters, t, y, d, REC_STEP, E.NO_EVENT, step)
-            continue  # the loop's head takes the next row and restarts the back values
-        if exact and kind != REC_EVENT:
+        if exact and not switch and kind != REC_EVENT:
             # a print or the end: record the RK7 point, keep integrating from the grid point
             for i in range(n):
                 yrk[i] = ynew[i]
@@ -224,6 +209,9 @@ def _integrate(fp, ev_kind, ev_dir, ev_enable, y, t, t_end, p, d, k, w,
             continue
         for j in range(nev):
             g_prev[j] = g_new[j]
+        if switch:  # on a compute-interval switch: the loop's head takes the next step and restarts
+            E.record(rec_t, rec_y, rec_d, rec_i, rec_h, counters, t, y, d, REC_STEP, E.NO_EVENT, step)
+            continue
         if multistep:
             for j in range(NBACK - 1):
                 for i in range(n):
