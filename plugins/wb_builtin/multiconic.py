@@ -19,6 +19,23 @@ from workbench.options import Option
 from .formulations import Cowell
 
 
+def bodies_and_j2(case, oblateness: bool):
+    """The multiconic's attracting bodies from the case's ``n-body`` term: [(name, mu m^3/s^2)]
+    other than the central body, scaled by the term's ``xmass``; and the ``oblate-earth``
+    term's (J2, radius m) when ``oblateness`` and the case has one, else None."""
+    from workbench.constants import mu_of
+
+    nb = next(f for f in case.forces if f.name == "n-body")
+    xmass = float(nb.options.get("xmass", 1.0))
+    bodies = [(b, xmass * mu_of(b)) for b in nb.options["bodies"] if b != case.central_body]
+    ob = next((f for f in case.forces if f.name == "oblate-earth"), None)
+    if not oblateness or ob is None:
+        return bodies, None
+    from workbench.kernels.oblate_earth import AE, J2
+
+    return bodies, (float(ob.options.get("j2", J2)), float(ob.options.get("radius", AE)))
+
+
 class Multiconic:
     """Multiconic (METH 6): sums of conics in fixed steps (l. 5172-5264)."""
 
@@ -65,21 +82,12 @@ class Multiconic:
         import numpy as np
 
         from workbench import multiconic, propagation as P
-        from workbench.constants import mu_of
 
         case = model.case
         problem = self.check_case(case, self)
         if problem or sens or model.dynamics[0].structure.thrusting:
             raise WorkbenchError(f"model.formulation: {problem or 'multiconic flies one coasting stage, no partials'}")
-        nb = next(f for f in case.forces if f.name == "n-body")
-        xmass = float(nb.options.get("xmass", 1.0))
-        bodies = [(b, xmass * mu_of(b)) for b in nb.options["bodies"] if b != case.central_body]
-        j2 = None
-        if self.oblateness:
-            ob = next(f for f in case.forces if f.name == "oblate-earth")
-            from workbench.kernels.oblate_earth import AE, J2
-
-            j2 = (float(ob.options.get("j2", J2)), float(ob.options.get("radius", AE)))
+        bodies, j2 = bodies_and_j2(case, self.oblateness)
         dyn = P.CaseDynamics(case, model=model, inputs=inputs)
         epoch = float(inputs.get("epoch", 0.0))
         center = case.central_body

@@ -221,14 +221,14 @@ def lighting(mu: float, grid, sun, radius: float, best: dict | None) -> dict:
     return out
 
 
-def station_visibility(case, registry, mu: float, block: dict, t_ca_abs: float) -> dict:
+def station_visibility(case, eph, mu: float, block: dict, t_ca_abs: float) -> dict:
     """Table I's stations' view of the spacecraft at the firing points on the approach conic
-    (before the retro; POST's KEL): the names of the stations that see it at each firing
-    point, and the full views (:func:`workbench.tracking.views`) at the best trial's."""
+    (before the retro; POST's KEL), from the case's ephemeris ``eph``: the names of the
+    stations that see it at each firing point, and the full views
+    (:func:`workbench.tracking.views`) at the best trial's; closest approach at ``t_ca_abs``
+    (TDB s past J2000)."""
     from workbench import retro, tracking
-    from workbench.engine.flight import FlightModel
 
-    eph = FlightModel(case, registry).ephemeris
     if getattr(eph, "frame", None) not in tracking.FRAMES:
         return {}
     conic = block["approach_conic"]
@@ -261,23 +261,21 @@ def retro_on_engine(case, registry, spec, t_ca: float, mass: float):
     return fly
 
 
-def geometry(case, registry, spec, y, t_final: float, mu: float):
-    """(the reference pole, the Sun from the central body) at the conic's closest approach;
-    the Sun is None without model.ephemeris."""
+def geometry(case, model, spec, y, t_final: float, mu: float):
+    """(the reference pole, the Sun from the central body, the time of the conic's closest
+    approach, TDB s past J2000) from ``model`` (a FlightModel of the case, None without
+    model.ephemeris: the Sun is then None)."""
     from .post import reference_pole
-
-    eph = case.ephemeris
-    if eph is None:
-        if spec["equator"] == "body":
-            raise ValueError("equator: body needs model.ephemeris (the frame of the case's states)")
-        return (0.0, 0.0, 1.0), None
-    from workbench.engine.flight import FlightModel
 
     el = elements(mu, y[:3], y[3:6])
     t_ca = float(case.inputs.get("epoch", 0.0)) + t_final - _time_of(mu, el, el.nu)
-    pole = reference_pole(spec["equator"], case.central_body, eph.options.get("frame") or "icrf", t_ca)
-    sun = FlightModel(case, registry).body_state("sun", case.central_body, t_ca)[:3]
-    return pole, sun
+    if model is None:
+        if spec["equator"] == "body":
+            raise ValueError("equator: body needs model.ephemeris (the frame of the case's states)")
+        return (0.0, 0.0, 1.0), None, t_ca
+    pole = reference_pole(spec["equator"], case.central_body, case.ephemeris.options.get("frame") or "icrf", t_ca)
+    sun = model.body_state("sun", case.central_body, t_ca)[:3]
+    return pole, sun, t_ca
 
 
 class ApproachMode:
@@ -302,16 +300,19 @@ class ApproachMode:
         y = flight.final_y
         spec = case.sections["approach"]
         try:
-            pole, sun = geometry(case, registry, spec, y, flight.final_t, mu)
+            model = None
+            if case.ephemeris is not None:
+                from workbench.engine.flight import FlightModel
+
+                model = FlightModel(case, registry)
+            pole, sun, t_ca_abs = geometry(case, model, spec, y, flight.final_t, mu)
             fly = None
             if spec["burn"] == "finite" and spec["integrator"] == "engine":
-                el = elements(mu, y[:3], y[3:6])
-                fly = retro_on_engine(case, registry, spec, flight.final_t - _time_of(mu, el, el.nu), float(y[IM]))
+                t_ca = t_ca_abs - float(case.inputs.get("epoch", 0.0))  # s from the case's start
+                fly = retro_on_engine(case, registry, spec, t_ca, float(y[IM]))
             block = analyse(mu, y[:3], y[3:6], float(y[IM]), spec, pole, sun, BODIES[case.central_body][2], fly)
-            if case.ephemeris is not None:
-                el = elements(mu, y[:3], y[3:6])
-                t_ca_abs = float(case.inputs.get("epoch", 0.0)) + flight.final_t - _time_of(mu, el, el.nu)
-                block.update(station_visibility(case, registry, mu, block, t_ca_abs))
+            if model is not None:
+                block.update(station_visibility(case, model.ephemeris, mu, block, t_ca_abs))
         except ValueError as exc:
             return result(case, "approach", "failed", f"approach: {exc}", t0, {}, flight, flown.trajectories)
         best = block["best"]

@@ -31,7 +31,7 @@ class MulticonicCoast(Coast):
     flown by the multiconic method in steps of ``step`` s after the execution state."""
 
     def __init__(self, coast: Coast, step: float):  # noqa: D107 - shares the precise coast's set-up
-        from workbench.constants import mu_of
+        from ..multiconic import bodies_and_j2
 
         self.__dict__.update(coast.__dict__)
         self.flights, self.step = 0, float(step)
@@ -40,15 +40,8 @@ class MulticonicCoast(Coast):
         if nb is None or self.target not in nb.options.get("bodies", ()):
             raise ValueError(f"first_method: multiconic needs the target {self.target!r} among an n-body term's "
                              "bodies (the multiconic's secondary)")
-        xmass = float(nb.options.get("xmass", 1.0))
-        self.bodies = [(b, xmass * mu_of(b)) for b in nb.options["bodies"] if b != self.central]
+        self.bodies, self.j2 = bodies_and_j2(case, oblateness=self.central == "earth")
         self.mu_c = coast.model.environment(coast.inputs).mu
-        self.j2 = None
-        ob = next((f for f in case.forces if f.name == "oblate-earth"), None)
-        if ob is not None and self.central == "earth":
-            from workbench.kernels.oblate_earth import AE, J2
-
-            self.j2 = (float(ob.options.get("j2", J2)), float(ob.options.get("radius", AE)))
 
     def _ephemeris(self, body: str, t: float) -> np.ndarray:
         return np.asarray(self.model.body_state(body, self.central, self.epoch + t), dtype=float)
