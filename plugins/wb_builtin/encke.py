@@ -102,6 +102,11 @@ class _Kernels:
     reset = reset
 
 
+#: the rectification threshold, for Encke and the method table's Encke rows
+RECT = Option("rect", float, 1e-3, low=1e-12, high=1.0,
+              description="rectify where |xi|^2/|R_ref|^2 exceeds this (MAESTRO: 0.001, l. 3333)")
+
+
 class Encke:
     """Encke's method with rectification (METH 2): the deviation from an osculating
     two-body conic is integrated, and the conic is renewed where the deviation grows past
@@ -111,8 +116,7 @@ class Encke:
     description = ("Encke with rectification (MAESTRO METH 2): the deviation from a two-body conic, "
                    "rectified where |xi|^2/|R_ref|^2 > rect (l. 3309-3335)")
     options = (
-        Option("rect", float, 1e-3, low=1e-12, high=1.0,
-               description="rectify where |xi|^2/|R_ref|^2 exceeds this (MAESTRO: 0.001, l. 3333)"),
+        RECT,
     )
     cartesian = False
     supports_costates = False

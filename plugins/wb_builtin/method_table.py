@@ -202,8 +202,7 @@ class MethodTable:
         TableOption("table", list, (("cowell", np.inf),), required=True,
                     description="rows '<method> until <time>' (times from departure) and a last '<method>'; "
                                 f"methods {', '.join(METHODS)}"),
-        Option("rect", float, 1e-3, low=1e-12, high=1.0,
-               description="Encke rows: rectify where |xi|^2/|R_ref|^2 exceeds this (l. 3333)"),
+        EN.RECT,
     )
     cartesian = False
     supports_costates = False
