@@ -57,6 +57,15 @@ def main(days: float) -> None:
         ("Cowell + Sarafyan RK7 rtol 1e-9", "lunar_orbit_l1.yaml",
          base.replace("use: dop853\n    rtol: 1.0e-12", "use: maestro-rk7\n    rtol: 1.0e-9")
          .replace("max_steps: 400000", "max_steps: 2000000")),
+        ("Cowell + TWELVE, 60 s steps", "lunar_orbit_l1.yaml",
+         base.replace("use: dop853\n    rtol: 1.0e-12\n    atol: 1.0e-6\n    max_steps: 400000",
+                      "use: maestro-twelve\n    max_steps: 2000000")
+         .replace("      steering: none", "      steering: none\n      step: 60 s")),
+        ("Cowell + TWELVE, table 30 s 1 d, 60 s", "lunar_orbit_l1.yaml",
+         base.replace("use: dop853\n    rtol: 1.0e-12\n    atol: 1.0e-6\n    max_steps: 400000",
+                      "use: maestro-twelve\n    max_steps: 2000000\n"
+                      "    compute_intervals: ['30 s until 1 d', '60 s']")
+         .replace("      steering: none", "      steering: none\n      step: 60 s")),
         ("Encke (formulation: encke)", "lunar_orbit_l1_encke.yaml", case_text("lunar_orbit_l1_encke.yaml")),
         ("METH 7 elements (formulation)", "lunar_orbit_l1.yaml",
          base.replace("  integrator:\n", "  formulation: {use: elements, set: u}\n  integrator:\n")
