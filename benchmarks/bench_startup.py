@@ -10,8 +10,11 @@ Prints, measured in this run, the median wall time of a fresh process for each o
 and next to each the time of ``python -c pass``, ``import numpy`` and ``import numba``, so
 the figures read as ratios on this machine: what the interpreter itself costs, the floor
 of any command that reads a case (numpy), and what loading numba alone would cost if a
-command pulled it in. Besides the wall time, the CPU time (user + system) of each process
-is given: on a machine shared with other work it varies much less than the wall time.
+command pulled it in. Two floors stand under the targets: a process that calls one cached
+numba kernel (what any flight costs before it flies) and a bare Textual app with seven
+tabs, a 28-row table and a footer (what any Textual first screen costs). Besides the wall
+time, the CPU time (user + system) of each process is given: on a machine shared with
+other work it varies much less than the wall time.
 
 "Warm" means: kernels compiled and cached, files in the page cache, and Python's bytecode
 cached. The bytecode goes to a temporary folder (PYTHONPYCACHEPREFIX), also where the
@@ -47,10 +50,54 @@ async def main():
 asyncio.run(main())
 """
 
+# The floors under the targets, on this machine: the least a Textual app with tabs, a table
+# and a footer costs to draw its first screen, and the least a process that calls one cached
+# numba kernel costs (numpy, numba with the workbench's BLAS preload, numba's one-time set-up
+# of its typing and lowering registries on the first dispatcher, the cache file's load).
+BARE_TUI = """
+import asyncio
+from textual.app import App
+from textual.widgets import DataTable, Footer, Static, TabbedContent, TabPane
+class Bare(App):
+    def compose(self):
+        with TabbedContent():
+            for i, name in enumerate(("Cases", "Edit", "Runs", "Results", "Output", "Plots", "Plugins")):
+                with TabPane(f"{i + 1} {name}"):
+                    yield DataTable() if i == 0 else Static(name)
+        yield Footer()
+    def on_mount(self):
+        table = self.query_one(DataTable)
+        table.add_columns("File", "Kind", "Last result", "Name")
+        for i in range(28):
+            table.add_row(f"case{i}.yaml", "level 1", "", f"case {i}")
+async def main():
+    async with Bare().run_test(size=(120, 35)) as pilot:
+        await pilot.pause()
+asyncio.run(main())
+"""
+KERNEL_DIR = Path(tempfile.gettempdir()) / "workbench-bench-kernel"
+ONE_KERNEL = f"""
+import sys
+sys.path.insert(0, {str(KERNEL_DIR)!r})
+from workbench.kernels.jit import preload_blas
+preload_blas()
+import one_kernel
+one_kernel.twice(1.0)
+"""
+
+
+def write_kernel() -> None:
+    KERNEL_DIR.mkdir(exist_ok=True)
+    (KERNEL_DIR / "one_kernel.py").write_text(
+        "from numba import njit\n\n\n@njit(cache=True)\ndef twice(x):\n    return 2.0 * x\n")
+
+
 COMMANDS = {
     "python -c pass": [sys.executable, "-c", "pass"],
     "import numpy": [sys.executable, "-c", "import numpy"],
     "import numba": [sys.executable, "-c", "import numba"],
+    "floor: one cached numba kernel": [sys.executable, "-c", ONE_KERNEL],
+    "floor: bare Textual app, first screen": [sys.executable, "-c", BARE_TUI],
     "workbench --help": [sys.executable, "-m", "workbench", "--help"],
     "workbench validate EXAMPLE1": [sys.executable, "-m", "workbench", "validate", str(EXAMPLE1)],
     "workbench plugins": [sys.executable, "-m", "workbench", "plugins"],
@@ -98,6 +145,7 @@ def with_baseline(folder: str) -> None:
 
 
 def main(repeats: int = 5) -> None:
+    write_kernel()
     for cmd in COMMANDS.values():  # warm: compile and cache everything once
         wall(cmd)
     times = {name: [] for name in COMMANDS}
