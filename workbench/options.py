@@ -6,12 +6,30 @@ The same declarations validate the ``use:`` blocks of case files, print in
 
 from __future__ import annotations
 
+import os
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from .units import UnitError, parse_value
 
 INT_LIMIT = 2**63 - 1  # the largest integer a compiled (int64) kernel argument holds
+
+# the folder of the case file being read: a relative input file is taken from there, so a
+# case finds its tables wherever it is run from (None: the working directory's)
+_CASE_FOLDER: ContextVar[Path | None] = ContextVar("case_folder", default=None)
+
+
+@contextmanager
+def case_folder(file):
+    """While a case file is read, the relative ``path`` options are its folder's."""
+    token = _CASE_FOLDER.set(Path(file).parent if file else None)
+    try:
+        yield
+    finally:
+        _CASE_FOLDER.reset(token)
 
 
 @dataclass(frozen=True)
@@ -27,6 +45,7 @@ class Option:
     required: bool = False
     plugin_kind: str = ""  # a str option naming an installed plugin of this kind (e.g. "atmospheres")
     finite: bool = True  # a float option refuses NaN and infinity unless this is False
+    path: bool = False  # a str option naming an input file: relative to the case file, must exist
 
     def describe(self) -> str:
         parts = [self.type.__name__]
@@ -36,6 +55,8 @@ class Option:
             parts.append("one of " + ", ".join(map(str, self.choices)))
         if self.plugin_kind:
             parts.append(f"an installed {self.plugin_kind} plugin")
+        if self.path:
+            parts.append("a file; a relative path is the case file's folder's")
         if self.low is not None or self.high is not None:
             parts.append(f"in [{self.low if self.low is not None else '-inf'}, "
                          f"{self.high if self.high is not None else 'inf'}]")
@@ -71,7 +92,7 @@ class Option:
                 if raw not in names:
                     raise ValueError(f"expected one of {', '.join(names) or 'none'} (installed "
                                      f"{self.plugin_kind} plugins), got {raw!r}")
-            return raw
+            return input_file(raw) if self.path and raw else raw
         if self.type is int:
             if isinstance(raw, bool) or not isinstance(raw, int):
                 raise ValueError(f"expected an integer, got {raw!r}")
@@ -88,6 +109,21 @@ class Option:
         if self.high is not None and value > self.high:
             raise ValueError(f"expected a value <= {self.high} {self.unit}".rstrip() + f", got {raw!r}")
         return value
+
+
+def input_file(text: str) -> str:
+    """The absolute path of an input file named in a case: ``~`` expanded, a relative path
+    taken from the folder of the case file being read (see :func:`case_folder`); raises
+    ValueError, naming the path looked at, if there is no such file."""
+    path = Path(os.path.expanduser(text))
+    folder = _CASE_FOLDER.get()
+    if not path.is_absolute() and folder is not None:
+        path = folder / path
+    if not path.is_file():
+        where = f" (a relative path is taken from the case file's folder, {folder or '.'})" \
+            if not Path(text).is_absolute() and folder is not None else ""
+        raise ValueError(f"no such file: {str(path)!r}{where}")
+    return os.path.abspath(path)
 
 
 def validate(options: tuple[Option, ...], raw: dict, where) -> dict:

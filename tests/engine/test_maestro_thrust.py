@@ -209,3 +209,36 @@ def test_bad_tables_and_options(tmp_path):
         _case("    - use: impulsive-thrust\n      delta_v: 10 m/s")
     with pytest.raises(CaseError, match=r"time: the impulse must come after the flight's start"):
         _case("    - use: impulsive-thrust\n      time: 0 s\n      delta_v: 10 m/s")
+
+
+def test_a_relative_table_is_the_case_files_folder_s(tmp_path, monkeypatch):
+    """A table named by a relative path is read from the case file's folder, wherever the
+    case is run from; the flight burns the table's fuel (200 s at 0.5 kg/s: 100 kg, to
+    1e-9 kg). A table that is not there is a case error at the option's line, naming the path
+    looked at and where a relative path is taken from."""
+    from workbench.case import load_case
+
+    folder = tmp_path / "studies" / "burn"
+    folder.mkdir(parents=True)
+    (folder / "tables").mkdir()
+    _table(folder / "tables", [(0, 1000, 0.5), (200, 1000, 0.5)])
+    text = CASE.replace("ENGINE", "    - use: tabular-thrust\n      table: tables/thrust.txt\n"
+                                  "      attitude_x: 0\n      attitude_y: 1")
+    text = text.replace("DURATION", "400 s").replace("R0", "1.0e12 m, 0 m, 0 m").replace("V0", "0 m/s, 0 m/s, 0 m/s")
+    (folder / "case.yaml").write_text(text)
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    case = load_case(folder / "case.yaml")
+    table = case.forces[-1].options["table"]
+    assert table == str((folder / "tables" / "thrust.txt").resolve())
+    _, fl = _fly(case)
+    assert abs(fl.y[-1, 6] - 900.0) < 1e-9
+
+    (folder / "tables" / "thrust.txt").unlink()
+    line = text.splitlines().index("      table: tables/thrust.txt") + 1
+    with pytest.raises(CaseError) as err:
+        load_case(folder / "case.yaml")
+    msg = str(err.value)
+    assert f"case.yaml:{line}:" in msg and "table" in msg and "no such file" in msg
+    assert str(folder / "tables" / "thrust.txt") in msg and "case file's folder" in msg

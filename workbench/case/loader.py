@@ -14,7 +14,7 @@ from types import MappingProxyType
 
 from .. import quantities as Q
 from ..errors import MAX_INPUT_BYTES, CaseError, PluginError, WorkbenchError, read_text
-from ..options import INT_LIMIT, validate as validate_options
+from ..options import INT_LIMIT, case_folder, validate as validate_options
 from ..registry import Registry, default_registry, singular
 from ..units import UnitError, parse_value, si_unit_of
 from ..yamlio import load as load_yaml
@@ -226,7 +226,8 @@ def loads_case(text: str, file: str | None = None, registry: Registry | None = N
     registry = registry or default_registry()
     data, marks = load_yaml(text, file)
     try:
-        return _case(data, marks, file, registry)
+        with case_folder(file):  # input files named in the case are its folder's
+            return _case(data, marks, file, registry)
     except WorkbenchError:
         raise
     except (TypeError, ValueError, KeyError, IndexError, AttributeError, OverflowError, RecursionError) as exc:

@@ -78,8 +78,8 @@ class SphericalHarmonics(ForceTerm):
     options = (
         Option("field", str, "lunar-l1", choices=tuple(gf.FIELDS) + ("user",),
                description="the coefficients (OBSET models 1, 3, 4; user: read from file)"),
-        Option("file", str, "", description="user field: a text file of lines 'n m C S' (unnormalized; "
-               "a relative path is the working directory's)"),
+        Option("file", str, "", path=True,
+               description="user field: a text file of lines 'n m C S' (unnormalized)"),
         Option("degree", int, 16, low=1, high=gf.MAX_DEGREE, description="highest degree kept (NMOD)"),
         Option("order", int, 16, low=0, high=gf.MAX_DEGREE, description="highest order kept (MMOD)"),
         Option("radius", float, None, "m", low=1.0, description="reference radius; default the field's"),

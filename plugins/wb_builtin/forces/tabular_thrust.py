@@ -165,7 +165,7 @@ class TabularThrust(ForceTerm):
     description = ("tabular thrust, MAESTRO MOTORS/TABINT (KFMOD 0): F(t) and flow w(t) linear between tabulated "
                    "times after ignition, a = F/m along the attitude, m' = -w; ignition, knots and burnout located")
     options = (
-        Option("table", str, "", required=True,
+        Option("table", str, "", required=True, path=True,
                description="thrust table file, lines 'time_s thrust_N flow_kg_s' (times after ignition)"),
         Option("ignition", float, 0.0, "s", low=0.0, description="ignition time after the flight's start (TIG)"),
     ) + attitude.options("thrust")

@@ -176,7 +176,7 @@ class TabulatedDrag(ForceTerm):
                "inertial velocity)"),
         Option("radius", float, None, "m", low=0.0, description="radius the altitudes count from; default the "
                "central body's"),
-        Option("table", str, "", description="density table file (a relative path is the working directory's), "
+        Option("table", str, "", path=True, description="density table file, "
                "lines 'altitude_m density_kg_m3' (default the "
                "1962 Standard Atmosphere, 10-700 km)"),
     )
