@@ -189,10 +189,45 @@ class Registry:
                 if first.value != ep.value:  # the same distribution seen twice is no conflict
                     self._twice.setdefault((kind, ep.name), [_origin(first)]).append(_origin(ep))
         self._loaded: dict[tuple[str, str], type] = {}
+        self._extra = bool(extra)
         for kind, plugins in (extra or {}).items():
             for name, cls in plugins.items():
                 self._eps.setdefault(kind, {})[name] = None
                 self._loaded[(kind, name)] = cls
+
+    def fingerprint(self) -> str | None:
+        """A digest of what validating a case depends on besides its text: the interpreter,
+        the installed entry points, and the size and modification time of every source and
+        data file of the workbench and of the packages that provide the plugins (an edit of
+        an editable install changes it). None for a registry given plugins in code (tests):
+        their classes have no files to watch."""
+        if self._extra:
+            return None
+        import hashlib
+        from importlib.util import find_spec
+
+        tops = {"workbench"} | {ep.value.split(":")[0].split(".")[0]
+                                for eps in self._eps.values() for ep in eps.values() if ep is not None}
+        digest = hashlib.sha1(json.dumps([sys.executable, sys.version, sorted(
+            (kind, name, ep.value) for kind, eps in self._eps.items() for name, ep in eps.items())]).encode())
+        for top in sorted(tops):
+            try:
+                spec = find_spec(top)  # a top-level name: found, not imported
+            except (ImportError, ValueError):
+                spec = None
+            folders = list(spec.submodule_search_locations or ()) if spec else []
+            files = [spec.origin] if spec and spec.origin and not folders else []
+            for folder in folders:
+                for root, dirs, names in os.walk(folder):
+                    dirs[:] = [d for d in dirs if d != "__pycache__"]  # bytecode and numba's cache
+                    files.extend(os.path.join(root, n) for n in names)
+            for f in sorted(files):
+                try:
+                    st = os.stat(f)
+                except OSError:
+                    continue
+                digest.update(f"{f}\0{st.st_size}\0{st.st_mtime_ns}\n".encode())
+        return digest.hexdigest()
 
     def names(self, kind: str) -> list[str]:
         """Installed names of one kind (imports nothing)."""

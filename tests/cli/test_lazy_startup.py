@@ -77,3 +77,27 @@ print(float(np.max(np.abs(f(a, b) - np.linalg.solve(a, b)))))
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
     assert out[:2] == ["False", "True"]
     assert float(out[2]) < 1e-15  # the same LAPACK routine: equal to rounding
+
+
+OPEN_TUI = """
+import asyncio, json, sys
+from workbench.tui.app import make_app
+async def main():
+    app = make_app([sys.argv[1]], history_path=None)
+    async with app.run_test(size=(120, 35)) as pilot:
+        await pilot.pause()
+        rows = app.main_screen.query_one("#case-table").row_count
+    print(json.dumps([rows, [m for m in ("numpy", "numba", "scipy") if m in sys.modules]]))
+asyncio.run(main())
+"""
+
+
+def test_the_tui_opens_on_its_case_index_without_numpy(tmp_path):
+    """The first opening reads the case files (their mode plugins import numpy); the second
+    lists the same cases from the index and imports neither numpy nor numba."""
+    env = dict(os.environ, WORKBENCH_CACHE_DIR=str(tmp_path))
+    runs = [json.loads(subprocess.run([sys.executable, "-c", OPEN_TUI, str(EXAMPLE1.parent)], env=env,
+                                      capture_output=True, text=True, check=True).stdout.splitlines()[-1])
+            for _ in range(2)]
+    assert runs[0][0] == runs[1][0] == len(list(EXAMPLE1.parent.glob("*.yaml")))
+    assert "numpy" in runs[0][1] and runs[1][1] == []

@@ -22,7 +22,7 @@ from textual.widgets import DataTable, Footer, Input, Static, TabbedContent, Tab
 
 from ..errors import WorkbenchError
 from ..registry import default_registry
-from . import plotdata, store, yamledit
+from . import store, yamledit
 from .export import MISSING, export, slug
 from .jobs import RunJob, execute
 from .messages import RunFinished, RunProgress
@@ -468,6 +468,8 @@ class WorkbenchApp(App):
                                    choice=("Format", ["png", "svg"]), ok="Export"), done)
 
     def _export(self, job: RunJob, folder: str, fmt: str) -> list[Path] | None:
+        from . import plotdata  # numpy: loaded by the first plot, not when the app opens
+
         stem = slug(job.path.stem if job.path else job.case.name)
         try:
             shown = self.main_screen.query_one("#plots-pane", PlotsPane).points

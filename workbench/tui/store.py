@@ -4,10 +4,18 @@ Headless (no Textual): discovery loads each file with the same loader as ``workb
 validate``, so a broken case shows the CLI's message; the history is a JSON-lines file
 of headline figures per run, kept outside the working tree (``$XDG_STATE_HOME``) so that
 browsing cases never dirties a checkout.
+
+What the browser shows of each file (name, kind, the loader's message) is kept in an index
+in the cache folder, by the file's path and the digest of its text and the registry's
+:meth:`~workbench.registry.Registry.fingerprint` (the installed plugins and the source of
+the packages that provide them), so that opening the TUI again reads no case and imports
+no plugin: only a file changed since, or every file after a change to the code, is read
+again. Opening a case always reads and checks it anew.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import time
@@ -15,9 +23,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..case import load_case
-from ..case.model import Case
 from ..errors import WorkbenchError
 from ..outfiles import finite_json, write_atomic
+from ..registry import cache_root, default_registry
 
 MODE_LABELS = {"trajectory": "trajectory", "level1": "level 1", "level2": "level 2",
                "sweep": "sweep", "mission": "mission mode"}
@@ -27,25 +35,41 @@ def mode_label(mode: str | None) -> str:
     return MODE_LABELS.get(mode, mode or "invalid")
 
 
+@dataclass(frozen=True)
+class CaseSummary:
+    """What the browser shows of a valid case."""
+    name: str
+    mode: str | None
+    stages: int
+    vary: int | None  # level-1 variables, None without a level 1
+    description: str
+    reference: str
+
+    @classmethod
+    def of(cls, case) -> "CaseSummary":
+        return cls(case.name, case.mode, len(case.stages), len(case.level1.vary) if case.level1 else None,
+                   case.description, case.reference)
+
+
 @dataclass
 class CaseEntry:
     path: Path
-    case: Case | None
+    summary: CaseSummary | None
     error: str | None
     rel: str = ""  # the path below the folder it was found in: short and unique
 
     @property
     def name(self) -> str:
-        return self.case.name if self.case else self.path.stem
+        return self.summary.name if self.summary else self.path.stem
 
     @property
     def kind(self) -> str:
-        return mode_label(self.case.mode) if self.case else "invalid"
+        return mode_label(self.summary.mode) if self.summary else "invalid"
 
 
 def load_entry(path: Path, registry=None) -> CaseEntry:
     try:
-        return CaseEntry(path, load_case(path, registry), None)
+        return CaseEntry(path, CaseSummary.of(load_case(path, registry)), None)
     except WorkbenchError as exc:
         return CaseEntry(path, None, str(exc))
     except OSError as exc:
@@ -54,8 +78,78 @@ def load_entry(path: Path, registry=None) -> CaseEntry:
         return CaseEntry(path, None, f"{path}: {type(exc).__name__}: {exc}")
 
 
-def discover(folders, registry=None) -> list[CaseEntry]:
-    """Every ``*.yaml``/``*.yml`` under the folders (or the files themselves), sorted."""
+class CaseIndex:
+    """The browser's entries by path and the digest of the file's text, valid for one registry
+    fingerprint (see the module text); ``path=None`` keeps nothing (a registry with
+    plugins given in code)."""
+
+    LIMIT = 5000  # entries kept: those of this scan first, then the newest others
+
+    def __init__(self, path: Path | None, fingerprint: str | None):
+        self.path, self.fingerprint = (path, fingerprint) if fingerprint else (None, None)
+        self.files: dict[str, dict] = {}
+        self.changed = False
+        if self.path is None:
+            return
+        try:
+            data = json.loads(self.path.read_text())
+            if data.get("fingerprint") == fingerprint:
+                self.files = data["files"]
+        except (OSError, ValueError, KeyError, TypeError, AttributeError):
+            pass  # no index yet, or a torn one: every file is read
+
+    @staticmethod
+    def _stamp(path: Path) -> str:
+        # the text's digest, not its modification time: two saves within one tick of the
+        # file system's clock (a few ms) would share a time
+        return hashlib.sha1(path.read_bytes()).hexdigest()
+
+    def get(self, path: Path) -> CaseEntry | None:
+        try:
+            rec = self.files.get(str(path.resolve()))
+            if rec is None or rec["stamp"] != self._stamp(path):
+                return None
+            summary = CaseSummary(**rec["summary"]) if rec["summary"] is not None else None
+            return CaseEntry(path, summary, rec["error"])
+        except (OSError, TypeError, KeyError):
+            return None
+
+    def put(self, entry: CaseEntry) -> None:
+        if self.path is None:
+            return
+        try:
+            stamp = self._stamp(entry.path)
+        except OSError:
+            return  # gone while it was read: nothing to keep
+        summary = None if entry.summary is None else entry.summary.__dict__
+        self.files[str(entry.path.resolve())] = {"stamp": stamp, "summary": summary, "error": entry.error}
+        self.changed = True
+
+    def save(self, scanned) -> None:
+        if self.path is None or not self.changed:
+            return
+        keys = {str(Path(p).resolve()) for p in scanned}
+        keep = {k: v for k, v in self.files.items() if k in keys}
+        for k, v in reversed(list(self.files.items())):
+            if len(keep) >= self.LIMIT:
+                break
+            keep.setdefault(k, v)
+        try:  # an index that cannot be written costs only the next start-up's reading
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            write_atomic(self.path, json.dumps({"fingerprint": self.fingerprint, "files": keep}))
+        except OSError:
+            pass
+
+
+def default_index(registry=None) -> CaseIndex:
+    registry = registry or default_registry()
+    return CaseIndex(cache_root() / "case-index.json", registry.fingerprint())
+
+
+def discover(folders, registry=None, index: CaseIndex | None = None) -> list[CaseEntry]:
+    """Every ``*.yaml``/``*.yml`` under the folders (or the files themselves), sorted; what
+    the index holds of an unchanged file is taken from there (``index`` defaults to the
+    cache folder's for this registry)."""
     seen: dict[Path, str] = {}
     for folder in map(Path, folders):
         if folder.is_file():
@@ -63,9 +157,16 @@ def discover(folders, registry=None) -> list[CaseEntry]:
         elif folder.is_dir():
             for p in sorted([*folder.rglob("*.yaml"), *folder.rglob("*.yml")]):
                 seen.setdefault(p, str(p.relative_to(folder)))
-    entries = [load_entry(p, registry) for p in seen]
-    for e in entries:
-        e.rel = seen[e.path]
+    index = index if index is not None else default_index(registry)
+    entries = []
+    for p, rel in seen.items():
+        e = index.get(p)
+        if e is None:
+            e = load_entry(p, registry)
+            index.put(e)
+        e.rel = rel
+        entries.append(e)
+    index.save(seen)
     return entries
 
 

@@ -93,7 +93,7 @@ class CasesPane(Vertical):
         elif e.error:
             detail.update(f"{e.path}\n{e.error}")
         else:
-            c = e.case
-            extra = f"  ·  level 1: {len(c.level1.vary)} variables" if c.level1 else ""
-            detail.update(f"{c.name}\n{e.path}  ·  {e.kind}  ·  {len(c.stages)} stage(s){extra}\n"
+            c = e.summary
+            extra = f"  ·  level 1: {c.vary} variables" if c.vary is not None else ""
+            detail.update(f"{c.name}\n{e.path}  ·  {e.kind}  ·  {c.stages} stage(s){extra}\n"
                           f"{c.description}\n{c.reference}".rstrip())

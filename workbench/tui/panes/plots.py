@@ -8,8 +8,6 @@ from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Grid
 
-from .. import plotdata
-
 NAMES = ("trajectory", "kappa", "mass")
 
 _COLORS = {"line": "cyan", "dashed": "orange", "dotted": "gray", "step": "green", "thin": "blue"}
@@ -26,9 +24,11 @@ class PlotsPane(Grid, can_focus=True):
         super().__init__(**kw)
         self.case = self.result = None
         self.points = "final"
-        self.specs: list[plotdata.PlotSpec] = []
+        self.specs: list = []  # of plotdata.PlotSpec
 
     def show_result(self, case, result) -> None:
+        from .. import plotdata  # numpy: loaded by the first result shown, not at start-up
+
         self.case, self.result = case, result
         self.show(plotdata.specs(case, result, self.points) if result is not None else [])
 
@@ -51,7 +51,7 @@ class PlotsPane(Grid, can_focus=True):
     def on_resize(self) -> None:
         self.show(self.specs)  # the legend depends on the plots' size
 
-    def show(self, specs: list[plotdata.PlotSpec]) -> None:
+    def show(self, specs: list) -> None:
         """Keep the specs and draw them (once the pane has been shown: its plots exist)."""
         self.specs = specs
         by_name = {s.name: s for s in specs}

@@ -9,7 +9,6 @@ from textual.containers import Vertical, VerticalScroll
 from textual.widgets import Log, Static
 
 from ... import quantities as Q
-from ... import report, result_report
 from ..jobs import RunJob
 from .fit_table import FitTable
 
@@ -23,6 +22,8 @@ def _unit(name: str) -> str:
 
 
 def headline_text(job: RunJob) -> str:
+    from ... import result_report  # numpy: loaded by the first result, not when the app opens
+
     r = job.result
     if r is None:
         return f"#{job.id} {job.case.name}: {job.status}\n{job.error or ''}".rstrip()
@@ -42,6 +43,8 @@ class ResultsPane(VerticalScroll):
         yield hist
 
     def show(self, job: RunJob | None, history: list[dict]) -> None:
+        from ... import report
+
         rows = []
         if job is not None:
             self.query_one("#result-head", Static).update(headline_text(job))
@@ -86,6 +89,8 @@ class OutputPane(Vertical):
 
 
 def full_output_lines(job: RunJob) -> list[str]:
+    from ... import report, result_report
+
     r = job.result
     lines: list[str] = []
     if r.points:

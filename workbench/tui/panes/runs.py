@@ -11,7 +11,6 @@ from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
 from textual.widgets import DataTable, Log, ProgressBar, Static
 
-from ... import report
 from ..jobs import RunJob
 from .fit_table import FitTable
 
@@ -85,6 +84,8 @@ class RunsPane(Vertical):
             self._progress(job)
 
     def _add_record(self, rec) -> None:
+        from ... import report  # numpy: loaded by the first run, not when the app opens
+
         table = self.query_one("#summary", FitTable)
         if not table.headers:
             # "name [unit]" on two lines: the columns are as wide as their numbers
@@ -95,6 +96,8 @@ class RunsPane(Vertical):
         table.move_cursor(row=table.row_count - 1)  # follow the iteration
 
     def _add_point(self, item) -> None:
+        from ... import report
+
         log = self.query_one("#points-log", Log)
         log.display = True
         if hasattr(item, "parameters") and hasattr(report, "yields_line"):
