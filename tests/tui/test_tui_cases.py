@@ -85,3 +85,23 @@ def test_new_case_refuses_to_overwrite(case_dir, tui):
         await pilot.press("escape")
 
     tui.drive(app, script)
+
+
+def test_the_bundled_cases_fit_beside_the_scroll_bar(tui):
+    """The repository's cases/ (more rows than the table shows, so a vertical scroll bar)
+    at 120x35 and 80x24: the columns fit the width beside the scroll bar, nothing scrolls
+    sideways, and every name is whole or cut with an ellipsis."""
+    from pathlib import Path
+
+    app = make_app([Path(__file__).resolve().parents[2] / "cases"], history_path=None)
+
+    async def script(pilot):
+        for size in ((120, 35), (80, 24)):
+            await pilot.resize_terminal(*size)
+            await pilot.pause()
+            table = app.query_one("#case-table", DataTable)
+            assert table.row_count > table.size.height  # the scroll bar is there
+            assert table.virtual_size.width <= table.scrollable_content_region.width, size
+            assert len(_names(app)) == table.row_count
+
+    tui.drive(app, script, size=(120, 35))

@@ -17,12 +17,12 @@ from ..store import CaseEntry, short_result
 HEADERS = ("File", "Kind", "Last result", "Name")
 
 
-def fit_widths(rows, header_widths, total: int) -> list[int]:
-    """Column widths that fit ``total`` characters (two between columns): kind and last
-    result whole, the file and the name shortened (marked) when space runs out, the
-    name keeping at least a third of what is left."""
+def fit_widths(rows, header_widths, total: int, pad: int = 2) -> list[int]:
+    """Column widths that fit ``total`` characters (``pad`` of each column's are its cell
+    padding): kind and last result whole, the file and the name shortened (marked) when
+    space runs out, the name keeping at least a third of what is left."""
     need = [max([h, *(len(r[i]) for r in rows)]) for i, h in enumerate(header_widths)]
-    room = total - 2 * (len(need) - 1) - need[1] - need[2]
+    room = total - pad * len(need) - need[1] - need[2]
     if need[0] + need[3] <= room:
         return need
     name = max(min(need[3], room // 3), min(need[3], room - need[0]), 8)
@@ -55,7 +55,9 @@ class CasesPane(Vertical):
         self._entries = {str(e.path): e for e in entries}
         self._shown = (entries, history)
         rows = [(e.rel or e.path.name, e.kind, short_result(history.last(e.path)), e.name) for e in entries]
-        widths = fit_widths(rows, (len(h) for h in HEADERS), (self.size.width or self.app.size.width) - 2)
+        # the table's width less its vertical scroll bar (there as soon as the rows outgrow it)
+        width = (self.size.width or self.app.size.width) - table.styles.scrollbar_size_vertical
+        widths = fit_widths(rows, (len(h) for h in HEADERS), width, 2 * table.cell_padding)
         for e, cells in zip(entries, rows):
             cut = [clip(c, w) for c, w in zip(cells, widths)]
             table.add_row(*map(Text, cut), key=str(e.path))  # Text: names are not markup
