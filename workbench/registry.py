@@ -89,16 +89,31 @@ class CachedEntryPoint:
         return obj
 
 
+def _has_distributions(folder: str) -> bool:
+    """Whether a folder holds distribution metadata (what importlib.metadata reads there)."""
+    try:
+        with os.scandir(folder) as it:
+            return any(e.name.endswith((".dist-info", ".egg-info")) for e in it)
+    except OSError:
+        return True  # unreadable: let its modification time decide
+
+
 def _path_mtimes() -> list:
     """What the installed distributions depend on: the modification time of each folder on
-    sys.path (installing or removing a package, editable ones included, adds or removes a
-    ``.dist-info`` folder there)."""
+    sys.path that holds distributions (installing or removing a package, editable ones
+    included, adds or removes a ``.dist-info`` folder there), and "none" for a folder that
+    holds none: the working directory of ``python -m workbench`` changes with every file
+    written there, which must not cost a scan of the metadata (a package installed there
+    turns its "none" into a time)."""
     out = []
     for entry in sys.path:
+        folder = entry or "."
         try:
-            out.append(os.stat(entry or ".").st_mtime_ns)
+            mtime = os.stat(folder).st_mtime_ns
         except OSError:
             out.append(None)
+            continue
+        out.append(mtime if not os.path.isdir(folder) or _has_distributions(folder) else "none")
     return out
 
 

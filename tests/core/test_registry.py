@@ -56,7 +56,8 @@ def test_options_validate_as_declared():
 
 def test_the_entry_point_scan_is_cached_until_a_folder_on_sys_path_changes(tmp_path, monkeypatch):
     """The metadata of the installed distributions is read once; the cache file stands in
-    for it until installing or removing a package changes a folder on sys.path."""
+    for it until installing or removing a package changes a folder on sys.path that holds
+    distributions (or adds the first to one that held none)."""
     import json
     import os
 
@@ -76,7 +77,13 @@ def test_the_entry_point_scan_is_cached_until_a_folder_on_sys_path_changes(tmp_p
     monkeypatch.setattr(R, "_scanned", None)
     [marker] = R.entry_points("workbench.forces")  # read from the file, not from the metadata
     assert (marker.name, marker.module, marker.dist.name) == ("marker", "marker_module", "marker-dist")
+    # a file written in a folder that holds no distributions (the working directory of
+    # ``python -m workbench``) is no installation: the cache stands
+    (site / "results.json").write_text("{}")
     stat = site.stat()
-    os.utime(site, ns=(stat.st_atime_ns, stat.st_mtime_ns + 10**9))  # as an installation would
+    os.utime(site, ns=(stat.st_atime_ns, stat.st_mtime_ns + 10**9))
+    monkeypatch.setattr(R, "_scanned", None)
+    assert [ep.name for ep in R.entry_points("workbench.forces")] == ["marker"]
+    (site / "some_package-1.0.dist-info").mkdir()  # as an installation would
     monkeypatch.setattr(R, "_scanned", None)
     assert [ep.value for ep in R.entry_points("workbench.forces")] == real
