@@ -89,31 +89,38 @@ class CachedEntryPoint:
         return obj
 
 
-def _has_distributions(folder: str) -> bool:
-    """Whether a folder holds distribution metadata (what importlib.metadata reads there)."""
-    try:
-        with os.scandir(folder) as it:
-            return any(e.name.endswith((".dist-info", ".egg-info")) for e in it)
-    except OSError:
-        return True  # unreadable: let its modification time decide
+def _distributions_in(folder: str) -> list:
+    """[name, modification times] of each distribution's metadata folder in ``folder`` (what
+    importlib.metadata reads there) and of its entry_points.txt (setuptools rewrites an
+    .egg-info's files in place, which leaves the folder's time alone), sorted."""
+    out = []
+    with os.scandir(folder) as it:
+        for e in it:
+            if e.name.endswith((".dist-info", ".egg-info")):
+                stamps = []
+                for path in (e.path, os.path.join(e.path, "entry_points.txt")):
+                    try:
+                        stamps.append(os.stat(path).st_mtime_ns)
+                    except OSError:
+                        stamps.append(None)
+                out.append([e.name, *stamps])
+    return sorted(out)
 
 
 def _path_mtimes() -> list:
-    """What the installed distributions depend on: the modification time of each folder on
-    sys.path that holds distributions (installing or removing a package, editable ones
-    included, adds or removes a ``.dist-info`` folder there), and "none" for a folder that
-    holds none: the working directory of ``python -m workbench`` changes with every file
-    written there, which must not cost a scan of the metadata (a package installed there
-    turns its "none" into a time)."""
+    """What the installed distributions depend on: for each folder on sys.path, the names
+    and modification times of its ``.dist-info`` and ``.egg-info`` folders (installing,
+    upgrading or removing a package, editable ones included, changes them); for a zip file,
+    its modification time. Other files do not count: the working directory of ``python -m
+    workbench`` changes with every result written there, which must not cost a scan of every
+    package's metadata."""
     out = []
     for entry in sys.path:
         folder = entry or "."
         try:
-            mtime = os.stat(folder).st_mtime_ns
+            out.append(_distributions_in(folder) if os.path.isdir(folder) else os.stat(folder).st_mtime_ns)
         except OSError:
             out.append(None)
-            continue
-        out.append(mtime if not os.path.isdir(folder) or _has_distributions(folder) else "none")
     return out
 
 

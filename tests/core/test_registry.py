@@ -56,8 +56,8 @@ def test_options_validate_as_declared():
 
 def test_the_entry_point_scan_is_cached_until_a_folder_on_sys_path_changes(tmp_path, monkeypatch):
     """The metadata of the installed distributions is read once; the cache file stands in
-    for it until installing or removing a package changes a folder on sys.path that holds
-    distributions (or adds the first to one that held none)."""
+    for it until installing, upgrading or removing a package changes the metadata folders
+    in a folder on sys.path."""
     import json
     import os
 
@@ -77,13 +77,41 @@ def test_the_entry_point_scan_is_cached_until_a_folder_on_sys_path_changes(tmp_p
     monkeypatch.setattr(R, "_scanned", None)
     [marker] = R.entry_points("workbench.forces")  # read from the file, not from the metadata
     assert (marker.name, marker.module, marker.dist.name) == ("marker", "marker_module", "marker-dist")
-    # a file written in a folder that holds no distributions (the working directory of
-    # ``python -m workbench``) is no installation: the cache stands
+    # a file written in a folder on sys.path (the working directory of ``python -m
+    # workbench``) is no installation: the cache stands
     (site / "results.json").write_text("{}")
     stat = site.stat()
     os.utime(site, ns=(stat.st_atime_ns, stat.st_mtime_ns + 10**9))
     monkeypatch.setattr(R, "_scanned", None)
     assert [ep.name for ep in R.entry_points("workbench.forces")] == ["marker"]
     (site / "some_package-1.0.dist-info").mkdir()  # as an installation would
+    monkeypatch.setattr(R, "_scanned", None)
+    assert [ep.value for ep in R.entry_points("workbench.forces")] == real
+
+
+def test_an_egg_info_rewritten_in_place_invalidates_the_entry_point_cache(tmp_path, monkeypatch):
+    """setuptools rewrites an .egg-info's entry_points.txt in place (its folder's time stays):
+    the file's own time counts."""
+    import json
+    import os
+
+    import workbench.registry as R
+
+    site = tmp_path / "site"
+    egg = site / "other.egg-info"
+    egg.mkdir(parents=True)
+    (egg / "entry_points.txt").write_text("")
+    monkeypatch.setattr(sys, "path", [*sys.path, str(site)])
+    monkeypatch.setenv("WORKBENCH_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setattr(R, "_scanned", None)
+    real = [ep.value for ep in R.entry_points("workbench.forces")]
+    [cache] = (tmp_path / "cache").glob("entry_points-*.json")
+    data = json.loads(cache.read_text())
+    data["groups"]["workbench.forces"] = [["marker", "marker_module:Marker", "marker-dist"]]
+    cache.write_text(json.dumps(data))
+    monkeypatch.setattr(R, "_scanned", None)
+    assert [ep.name for ep in R.entry_points("workbench.forces")] == ["marker"]
+    stat = (egg / "entry_points.txt").stat()
+    os.utime(egg / "entry_points.txt", ns=(stat.st_atime_ns, stat.st_mtime_ns + 10**9))
     monkeypatch.setattr(R, "_scanned", None)
     assert [ep.value for ep in R.entry_points("workbench.forces")] == real
