@@ -124,13 +124,8 @@ def _path_mtimes() -> list:
     return out
 
 
-NUMBA_EXTENSIONS = "numba_extensions"  # numba's own group, run at its first compile
-SCAN_FORMAT = 2  # of the cached scan: 2 holds numba's group too (a cache of 1 lacks it)
-
-
 def _scan_metadata() -> dict[str, list]:
-    """{group: [[name, value, distribution], ...]} of the ``workbench.*`` groups (and numba's
-    ``numba_extensions``, see :func:`init_numba_extensions`), from the
+    """{group: [[name, value, distribution], ...]} of the ``workbench.*`` groups, from the
     metadata of every installed distribution (the first of a name wins, as in importlib)."""
     from importlib.metadata import entry_points as metadata_entry_points
 
@@ -139,7 +134,7 @@ def _scan_metadata() -> dict[str, list]:
     eps = [ep for grp in dict.values(groups) for ep in grp] if isinstance(groups, dict) else list(groups)
     out: dict[str, list] = {}
     for ep in eps:
-        if ep.group.startswith("workbench.") or ep.group == NUMBA_EXTENSIONS:
+        if ep.group.startswith("workbench."):
             dist = getattr(ep, "dist", None)
             out.setdefault(ep.group, []).append([ep.name, ep.value, dist.name if dist is not None else None])
     return out
@@ -156,7 +151,7 @@ def _all_entry_points() -> dict[str, list]:
     if _scanned is None:
         import hashlib
 
-        where = json.dumps([SCAN_FORMAT, sys.executable, sys.version, sys.path])
+        where = json.dumps([sys.executable, sys.version, sys.path])
         path = cache_root() / f"entry_points-{hashlib.sha1(where.encode()).hexdigest()[:16]}.json"
         mtimes = _path_mtimes()
         try:
@@ -180,29 +175,6 @@ def _all_entry_points() -> dict[str, list]:
 def entry_points(group: str) -> list:
     """The installed entry points of one group (``workbench.forces``, ...), imports nothing."""
     return [CachedEntryPoint(name, value, group, dist) for name, value, dist in _all_entry_points().get(group, ())]
-
-
-def init_numba_extensions() -> None:
-    """Run numba's ``numba_extensions`` ``init`` entry points from the cached scan, as
-    ``numba.core.entrypoints.init_all`` would at numba's first compile, and mark that done:
-    numba's own pass reads the metadata of every installed package for them (about 0.05 s
-    of each run's start-up). A failing extension warns, as in numba. Where numba's module
-    is not as expected, numba does it itself."""
-    try:
-        from numba.core import entrypoints as numba_entrypoints
-    except ImportError:
-        return
-    if getattr(numba_entrypoints, "_already_initialized", True):
-        return
-    numba_entrypoints._already_initialized = True  # before the loads: an extension may compile
-    for ep in entry_points(NUMBA_EXTENSIONS):
-        if ep.name != "init":
-            continue
-        try:
-            ep.load()()
-        except Exception as exc:  # noqa: BLE001 - numba's rule: warn and go on
-            warnings.warn(f"Numba extension module '{ep.module}' failed to load due to "
-                          f"'{type(exc).__name__}({exc})'.", stacklevel=2)
 
 
 def api_problem(obj, module=None) -> str:

@@ -115,29 +115,3 @@ def test_an_egg_info_rewritten_in_place_invalidates_the_entry_point_cache(tmp_pa
     os.utime(egg / "entry_points.txt", ns=(stat.st_atime_ns, stat.st_mtime_ns + 10**9))
     monkeypatch.setattr(R, "_scanned", None)
     assert [ep.value for ep in R.entry_points("workbench.forces")] == real
-
-
-def test_numba_extensions_run_from_the_cached_scan(tmp_path, monkeypatch):
-    """numba's ``numba_extensions`` ``init`` entry points run from the registry's cached scan,
-    once, as numba's own init_all would (a failing one warns), and numba then skips its pass
-    over every package's metadata."""
-    import numba.core.entrypoints as numba_entrypoints
-    import pytest
-
-    import workbench.registry as R
-
-    (tmp_path / "fake_numba_ext.py").write_text("CALLS = []\ndef init():\n    CALLS.append(1)\n"
-                                                "def broken():\n    raise RuntimeError('no')\n")
-    monkeypatch.syspath_prepend(str(tmp_path))
-    monkeypatch.setattr(R, "_scanned", {R.NUMBA_EXTENSIONS: [["init", "fake_numba_ext:init", "fake"],
-                                                             ["init", "fake_numba_ext:broken", "fake"],
-                                                             ["other", "fake_numba_ext:broken", "fake"]]})
-    monkeypatch.setattr(numba_entrypoints, "_already_initialized", False)
-    with pytest.warns(UserWarning, match="fake_numba_ext.*failed to load due to 'RuntimeError"):
-        R.init_numba_extensions()
-    import fake_numba_ext
-
-    assert fake_numba_ext.CALLS == [1] and numba_entrypoints._already_initialized
-    R.init_numba_extensions()
-    numba_entrypoints.init_all()  # numba's own: already done
-    assert fake_numba_ext.CALLS == [1]

@@ -100,12 +100,6 @@ def _real_njit():
     preload_blas()
     from numba import njit
 
-    # numba's extensions from the registry's cached scan of the entry points, not from the
-    # metadata of every package (a core module, imported here because this is where numba
-    # starts)
-    from ..registry import init_numba_extensions
-
-    init_numba_extensions()
     return njit
 
 
