@@ -52,8 +52,9 @@ asyncio.run(main())
 
 # The floors under the targets, on this machine: the least a Textual app with tabs, a table
 # and a footer costs to draw its first screen, and the least a process that calls one cached
-# numba kernel costs (numpy, numba with the workbench's BLAS preload, numba's one-time set-up
-# of its typing and lowering registries on the first dispatcher, the cache file's load).
+# numba kernel costs (numpy; numba, through workbench.kernels.jit with its BLAS preload;
+# numba's one-time set-up of its typing and lowering registries and its pass over the
+# installed packages' extension entry points on the first dispatcher; the cache file's load).
 BARE_TUI = """
 import asyncio
 from textual.app import App
@@ -79,8 +80,6 @@ KERNEL_DIR = Path(tempfile.gettempdir()) / "workbench-bench-kernel"
 ONE_KERNEL = f"""
 import sys
 sys.path.insert(0, {str(KERNEL_DIR)!r})
-from workbench.kernels.jit import preload_blas
-preload_blas()
 import one_kernel
 one_kernel.twice(1.0)
 """
@@ -89,7 +88,7 @@ one_kernel.twice(1.0)
 def write_kernel() -> None:
     KERNEL_DIR.mkdir(exist_ok=True)
     (KERNEL_DIR / "one_kernel.py").write_text(
-        "from numba import njit\n\n\n@njit(cache=True)\ndef twice(x):\n    return 2.0 * x\n")
+        "from workbench.kernels.jit import njit\n\n\n@njit(cache=True)\ndef twice(x):\n    return 2.0 * x\n")
 
 
 COMMANDS = {
