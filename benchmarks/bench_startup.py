@@ -54,7 +54,8 @@ asyncio.run(main())
 # and a footer costs to draw its first screen, and the least a process that calls one cached
 # numba kernel costs (numpy; numba, through workbench.kernels.jit with its BLAS preload;
 # numba's one-time set-up of its typing and lowering registries and its pass over the
-# installed packages' extension entry points on the first dispatcher; the cache file's load).
+# installed packages' extension entry points on the first dispatcher; numba's typing of an
+# array argument, which imports numpy.ma; the cache file's load).
 BARE_TUI = """
 import asyncio
 from textual.app import App
@@ -80,15 +81,16 @@ KERNEL_DIR = Path(tempfile.gettempdir()) / "workbench-bench-kernel"
 ONE_KERNEL = f"""
 import sys
 sys.path.insert(0, {str(KERNEL_DIR)!r})
+import numpy as np
 import one_kernel
-one_kernel.twice(1.0)
+one_kernel.twice(np.ones(3))
 """
 
 
 def write_kernel() -> None:
     KERNEL_DIR.mkdir(exist_ok=True)
     (KERNEL_DIR / "one_kernel.py").write_text(
-        "from workbench.kernels.jit import njit\n\n\n@njit(cache=True)\ndef twice(x):\n    return 2.0 * x\n")
+        "from workbench.kernels.jit import njit\n\n\n@njit(cache=True)\ndef twice(x):\n    return 2.0 * x[0]\n")
 
 
 COMMANDS = {
