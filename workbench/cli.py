@@ -102,8 +102,13 @@ def cmd_validate(args) -> int:
     if not args.cases:
         err.print("error: give case files to check (or --reference)", markup=False)
         return 2
-    bad = 0
-    for path in args.cases:
+    from .batch import expand
+
+    files, missing = expand(args.cases)  # files, folders (searched for cases and decks), globs
+    for spec, why in missing:
+        error(f"{spec}: {why}")
+    bad = len(missing)
+    for path in files:
         try:
             cases = _load(path)
         except WorkbenchError as exc:
@@ -505,7 +510,8 @@ def main(argv=None) -> int:
     p.add_argument("--plots", metavar="DIR", help="write the figures (PNG, matplotlib) into DIR, as `workbench plot`")
     p.set_defaults(fn=cmd_run)
     p = sub.add_parser("validate", help="check case files and NBODY decks")
-    p.add_argument("cases", nargs="*")
+    p.add_argument("cases", nargs="*", metavar="CASE",
+                   help="a case file or NBODY deck; folders (searched for both) and glob patterns too")
     p.add_argument("--reference", action="store_true",
                    help="print the case reference (Markdown) generated from the installed sections")
     p.set_defaults(fn=cmd_validate)

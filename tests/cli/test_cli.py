@@ -42,6 +42,21 @@ def test_validate_reports_file_line_key_without_traceback(tmp_path, example1_pat
     assert p.returncode == 2 and "Traceback" not in p.stderr
 
 
+def test_validate_takes_folders_and_patterns_as_run_does(tmp_path, example1_path):
+    """A folder is searched for case files and decks, a pattern is expanded; a spec that
+    names nothing and a bad case each give a message, and the exit code 2."""
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "sub" / "good.yaml").write_text(example1_path.read_text())
+    (tmp_path / "bad.yaml").write_text(example1_path.read_text().replace("isp: 5000 s", "isp: fast"))
+    p = cli("validate", str(tmp_path / "sub"))
+    assert p.returncode == 0 and f"{tmp_path / 'sub' / 'good.yaml'}: ok (level1" in p.stdout
+    p = cli("validate", str(tmp_path), str(tmp_path / "*.nml"))
+    assert p.returncode == 2 and "Traceback" not in p.stderr
+    assert f"{tmp_path / 'sub' / 'good.yaml'}: ok" in p.stdout
+    assert f"{tmp_path / 'bad.yaml'}:26: vehicle.stages[1].isp" in p.stderr
+    assert f"error: {tmp_path / '*.nml'}: the pattern matches no file" in p.stderr
+
+
 def test_not_converged_exits_1(tmp_path, example1_path):
     case = tmp_path / "short.yaml"
     case.write_text(example1_path.read_text().replace("  tolerance: 1.0e-4", "  tolerance: 1.0e-4\n  maxnum: 1"))
