@@ -39,7 +39,7 @@ def test_form_rejects_a_bad_target_with_the_cli_message(case_dir, tui, capsys):
         await _type_into(pilot, target, "fast")
         message = str(target.tooltip)  # the loader's message for the text as typed
         assert message.startswith(f"{path}:") and "level1.match.r:" in message
-        assert target.has_class("-invalid") and target.value == "fast"
+        assert target.has_class("-held") and target.value == "fast"
         assert str(app.query_one("#validation", Static).content).startswith(f"✗ {message}")
         assert app.editor.error is None  # the case kept its last valid value
         assert "r: 7.0528e11 m" in app.query_one("#yaml", TextArea).text
@@ -124,7 +124,7 @@ def test_yaml_editor_validates_as_you_type(case_dir, tui):
         await pilot.press("ctrl+t")  # back to the form, rebuilt from the text
         await pilot.pause()
         control = app.query_one(CaseForm).control_for("level1.tolerance")
-        assert control.value == "tiny" and control.has_class("-invalid")
+        assert control.value == "tiny" and control.has_class("-held")
         await pilot.press("f8")  # go to the error line
         await pilot.pause()
         assert area.cursor_location[0] == row
@@ -161,7 +161,7 @@ def test_third_party_plugin_options_appear_in_the_form(case_dir, tui):
         assert "step factor" in str(damping.tooltip)
         await _type_into(pilot, damping, "2")
         assert str(damping.tooltip).endswith("level1.solver.damping: expected a value <= 1.0, got 2")
-        assert damping.has_class("-invalid") and "damping" not in app.editor.text
+        assert damping.has_class("-held") and "damping" not in app.editor.text
         # switching the solver drops the options the new one does not declare
         use = form.control_for("level1.solver.use")
         use.value = "nbody-hybrid"

@@ -18,6 +18,47 @@ def _tab(app) -> str:
     return app.query_one("#main", TabbedContent).active
 
 
+def test_the_form_gaining_or_losing_the_focus_restyles_only_itself(case_dir, tui):
+    """Esc from a field focuses the form, a tab key takes the focus away: each restyles the
+    form and its scroll bars, not its some 280 widgets (Textual's default, 0.3 s a key), and a
+    field marked invalid keeps its mark through both."""
+    app = make_app([case_dir], history_path=None)
+
+    async def script(pilot):
+        await pilot.press("enter")
+        await pilot.pause()
+        form = app.query_one(CaseForm)
+        assert len(list(form.walk_children())) > 200
+        isp = form.control_for("vehicle.stages[1].isp")
+        isp.focus()
+        await pilot.press("end", "x")  # invalid text: held in the field, marked
+        await pilot.pause()
+        assert isp.has_class("-held")
+        sizes = []
+        real = app.stylesheet.update_nodes
+
+        def counting(nodes, animate=False):
+            nodes = list(nodes)
+            sizes.append(len(nodes))
+            return real(nodes, animate=animate)
+
+        app.stylesheet.update_nodes = counting
+        await pilot.press("escape")
+        await pilot.pause()
+        assert app.focused is form
+        await pilot.press("4")
+        await pilot.pause()
+        assert _tab(app) == "results" and app.focused is not form
+        assert sizes and max(sizes) < 40, sizes
+        await pilot.press("2")
+        await pilot.pause()
+        # still marked after it lost the focus (Input's own -invalid class is reset on blur)
+        assert isp.value == "5000 sx" and isp.has_class("-held")
+        assert isp.styles.background != form.control_for("vehicle.stages[1].mass").styles.background
+
+    tui.drive(app, script, size=(120, 35))
+
+
 def test_escape_leaves_a_field_and_the_digits_switch_tabs(case_dir, tui):
     app = make_app([case_dir], history_path=None)
 

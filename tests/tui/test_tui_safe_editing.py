@@ -61,7 +61,7 @@ def test_typing_into_number_fields_never_breaks_the_file(case_dir, tui):
             await pilot.pause()
             case, data = _saved(path)  # the file always loads
             stage = data["vehicle"]["stages"][0]
-            held = control.has_class("-invalid")
+            held = control.has_class("-held")
             if control is costate:
                 assert data["costates"]["lambda_v"][0] == expected, typed
                 assert len(data["costates"]["lambda_v"]) == 3  # no component shifted or added

@@ -61,7 +61,7 @@ CaseForm .frow { height: 1; }
 CaseForm .frow Select { width: 1fr; }
 CaseForm Checkbox { width: 1fr; }
 CaseForm .frow Button { margin-left: 1; }
-CaseForm .-invalid { background: $error 40%; }
+CaseForm .-held { background: $error 40%; }  /* not Input's own -invalid, which it resets on blur */
 
 #jobs { height: auto; min-height: 4; max-height: 35%; }
 #progress-row { height: auto; padding: 0 1; }

@@ -45,6 +45,12 @@ class CaseForm(VerticalScroll):
         self.generation = 0
         self.held: dict[str, str] = {}  # field id -> the loader's message for text not written
 
+    def watch_has_focus(self, _has_focus: bool) -> None:
+        """Restyle the form alone (and its scroll bars) when it gains or loses the focus.
+        Textual restyles the node and every descendant, here some 280 widgets, 0.3 s at each
+        Esc or tab key; no rule, ours or Textual's, styles a descendant by the form's :focus."""
+        self.app.stylesheet.update_nodes([self], animate=True)
+
     async def rebuild(self, sections) -> None:
         self.generation += 1
         g = self.generation
@@ -141,7 +147,7 @@ class CaseForm(VerticalScroll):
     def mark_error(self, key: str | None) -> None:
         """Outline the fields the loader's error is about, and those holding text not written."""
         for fid, f in self.fields.items():
-            self.controls[fid].set_class(fid in self.held or about(key, f), "-invalid")
+            self.controls[fid].set_class(fid in self.held or about(key, f), "-held")
 
     def field_id(self, f: Field) -> str | None:
         return next((fid for fid, g in self.fields.items() if g is f), None)
