@@ -264,3 +264,31 @@ def test_level1_converges_tightly_where_the_integrator_allows(rendezvous, integr
     given = run(loads_case(text, str(RENDEZVOUS)))
     assert given.status == "converged", given.message
     assert given.records[-1].error < tolerance
+
+
+def test_a_start_that_burns_out_converges_through_the_thrust_continuation():
+    """Example 1's engine burns 1.7 vehicle masses in 500 days at full thrust: seed 12's sixth
+    direction fails both full-thrust homotopies (nu0 free, nu0 = 1); the third try, from half
+    the thrust grown back to the case's with epsilon, converges, and the solution is the
+    case's problem: flown at T/W = 2e-4, at the manual's end conditions (l. 1646-1666:
+    r = 7.0528e11 m, v = 16570 m/s, gamma = 30 deg, theta = 138 deg) within TOLER times
+    their weights."""
+    from workbench.engine.flight import FlightModel
+    from workbench.registry import default_registry
+    from workbench.runners.level1 import build
+    from workbench.runners.multistart import StartTask, solve_start
+    from workbench.runners.starts import CostateStarts
+
+    case = load_case(EXAMPLE1_AUTO)
+    registry = default_registry()
+    direction = CostateStarts(case, FlightModel(case, registry)).draw(np.random.default_rng(12), 6,
+                                                                       multiplier=True)[5]
+    without = solve_start(StartTask(with_start(case, thrust_start=1.0), 6, direction, "homotopy"), registry)
+    assert not without.converged and "nu0 = 1:" in without.message and "thrust from" not in without.message
+    out = solve_start(StartTask(case, 6, direction, "homotopy"), registry)
+    assert out.converged, out.message
+    f = out.flight
+    assert f.inputs["stage[1].thrust_to_weight"] == 2.0e-4
+    problem = build(case, registry)[1]  # the case's end conditions and weights (eq. (94))
+    for name, target, weight in zip(problem.outputs, problem.targets, problem.weights):
+        assert abs(f.value(name) - target) < case.level1.tolerance * weight, name

@@ -746,11 +746,12 @@ def _start(ctx, l1, auto, stages, registry) -> "StartSpec | None":
     criterion = ctx.key(START.key("criterion"), st, "level1.start.criterion")
     maximize = ctx.key(START.key("maximize"), st, "level1.start.maximize")
     solver = ctx.use(st, "solver", "level1.start.solver", "solvers", registry, default={"use": DEFAULT_SOLVER})
+    thrust_start = ctx.key(START.key("thrust_start"), st, "level1.start.thrust_start")
     if method != "multistart" and not any(s.steering == "optimal" and s.coast for s in stages):
         ctx.fail(st, "method", "level1.start.method", f"{method} smooths the engine switches, and no optimally "
                  "steered stage has coast arcs (coast: true); use multistart")
     return StartSpec(method, samples, seed, workers, smoothing, epsilon, epsilon_start, criterion, maximize, solver,
-                     ctx.marks.line(l1, "start"))
+                     ctx.marks.line(l1, "start"), thrust_start)
 
 
 def _level1(ctx, data, dims, stages, form, registry, electric=None, solar=(None, "sun", None),
@@ -1321,6 +1322,8 @@ START = Section("level1.start", "Costate search", (
     Key("criterion", "quantity", default="payload_ratio", doc="ranks the solutions (an output quantity)"),
     Key("maximize", "flag", default=True, doc="the best has the largest criterion (false: the smallest)"),
     Key("solver", "use", plugin_kind="solvers", default=DEFAULT_SOLVER, doc="solves the starts' problems"),
+    Key("thrust_start", unit="1", default=0.5, low=0.0, strict_low=True, high=1.0,
+        doc="the homotopy's last try starts at this fraction of stage 1's thrust (1: no such try)"),
 ), doc="costates: auto: starts on the unit sphere of the costates in canonical units.",
     template="{method: both, samples: 8}")
 LEVEL2 = Section("level2", "Level 2", (

@@ -58,14 +58,27 @@ class HomotopyOutcome:
     path: list = field(default_factory=list)  # (epsilon, final mass, runs) per point
 
 
-def continue_smoothing(runner: PointRunner, spec: StartSpec) -> HomotopyOutcome:
+def thrust_at(s: float, full: float, fraction: float) -> float:
+    """The thrust input along the mission continuation: ``fraction`` of the case's ``full``
+    value at s = 0, the case's at s = 1, geometric between (uniform steps in log thrust)."""
+    return float(full * fraction ** (1.0 - min(max(s, 0.0), 1.0)))
+
+
+def continue_smoothing(runner: PointRunner, spec: StartSpec, thrust: tuple[str, float] | None = None
+                       ) -> HomotopyOutcome:
     """Steps 1-2 on ``runner`` (a :class:`PointRunner` of the smoothed normalized problem
-    whose inputs hold the start): solve at epsilon_start, continue to ``spec.epsilon``."""
+    whose inputs hold the start): solve at epsilon_start, continue to ``spec.epsilon``.
+    With ``thrust`` = (stage 1's thrust input, the case's value) the problem at s = 0 has
+    the weaker engine of ``spec.thrust_start`` too, and the thrust grows back to the case's
+    along the same path (:func:`thrust_at`)."""
     runner.points = []
     end = spec.epsilon
 
     def path(s):
-        return {EPSILON: epsilon_at(s, spec.epsilon_start, end)}
+        values = {EPSILON: epsilon_at(s, spec.epsilon_start, end)}
+        if thrust is not None:
+            values[thrust[0]] = thrust_at(s, thrust[1], spec.thrust_start)
+        return values
 
     x0 = runner.problem.x0()
     runner.start(path(0.0), first=True)

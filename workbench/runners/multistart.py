@@ -159,23 +159,38 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
 
 
 def _homotopy(space: CostateStarts, spec, runner_of, direction, out: StartOutcome) -> dict | None:
-    """The smoothing homotopy from a start: on the sphere of (costates, nu0) with the cost
-    multiplier free (Jiang, Baoyin and Li's normalization), and if that fails on the sphere
-    of the costates with nu0 = 1 (the throttle then bounded away from 0 and 1 at epsilon = 1,
-    which suits a strong engine on a long flight better: Example 1). Returns the exact
-    problem's start (direct costates on its unit sphere, the other unknowns), or None with
-    ``out`` saying why."""
+    """The smoothing homotopy from a start, in up to three formulations, each tried when the
+    one before fails:
+
+    1. on the sphere of (costates, nu0) with the cost multiplier free (Jiang, Baoyin and
+       Li's normalization);
+    2. on the sphere of the costates with nu0 = 1 (the throttle then bounded away from 0
+       and 1 at epsilon = 1, which suits a strong engine on a long flight better: Example 1);
+    3. as 1, with a mission continuation: the first problem flies ``thrust_start`` of stage
+       1's thrust, which grows back to the case's along the epsilon path (a strong engine's
+       smoothed throttle at epsilon = 1 burns the vehicle out, or nearly, from most
+       directions; Example 1 burns 1.7 times its mass at full thrust). Not tried with
+       ``thrust_start`` = 1.
+
+    Returns the exact problem's start (direct costates on its unit sphere, the other
+    unknowns), or None with ``out`` saying why."""
     n = len(space.direct)
     message = ""
-    for free in (True, False):
+    thrust = space.thrust_input()
+    tries = [(True, None, "nu0 free"), (False, None, "nu0 = 1")]
+    if thrust is not None and spec.thrust_start != 1.0:
+        tries.append((True, thrust, f"nu0 free, thrust from {spec.thrust_start:g} of the case's"))
+    for free, mission, label in tries:
         d = np.array(direction[:n + int(free)], dtype=float)
         d /= np.linalg.norm(d)
         smooth = runner_of(space.normalized_case(spec.smoothing, multiplier=free))
         try:
+            if mission is not None:  # the first trajectory flies the weaker engine
+                smooth.problem.set_parameters({mission[0]: mission[1] * spec.thrust_start})
             d = _flying(space, smooth, d)
             start = space.direct_inputs(d)
             smooth.problem.set_parameters(start)
-            h = continue_smoothing(smooth, spec)
+            h = continue_smoothing(smooth, spec, mission)
         except BudgetExhausted:  # each formulation has MAXNUM trajectories
             h = HomotopyOutcome("not-converged", f"MAXNUM = {smooth.problem.spec.maxnum} trajectories reached")
         except Stalled:
@@ -185,7 +200,7 @@ def _homotopy(space: CostateStarts, spec, runner_of, direction, out: StartOutcom
             values = dict(zip(smooth.problem.names, map(float, h.x)))
             return {**{k: v for k, v in start.items() if k != MULTIPLIER}, **space.exact_start(smooth.model, values),
                     **{k: values[k] for k in space.physical}}
-        message += f"{'; ' if message else ''}{'nu0 free' if free else 'nu0 = 1'}: {h.message}"
+        message += f"{'; ' if message else ''}{label}: {h.message}"
         out.flight = smooth.problem.best.flight if smooth.problem.best else out.flight
     out.message = f"homotopy: {message}"
     return None

@@ -125,6 +125,15 @@ class CostateStarts:
         v[self.direct.index("costate.lambda_m")] += 2.0 ** k - 1.0
         return v / np.linalg.norm(v)
 
+    def thrust_input(self) -> tuple[str, float] | None:
+        """Stage 1's thrust input (its name and the case's value, SI): what the homotopy's
+        mission continuation (``level1.start.thrust_start``) scales; None when the case has
+        no such input or solves for it (an unknown of the starts' problems)."""
+        name = f"stage[1].{self.case.stages[0].thrust_input}"
+        if name not in self.case.inputs or name in self.physical:
+            return None
+        return name, float(self.case.inputs[name])
+
     # -- problems ---------------------------------------------------------------------------
     def normalized_case(self, smoothing: str | None = None, epsilon: float = 1.0, multiplier: bool = True) -> Case:
         """The normalized problem: all free direct costates and the case's other unknowns
