@@ -12,12 +12,17 @@ anchor) by the case's ``level1.start`` method with the default solver (trust-reg
 * Example 1's start problem and Example 3: the homotopy;
 * Example 2 (no coast arcs): multi-start on its own problem.
 
+The homotopy tries three formulations per start, each after the one before fails (nu0 free,
+nu0 = 1, nu0 free with the thrust continuation from ``level1.start.thrust_start`` of stage
+1's thrust); ``--thrust-start 1`` leaves the third out (the figures before it existed).
+A start is one direction: nothing is redrawn, and every trajectory of every try counts.
+
 Printed per problem: starts converged (per 100), those that reached the best optimum found,
 the distinct optima (criterion, switches, how many starts), wall time per converged
 solution, trajectories per start, and for the homotopy the largest difference between the
 final mass of the smoothed solution at the last epsilon and the exact-switch solution's.
 
-Usage: python benchmarks/bench_starts.py [N] [--only NAME] [--reference]
+Usage: python benchmarks/bench_starts.py [N] [--only NAME] [--thrust-start F] [--reference]
 ``--reference`` adds the issue's set-up for comparison (NBODY's hybrid from random costates
 in pykep's bounds, NBODY's RK4 at EREF 1e-5 with its error test; slow: MAXNUM 200 each).
 """
@@ -42,14 +47,16 @@ PROBLEMS = {
 }
 
 
-def measure(name: str, n: int, seed: int = 12) -> None:
+def measure(name: str, n: int, seed: int = 12, thrust_start: float | None = None) -> None:
     from workbench.case import load_case
     from workbench.runners.multistart import run_auto
 
     path, method = PROBLEMS[name]
     case = load_case(ROOT / path)
-    case = replace(case, level1=replace(case.level1, start=replace(case.level1.start, method=method, samples=n,
-                                                                   seed=seed, workers=1)))
+    start = replace(case.level1.start, method=method, samples=n, seed=seed, workers=1)
+    if thrust_start is not None:
+        start = replace(start, thrust_start=thrust_start)
+    case = replace(case, level1=replace(case.level1, start=start))
     warm = replace(case, level1=replace(case.level1, start=replace(case.level1.start, samples=1)))
     run_auto(warm)  # compile outside the timing
     t0 = time.perf_counter()
@@ -61,7 +68,7 @@ def measure(name: str, n: int, seed: int = 12) -> None:
     best = optima[0] if optima else None
     at_best = len(best["starts"]) if best else 0
     traj = np.mean([s["trajectories"] for s in starts])
-    print(f"{name} ({method}, {n} starts, seed {seed}): {len(ok)} converged = {100 * len(ok) / n:.0f} per 100; "
+    print(f"{name} ({method}, {n} starts, seed {seed}, thrust_start {start.thrust_start:g}): {len(ok)} converged = {100 * len(ok) / n:.0f} per 100; "
           f"{at_best} at the best optimum; {wall / max(len(ok), 1):.3f} s per converged solution "
           f"({wall:.1f} s in all, {traj:.0f} trajectories per start)")
     for o in optima:
@@ -109,8 +116,9 @@ def reference(n: int, seed: int = 1) -> None:
 def main(argv) -> None:
     n = int(argv[0]) if argv and argv[0].isdigit() else 100
     names = [argv[argv.index("--only") + 1]] if "--only" in argv else list(PROBLEMS)
+    thrust = float(argv[argv.index("--thrust-start") + 1]) if "--thrust-start" in argv else None
     for name in names:
-        measure(name, n)
+        measure(name, n, thrust_start=thrust)
     if "--reference" in argv:
         reference(min(n, 30))
 

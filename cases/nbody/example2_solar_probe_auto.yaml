@@ -6,7 +6,9 @@ description: >
   days, no coast arcs, optimum travel angle NOPT 7) with no PS, DPS, KAPPA, LAM: psi0 and
   psi_dot0 come from normalized random starts (the launch speed from the case's guess),
   each solved as the case's own problem; without coast arcs there is nothing to smooth, so
-  the starts are solved directly (multistart). The manual, given the alternative set,
+  the starts are solved directly (multistart): the steering for the flyby conditions
+  first (the launch speed held), then the radius moved from where that trajectory ends
+  to 0.1 AU. The manual, given the alternative set,
   prints payload ratio 5.6443601e-2 (accurate 0.05638 at this EREF).
 
 model:
@@ -61,9 +63,9 @@ level1:
   solver:
     use: nbody-hybrid        # the case's own problem, from the best start: NBODY's iterator
   start:
-    method: multistart       # no coast arcs: the starts are solved on the exact problem; 9 in 100
-    samples: 100             # converge, 1 of them (the 88th with this seed) to the manual's optimum
-    seed: 12
+    method: multistart       # no coast arcs: each start's psi0, psi_dot0 solved for the flyby conditions
+    samples: 20              # first, then the radius moved to 0.1 AU with the launch speed free: 36 in
+    seed: 12                 # 100 converge, 4 to the manual's optimum (the 10th with this seed)
 
 output:
   interval: 100 d            # DELMAX = 8 640 000 s

@@ -71,6 +71,7 @@ level1:
     method: homotopy                     # starts through the homotopy in turn until one converges:
     samples: 30                          # 3 in 100 do here (benchmarks/bench_starts.py); with this
     seed: 12                             # seed the 22nd, and the case's own problem then finds the vehicle
+    thrust_start: 1                      # no thrust continuation: 3 in 100 with it too, at 3 times the time
 
 output:
   interval: 400 d            # DELMAX = 3.456e7 s

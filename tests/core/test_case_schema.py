@@ -63,7 +63,7 @@ def test_declared_defaults_are_the_loaders():
              (SWEEP, model.SweepSpec, ("target_error", "max_error", "first_step", "max_growth", "max_cutbacks",
                                        "fit_order", "fit_points")),
              (START, model.StartSpec, ("method", "samples", "seed", "smoothing", "epsilon", "criterion",
-                                       "maximize"))]
+                                       "maximize", "thrust_start"))]
     for decl, spec, keys in pairs:
         defaults = {f.name: f.default for f in dataclasses.fields(spec)}
         for key in keys:
@@ -75,9 +75,9 @@ def test_declared_defaults_are_the_loaders():
 def test_counts_and_reference():
     n_sections, n_keys = S.counts()
     core = S.core_sections()
-    assert len(core) == 24 and sum(len(s.keys) for s in core) == 163  # as declared (the reference's size;
-    # the stage's right_ascension and declination of steering: inertial among them)
-    assert n_sections >= len(core) and n_keys >= 163
+    assert len(core) == 24 and sum(len(s.keys) for s in core) == 164  # as declared (the reference's size;
+    # the stage's right_ascension and declination of steering: inertial among them; level1.start.thrust_start)
+    assert n_sections >= len(core) and n_keys >= 164
     ref = S.reference_markdown()
     for sec in S.sections():
         assert f": `{sec.path}`" in ref or sec.path == S.ROOT

@@ -167,6 +167,7 @@ def test_auto_with_its_defaults():
     case = loads_case(rendezvous_text(), "r.yaml")
     s = case.level1.start
     assert (s.method, s.samples, s.seed, s.smoothing, s.epsilon, s.epsilon_start) == ("both", 8, 0, "log", 1e-6, 1.0)
+    assert s.thrust_start == 0.5
     assert s.solver.name == "trust-region" and case.costate_form == "direct"
 
 
@@ -178,6 +179,8 @@ def test_auto_with_its_defaults():
      "expected a whole number >= 1"),
     ("  tolerance: 1.0e-9", "  tolerance: 1.0e-9\n  start: {epsilon: 2}", "r.yaml:48: level1.start.epsilon:",
      "expected a value <= 0.5"),
+    ("  tolerance: 1.0e-9", "  tolerance: 1.0e-9\n  start: {thrust_start: 2}",
+     "r.yaml:48: level1.start.thrust_start:", "expected a value <= 1"),
     ("  tolerance: 1.0e-9", "  tolerance: 1.0e-9\n  start: {seeds: 3}", "r.yaml:48: level1.start.seeds:",
      "unknown key 'seeds'"),
     ("      coast: true", "      coast: false", "r.yaml:48: level1.start.method:", "no optimally steered stage has coast"),
@@ -292,3 +295,36 @@ def test_a_start_that_burns_out_converges_through_the_thrust_continuation():
     problem = build(case, registry)[1]  # the case's end conditions and weights (eq. (94))
     for name, target, weight in zip(problem.outputs, problem.targets, problem.weights):
         assert abs(f.value(name) - target) < case.level1.tolerance * weight, name
+
+
+def test_without_coast_arcs_the_costates_are_solved_first():
+    """Example 2 (no coast arcs): seed 12's tenth direction stalls on the case's own problem
+    (tau ~ 0.03); solved first for the flyby conditions (69) alone, psi0 and psi_dot0 with the
+    launch speed held, then with the radius moved from where that trajectory ends to 0.1 AU,
+    it converges to the manual's solution (payload ratio 0.05638 accurate, 0.056444 printed
+    at TOLER 1e-3, l. 1938; psi0 -88.27 deg, l. 1848)."""
+    import math
+
+    from workbench.engine.flight import FlightModel
+    from workbench.registry import default_registry
+    from workbench.runners.multistart import StartTask, solve_start
+    from workbench.runners.points import PointRunner
+    from workbench.runners.starts import CostateStarts
+
+    case = load_case(EXAMPLE2_AUTO)
+    registry = default_registry()
+    space = CostateStarts(case, FlightModel(case, registry))
+    first, states = space.costate_problem()
+    assert first.level1.vary == ("psi0", "psi_dot0") and states == ["r"]
+    assert [m.quantity for m in first.level1.match] == ["primer_over_lambda_m.x", "primer_over_lambda_m.y"]
+    direction = space.draw(np.random.default_rng(12), 10)[9]
+    plain = PointRunner(space.own_case(space.spec.solver), registry)
+    plain.problem.set_parameters(space.case_inputs(plain.model, space.direct_inputs(direction), neutral=True))
+    plain.start({}, first=True)
+    assert not plain.finish(plain.problem.x0()).converged
+    out = solve_start(StartTask(case, 10, direction, "exact"), registry)
+    assert out.converged, out.message
+    assert abs(out.payload_ratio - 0.05638) < 5e-5
+    assert abs(math.degrees(out.inputs["psi0"]) + 88.27) < 2.0
+    assert CostateStarts(load_case(EXAMPLE1_AUTO), FlightModel(load_case(EXAMPLE1_AUTO), registry)) \
+        .costate_problem() is None  # coast arcs: the homotopy's normalized problem instead

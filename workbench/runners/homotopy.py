@@ -36,10 +36,24 @@ from .sweep import continuation
 EPSILON = "smoothing.epsilon"
 
 
-def step_control(spec: StartSpec) -> SweepSpec:
+def step_control(spec: StartSpec, names: tuple[str, ...] = (EPSILON,)) -> SweepSpec:
     """The continuation's step control: the automatic sweep's (l. 1202), on s in [0, 1]."""
-    return SweepSpec("multidimensional", (EPSILON,), ((spec.epsilon,),), target_error=0.1, max_error=0.5,
+    return SweepSpec("multidimensional", names, ((spec.epsilon,),) * len(names), target_error=0.1, max_error=0.5,
                      first_step=0.1, max_growth=3.0, max_cutbacks=8, fit_order=2, fit_points=3)
+
+
+def move_targets(runner: PointRunner, spec: StartSpec, start: dict, end: dict) -> tuple[str, str]:
+    """Continue ``runner``'s problem (its inputs hold a solution for the targets ``start``)
+    with the targets moved in a straight line to ``end`` (by name, SI), s from 0 to 1 with
+    the homotopy's step control. Returns (status, message) of :func:`.sweep.continuation`;
+    its last point holds the solution for ``end``."""
+    def path(s):
+        if s >= 1.0:
+            return {f"target.{n}": v for n, v in end.items()}
+        return {f"target.{n}": start[n] + s * (end[n] - start[n]) for n in end}
+
+    runner.points = []
+    return continuation(runner, step_control(spec, tuple(end)), path, 0.0, [1.0], 0.1, homotopy=True)
 
 
 def epsilon_at(s: float, start: float, end: float) -> float:

@@ -41,7 +41,7 @@ from ..registry import Registry, default_registry
 from ..report import g
 from .faults import NUMERICAL_FAULTS, PluginFault, fault_text
 from .grid import START_METHOD
-from .homotopy import HomotopyOutcome, continue_smoothing
+from .homotopy import HomotopyOutcome, continue_smoothing, move_targets
 from .level1 import IDLE_LIMIT, BudgetExhausted, Cancelled, Stalled, result_of, solve_case
 from .points import PointRunner
 from .result import Result, SweepNote
@@ -123,8 +123,12 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
     try:
         if not space.normalized:
             runner = runner_of(space.own_case(spec.solver))
-            start = space.direct_inputs(task.direction)
-            runner.problem.set_parameters(space.case_inputs(runner.model, start, neutral=True))
+            start = space.case_inputs(runner.model, space.direct_inputs(task.direction), neutral=True)
+            runner.problem.set_parameters(start)
+            if space.costate_problem() is not None:
+                solved = _costates_first(space, spec, runner_of, start, out)
+                runner = runner_of(space.own_case(spec.solver))  # a fresh count of the case's problem
+                runner.problem.set_parameters({**start, **(solved or {})})
         else:
             if task.method == "homotopy":
                 start = _homotopy(space, spec, runner_of, task.direction, out)
@@ -204,6 +208,39 @@ def _homotopy(space: CostateStarts, spec, runner_of, direction, out: StartOutcom
         out.flight = smooth.problem.best.flight if smooth.problem.best else out.flight
     out.message = f"homotopy: {message}"
     return None
+
+
+def _costates_first(space: CostateStarts, spec, runner_of, start: dict, out: StartOutcome) -> dict | None:
+    """Without coast arcs: the start's costates solved first for the adjoint's end conditions
+    alone, the other unknowns at the case's guesses (:meth:`CostateStarts.costate_problem`;
+    Example 2's psi0 and psi_dot0 for (Lambda/lambda_m)_a = 0: a small problem with a wide
+    basin, whose extremal ends wherever it ends), then every unknown as the state targets
+    move from that end to the case's (:func:`.homotopy.move_targets`). Returns the case's
+    inputs of the solution at the case's targets, or None (the start is then solved on the
+    case's problem as drawn) with ``out.message`` saying why."""
+    first, states = space.costate_problem()
+    runner = runner_of(first)
+    runner.problem.set_parameters(start)
+    try:
+        runner.start({}, first=True)
+        pt = runner.finish(runner.problem.x0())
+        if not pt.converged:
+            out.message = f"costates first: {pt.message}"
+            return None
+        values = {**start, **pt.solution}
+        whole = runner_of(space.own_case(spec.solver))
+        whole.problem.set_parameters(values)
+        ends = {n: float(pt.flight.value(n)) for n in states}
+        targets = dict(zip(whole.problem.outputs, map(float, whole.problem.targets)))
+        status, message = move_targets(whole, spec, ends, {n: targets[n] for n in states})
+    except (BudgetExhausted, Stalled) as exc:
+        out.message = f"costates first: {type(exc).__name__}"
+        return None
+    if status != "converged":
+        out.message = f"costates first, then the targets moved: {message}"
+        return None
+    last = whole.points[-1]
+    return {**values, **last.solution}
 
 
 def _case_inputs(space: CostateStarts, runner: PointRunner, x) -> dict:

@@ -49,6 +49,16 @@ EXCESS_MATCH = MatchSpec("smoothing.mass_costate_excess", 0.0, 1.0)
 ALTERNATIVE_DEFAULTS = {"psi0": 0.0, "psi_dot0": 0.0, "kappa0": 0.0, "kappa_dot0": 0.0, "lambda0": 1.0}
 
 
+#: end conditions on the adjoint, not on the flight's state: the flyby conditions (69), the
+#: primer, the switching function and their rates
+ADJOINT_CONDITIONS = ("kappa", "kappa_dot", "lambda", "lambda_m", "psi", "psi_dot")
+ADJOINT_PREFIXES = ("primer_over_lambda_m.", "lambda_v.", "lambda_r.")
+
+
+def is_adjoint_condition(name: str) -> bool:
+    return name in ADJOINT_CONDITIONS or name.startswith(ADJOINT_PREFIXES)
+
+
 def _direct_names(dims: int, optimum_angle: bool) -> list[str]:
     """The free direct costates: (Lambda, Lambda_r, lambda_m) of the case's dimensions,
     without those the optimum travel angle fixes (eq. (68a) lambda_5 in 2-D, eq. (68b)
@@ -124,6 +134,23 @@ class CostateStarts:
         v = np.array(direction, dtype=float)
         v[self.direct.index("costate.lambda_m")] += 2.0 ** k - 1.0
         return v / np.linalg.norm(v)
+
+    def costate_problem(self) -> tuple[Case, list[str]] | None:
+        """Without coast arcs, the case's own problem split in two (:func:`.multistart.solve_start`):
+        its costate unknowns for its end conditions on the adjoint (:data:`ADJOINT_CONDITIONS`:
+        Example 2's (Lambda/lambda_m)_a = 0, eq. (69)) with the other unknowns held at the
+        case's guesses; then all of them for all conditions, the state targets moved from
+        where that solution ends to the case's. Returns (the first problem, the state
+        targets' names), or None when the case's unknowns and conditions do not split so
+        (as many costate unknowns as adjoint conditions, some of each kind)."""
+        l1 = self.case.level1
+        costates = [n for n in l1.vary if is_costate(n)]
+        adjoint = tuple(m for m in l1.match if is_adjoint_condition(m.quantity))
+        states = [m.quantity for m in l1.match if not is_adjoint_condition(m.quantity)]
+        if self.normalized or l1.optimize or not costates or not states or len(costates) != len(adjoint):
+            return None
+        first = replace(l1, vary=tuple(costates), match=adjoint, start=None, solver=self.spec.solver)
+        return replace(self.case, level1=first), states
 
     def thrust_input(self) -> tuple[str, float] | None:
         """Stage 1's thrust input (its name and the case's value, SI): what the homotopy's
