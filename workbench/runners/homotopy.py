@@ -42,6 +42,12 @@ def step_control(spec: StartSpec, names: tuple[str, ...] = (EPSILON,)) -> SweepS
                      first_step=0.1, max_growth=3.0, max_cutbacks=8, fit_order=2, fit_points=3)
 
 
+#: the target continuation's least step in s: below it the path has met a fold (the targets
+#: cannot move on along this family of solutions: Example 2's prograde starts, whose launch
+#: speed falls to escape before the radius falls to 0.1 AU)
+FOLD_STEP = 1e-4
+
+
 def move_targets(runner: PointRunner, spec: StartSpec, start: dict, end: dict) -> tuple[str, str]:
     """Continue ``runner``'s problem (its inputs hold a solution for the targets ``start``)
     with the targets moved in a straight line to ``end`` (by name, SI), s from 0 to 1 with
@@ -53,7 +59,8 @@ def move_targets(runner: PointRunner, spec: StartSpec, start: dict, end: dict) -
         return {f"target.{n}": start[n] + s * (end[n] - start[n]) for n in end}
 
     runner.points = []
-    return continuation(runner, step_control(spec, tuple(end)), path, 0.0, [1.0], 0.1, homotopy=True)
+    return continuation(runner, step_control(spec, tuple(end)), path, 0.0, [1.0], 0.1, homotopy=True,
+                        min_step=FOLD_STEP)
 
 
 def epsilon_at(s: float, start: float, end: float) -> float:

@@ -164,10 +164,12 @@ def multidimensional_sweep(runner: PointRunner, spec: SweepSpec, registry: Regis
 
 
 def continuation(runner: PointRunner, spec: SweepSpec, path, t0: float, stops, first_step: float,
-                 homotopy: bool, start=None) -> tuple[str, str]:
+                 homotopy: bool, start=None, min_step: float = 0.0) -> tuple[str, str]:
     """Step the parameter t from ``t0`` through each of ``stops``; ``path(t)`` gives the
     quantities to set. ``start`` = (X, point) of a solution at t0 already known; otherwise the
-    problem at t0 is solved first from the case's X.
+    problem at t0 is solved first from the case's X. A step shorter than ``min_step`` (in t)
+    ends the continuation not converged: the path has met a fold, where the solutions turn
+    back, or crawls toward one.
 
     Step control (l. 1202): after a point solved from a starting error tau with an
     extrapolation whose error is ~dt**p, the next step is dt (ERRBAR / tau)**(1/p), at most
@@ -196,6 +198,9 @@ def continuation(runner: PointRunner, spec: SweepSpec, path, t0: float, stops, f
             clipped = (t_new - stop) * planned >= -0.25 * planned * planned
             if clipped:
                 t_new = stop
+            if abs(t_new - t) < min_step:
+                return "not-converged", (f"sweep stopped at {_where(path(t), t, homotopy)}: the step fell below "
+                                         f"{min_step:g}; the {len(ts)} points before are kept")
             x_est, p = extrapolate(ts, xs, t_new, spec.fit_order, spec.fit_points)
             runner.start(path(t_new))
             tau = runner.probe(x_est)
