@@ -10,7 +10,9 @@ anchor) by the case's ``level1.start`` method with the default solver (trust-reg
 * the 3-D rendezvous (``cases/rendezvous/earth_to_nea_3d.yaml``): the homotopy, and plain
   multi-start on the exact problem;
 * Example 1's start problem and Example 3: the homotopy;
-* Example 2 (no coast arcs): multi-start on its own problem.
+* Example 2 (no coast arcs): multi-start on its own problem, each start's psi0 and psi_dot0
+  first for the flyby conditions alone, then the radius moved to 0.1 AU with the launch
+  speed free (and the start as drawn if that fails).
 
 The homotopy tries three formulations per start, each after the one before fails (nu0 free,
 nu0 = 1, nu0 free with the thrust continuation from ``level1.start.thrust_start`` of stage
@@ -88,6 +90,12 @@ def measure(name: str, n: int, seed: int = 12, thrust_start: float | None = None
             reasons[key] = reasons.get(key, 0) + 1
     if reasons:
         print("    not converged: " + ", ".join(f"{k} ({v})" for k, v in sorted(reasons.items(), key=lambda x: -x[1])))
+    split = [s["message"] for s in starts if "costates first" in s["message"]]
+    if split:  # the two-step start without coast arcs: where the failed ones failed first
+        moved = sum("targets moved" in m for m in split)
+        folds = sum("step fell below" in m for m in split)
+        print(f"    their first step: costates alone not converged ({len(split) - moved}), targets moved not to the "
+              f"case's ({moved}; {folds} at a fold); then the start as drawn")
 
 
 def reference(n: int, seed: int = 1) -> None:

@@ -80,8 +80,9 @@ class HomotopyOutcome:
 
 
 def thrust_at(s: float, full: float, fraction: float) -> float:
-    """The thrust input along the mission continuation: ``fraction`` of the case's ``full``
-    value at s = 0, the case's at s = 1, geometric between (uniform steps in log thrust)."""
+    """The thrust input along the mission continuation: ``fraction`` times the case's
+    ``full`` value at s = 0, the case's at s = 1, geometric between (uniform steps in log
+    thrust)."""
     return float(full * fraction ** (1.0 - min(max(s, 0.0), 1.0)))
 
 
@@ -90,7 +91,7 @@ def continue_smoothing(runner: PointRunner, spec: StartSpec, thrust: tuple[str, 
     """Steps 1-2 on ``runner`` (a :class:`PointRunner` of the smoothed normalized problem
     whose inputs hold the start): solve at epsilon_start, continue to ``spec.epsilon``.
     With ``thrust`` = (stage 1's thrust input, the case's value) the problem at s = 0 has
-    the weaker engine of ``spec.thrust_start`` too, and the thrust grows back to the case's
+    ``spec.thrust_start`` times the case's thrust too, and the thrust returns to the case's
     along the same path (:func:`thrust_at`)."""
     runner.points = []
     end = spec.epsilon

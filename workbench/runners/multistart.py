@@ -4,8 +4,12 @@
 
 * ``multistart``: ``samples`` normalized random starts (:mod:`.starts`), each solved on the
   exact problem by the starts' solver (``level1.start.solver``, trust-region by default);
+  without coast arcs, where the problem splits so, the costates first for the adjoint's
+  end conditions alone, then every unknown as the state targets move to the case's
+  (:func:`_costates_first`);
 * ``homotopy``: the smoothing homotopy (:mod:`.homotopy`) from the first start, then from
-  the next while none has converged (``samples`` tries at most);
+  the next while none has converged (``samples`` tries at most), in up to three
+  formulations (:func:`_homotopy`: nu0 free, nu0 = 1, nu0 free from a weaker engine);
 * ``both``: every start through the homotopy.
 
 The starts of ``multistart`` and ``both`` run on a study executor: any
@@ -113,6 +117,7 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
     space = CostateStarts(case, FlightModel(case, registry))
     out = StartOutcome(task.index, "not-converged", "", task.method)
     runners: list[PointRunner] = []
+    before = ""
 
     def runner_of(c):
         r = PointRunner(c, registry, None, should_stop, spec.criterion, maxnum=case.level1.maxnum)
@@ -129,6 +134,8 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
                 solved = _costates_first(space, spec, runner_of, start, out)
                 runner = runner_of(space.own_case(spec.solver))  # a fresh count of the case's problem
                 runner.problem.set_parameters({**start, **(solved or {})})
+                # a failed first step: the start as drawn on the case's problem, and why
+                before = "" if solved else out.message
         else:
             if task.method == "homotopy":
                 start = _homotopy(space, spec, runner_of, task.direction, out)
@@ -143,6 +150,8 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
         pt = runner.finish(x)
         best = runner.problem.best
         out.status, out.message = pt.status, pt.message
+        if before:
+            out.message = f"{pt.message} (from the start as drawn; {before})"
         out.tau = best.tau if best is not None else math.nan
         out.flight = best.flight if best is not None else None
         if best is not None and math.isfinite(best.tau):
@@ -170,11 +179,12 @@ def _homotopy(space: CostateStarts, spec, runner_of, direction, out: StartOutcom
        Li's normalization);
     2. on the sphere of the costates with nu0 = 1 (the throttle then bounded away from 0
        and 1 at epsilon = 1, which suits a strong engine on a long flight better: Example 1);
-    3. as 1, with a mission continuation: the first problem flies ``thrust_start`` of stage
-       1's thrust, which grows back to the case's along the epsilon path (a strong engine's
-       smoothed throttle at epsilon = 1 burns the vehicle out, or nearly, from most
-       directions; Example 1 burns 1.7 times its mass at full thrust). Not tried with
-       ``thrust_start`` = 1.
+    3. as 1, with a mission continuation: the first problem flies ``thrust_start`` times
+       stage 1's thrust, which returns to the case's along the epsilon path. Weaker (< 1)
+       for a strong engine, whose smoothed throttle at epsilon = 1 burns the vehicle out,
+       or nearly, from most directions (Example 1 burns 1.7 times its mass at full thrust);
+       stronger (> 1) for a weak one, whose smoothed problem at epsilon = 1 reaches the
+       target from few directions (Example 3). Not tried with ``thrust_start`` = 1.
 
     Returns the exact problem's start (direct costates on its unit sphere, the other
     unknowns), or None with ``out`` saying why."""
@@ -183,7 +193,7 @@ def _homotopy(space: CostateStarts, spec, runner_of, direction, out: StartOutcom
     thrust = space.thrust_input()
     tries = [(True, None, "nu0 free"), (False, None, "nu0 = 1")]
     if thrust is not None and spec.thrust_start != 1.0:
-        tries.append((True, thrust, f"nu0 free, thrust from {spec.thrust_start:g} of the case's"))
+        tries.append((True, thrust, f"nu0 free, thrust from {spec.thrust_start:g} times the case's"))
     for free, mission, label in tries:
         d = np.array(direction[:n + int(free)], dtype=float)
         d /= np.linalg.norm(d)
