@@ -317,6 +317,7 @@ def test_without_coast_arcs_the_costates_are_solved_first():
     first, states = space.costate_problem()
     assert first.level1.vary == ("psi0", "psi_dot0") and states == ["r"]
     assert [m.quantity for m in first.level1.match] == ["primer_over_lambda_m.x", "primer_over_lambda_m.y"]
+    assert space.thrust_input() == ("electric.power", 10000.0)  # POWER, 10 kW: what thrust_start would scale
     direction = space.draw(np.random.default_rng(12), 10)[9]
     plain = PointRunner(space.own_case(space.spec.solver), registry)
     plain.problem.set_parameters(space.case_inputs(plain.model, space.direct_inputs(direction), neutral=True))

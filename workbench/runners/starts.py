@@ -156,8 +156,9 @@ class CostateStarts:
         """Stage 1's thrust input (its name and the case's value, SI): what the homotopy's
         mission continuation (``level1.start.thrust_start``) scales; None when the case has
         no such input or solves for it (an unknown of the starts' problems)."""
-        name = f"stage[1].{self.case.stages[0].thrust_input}"
-        if name not in self.case.inputs or name in self.physical:
+        kind = self.case.stages[0].thrust_input
+        name = next((n for n in (f"stage[1].{kind}", f"electric.{kind}") if n in self.case.inputs), None)
+        if name is None or name in self.physical:
             return None
         return name, float(self.case.inputs[name])
 
