@@ -8,8 +8,9 @@
   end conditions alone, then every unknown as the state targets move to the case's
   (:func:`_costates_first`);
 * ``homotopy``: the smoothing homotopy (:mod:`.homotopy`) from the first start, then from
-  the next while none has converged (``samples`` tries at most), in up to three
-  formulations (:func:`_homotopy`: nu0 free, nu0 = 1, nu0 free from a weaker engine);
+  the next while none has converged (``samples`` tries at most), in up to four
+  formulations (:func:`_homotopy`: nu0 free, nu0 = 1, then both from a weaker or stronger
+  engine);
 * ``both``: every start through the homotopy.
 
 The starts of ``multistart`` and ``both`` run on a study executor: any
@@ -172,7 +173,7 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
 
 
 def _homotopy(space: CostateStarts, spec, runner_of, direction, out: StartOutcome) -> dict | None:
-    """The smoothing homotopy from a start, in up to three formulations, each tried when the
+    """The smoothing homotopy from a start, in up to four formulations, each tried when the
     one before fails:
 
     1. on the sphere of (costates, nu0) with the cost multiplier free (Jiang, Baoyin and
@@ -184,7 +185,8 @@ def _homotopy(space: CostateStarts, spec, runner_of, direction, out: StartOutcom
        for a strong engine, whose smoothed throttle at epsilon = 1 burns the vehicle out,
        or nearly, from most directions (Example 1 burns 1.7 times its mass at full thrust);
        stronger (> 1) for a weak one, whose smoothed problem at epsilon = 1 reaches the
-       target from few directions (Example 3). Not tried with ``thrust_start`` = 1.
+       target from few directions (Example 3). Not tried with ``thrust_start`` = 1;
+    4. as 2, with that mission continuation.
 
     Returns the exact problem's start (direct costates on its unit sphere, the other
     unknowns), or None with ``out`` saying why."""
@@ -193,7 +195,8 @@ def _homotopy(space: CostateStarts, spec, runner_of, direction, out: StartOutcom
     thrust = space.thrust_input()
     tries = [(True, None, "nu0 free"), (False, None, "nu0 = 1")]
     if thrust is not None and spec.thrust_start != 1.0:
-        tries.append((True, thrust, f"nu0 free, thrust from {spec.thrust_start:g} times the case's"))
+        tries += [(free, thrust, f"{'nu0 free' if free else 'nu0 = 1'}, thrust from {spec.thrust_start:g} times "
+                   "the case's") for free in (True, False)]
     for free, mission, label in tries:
         d = np.array(direction[:n + int(free)], dtype=float)
         d /= np.linalg.norm(d)
