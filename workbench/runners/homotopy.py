@@ -36,10 +36,31 @@ from .sweep import continuation
 EPSILON = "smoothing.epsilon"
 
 
-def step_control(spec: StartSpec) -> SweepSpec:
+def step_control(spec: StartSpec, names: tuple[str, ...] = (EPSILON,)) -> SweepSpec:
     """The continuation's step control: the automatic sweep's (l. 1202), on s in [0, 1]."""
-    return SweepSpec("multidimensional", (EPSILON,), ((spec.epsilon,),), target_error=0.1, max_error=0.5,
+    return SweepSpec("multidimensional", names, ((spec.epsilon,),) * len(names), target_error=0.1, max_error=0.5,
                      first_step=0.1, max_growth=3.0, max_cutbacks=8, fit_order=2, fit_points=3)
+
+
+#: the target continuation's least step in s: below it the path has met a fold (the targets
+#: cannot move on along this family of solutions: Example 2's prograde starts, whose launch
+#: speed falls to escape before the radius falls to 0.1 AU)
+FOLD_STEP = 1e-4
+
+
+def move_targets(runner: PointRunner, spec: StartSpec, start: dict, end: dict) -> tuple[str, str]:
+    """Continue ``runner``'s problem (its inputs hold a solution for the targets ``start``)
+    with the targets moved in a straight line to ``end`` (by name, SI), s from 0 to 1 with
+    the homotopy's step control. Returns (status, message) of :func:`.sweep.continuation`;
+    its last point holds the solution for ``end``."""
+    def path(s):
+        if s >= 1.0:
+            return {f"target.{n}": v for n, v in end.items()}
+        return {f"target.{n}": start[n] + s * (end[n] - start[n]) for n in end}
+
+    runner.points = []
+    return continuation(runner, step_control(spec, tuple(end)), path, 0.0, [1.0], 0.1, homotopy=True,
+                        min_step=FOLD_STEP)
 
 
 def epsilon_at(s: float, start: float, end: float) -> float:
@@ -58,14 +79,28 @@ class HomotopyOutcome:
     path: list = field(default_factory=list)  # (epsilon, final mass, runs) per point
 
 
-def continue_smoothing(runner: PointRunner, spec: StartSpec) -> HomotopyOutcome:
+def thrust_at(s: float, full: float, fraction: float) -> float:
+    """The thrust input along the mission continuation: ``fraction`` times the case's
+    ``full`` value at s = 0, the case's at s = 1, geometric between (uniform steps in log
+    thrust)."""
+    return float(full * fraction ** (1.0 - min(max(s, 0.0), 1.0)))
+
+
+def continue_smoothing(runner: PointRunner, spec: StartSpec, thrust: tuple[str, float] | None = None
+                       ) -> HomotopyOutcome:
     """Steps 1-2 on ``runner`` (a :class:`PointRunner` of the smoothed normalized problem
-    whose inputs hold the start): solve at epsilon_start, continue to ``spec.epsilon``."""
+    whose inputs hold the start): solve at epsilon_start, continue to ``spec.epsilon``.
+    With ``thrust`` = (stage 1's thrust input, the case's value) the problem at s = 0 has
+    ``spec.thrust_start`` times the case's thrust too, and the thrust returns to the case's
+    along the same path (:func:`thrust_at`)."""
     runner.points = []
     end = spec.epsilon
 
     def path(s):
-        return {EPSILON: epsilon_at(s, spec.epsilon_start, end)}
+        values = {EPSILON: epsilon_at(s, spec.epsilon_start, end)}
+        if thrust is not None:
+            values[thrust[0]] = thrust_at(s, thrust[1], spec.thrust_start)
+        return values
 
     x0 = runner.problem.x0()
     runner.start(path(0.0), first=True)

@@ -4,8 +4,13 @@
 
 * ``multistart``: ``samples`` normalized random starts (:mod:`.starts`), each solved on the
   exact problem by the starts' solver (``level1.start.solver``, trust-region by default);
+  without coast arcs, where the problem splits so, the costates first for the adjoint's
+  end conditions alone, then every unknown as the state targets move to the case's
+  (:func:`_costates_first`);
 * ``homotopy``: the smoothing homotopy (:mod:`.homotopy`) from the first start, then from
-  the next while none has converged (``samples`` tries at most);
+  the next while none has converged (``samples`` tries at most), in up to four
+  formulations (:func:`_homotopy`: nu0 free, nu0 = 1, then both from a weaker or stronger
+  engine);
 * ``both``: every start through the homotopy.
 
 The starts of ``multistart`` and ``both`` run on a study executor: any
@@ -41,7 +46,7 @@ from ..registry import Registry, default_registry
 from ..report import g
 from .faults import NUMERICAL_FAULTS, PluginFault, fault_text
 from .grid import START_METHOD
-from .homotopy import HomotopyOutcome, continue_smoothing
+from .homotopy import HomotopyOutcome, continue_smoothing, move_targets
 from .level1 import IDLE_LIMIT, BudgetExhausted, Cancelled, Stalled, result_of, solve_case
 from .points import PointRunner
 from .result import Result, SweepNote
@@ -113,6 +118,7 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
     space = CostateStarts(case, FlightModel(case, registry))
     out = StartOutcome(task.index, "not-converged", "", task.method)
     runners: list[PointRunner] = []
+    before = ""
 
     def runner_of(c):
         r = PointRunner(c, registry, None, should_stop, spec.criterion, maxnum=case.level1.maxnum)
@@ -123,8 +129,14 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
     try:
         if not space.normalized:
             runner = runner_of(space.own_case(spec.solver))
-            start = space.direct_inputs(task.direction)
-            runner.problem.set_parameters(space.case_inputs(runner.model, start, neutral=True))
+            start = space.case_inputs(runner.model, space.direct_inputs(task.direction), neutral=True)
+            runner.problem.set_parameters(start)
+            if space.costate_problem() is not None:
+                solved = _costates_first(space, spec, runner_of, start, out)
+                runner = runner_of(space.own_case(spec.solver))  # a fresh count of the case's problem
+                runner.problem.set_parameters({**start, **(solved or {})})
+                # a failed first step: the start as drawn on the case's problem, and why
+                before = "" if solved else out.message
         else:
             if task.method == "homotopy":
                 start = _homotopy(space, spec, runner_of, task.direction, out)
@@ -139,6 +151,8 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
         pt = runner.finish(x)
         best = runner.problem.best
         out.status, out.message = pt.status, pt.message
+        if before:
+            out.message = f"{pt.message} (from the start as drawn; {before})"
         out.tau = best.tau if best is not None else math.nan
         out.flight = best.flight if best is not None else None
         if best is not None and math.isfinite(best.tau):
@@ -159,23 +173,41 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
 
 
 def _homotopy(space: CostateStarts, spec, runner_of, direction, out: StartOutcome) -> dict | None:
-    """The smoothing homotopy from a start: on the sphere of (costates, nu0) with the cost
-    multiplier free (Jiang, Baoyin and Li's normalization), and if that fails on the sphere
-    of the costates with nu0 = 1 (the throttle then bounded away from 0 and 1 at epsilon = 1,
-    which suits a strong engine on a long flight better: Example 1). Returns the exact
-    problem's start (direct costates on its unit sphere, the other unknowns), or None with
-    ``out`` saying why."""
+    """The smoothing homotopy from a start, in up to four formulations, each tried when the
+    one before fails:
+
+    1. on the sphere of (costates, nu0) with the cost multiplier free (Jiang, Baoyin and
+       Li's normalization);
+    2. on the sphere of the costates with nu0 = 1 (the throttle then bounded away from 0
+       and 1 at epsilon = 1, which suits a strong engine on a long flight better: Example 1);
+    3. as 1, with a mission continuation: the first problem flies ``thrust_start`` times
+       stage 1's thrust, which returns to the case's along the epsilon path. Weaker (< 1)
+       for a strong engine, whose smoothed throttle at epsilon = 1 burns the vehicle out,
+       or nearly, from most directions (Example 1 burns 1.7 times its mass at full thrust);
+       stronger (> 1) for a weak one, whose smoothed problem at epsilon = 1 reaches the
+       target from few directions (Example 3). Not tried with ``thrust_start`` = 1;
+    4. as 2, with that mission continuation.
+
+    Returns the exact problem's start (direct costates on its unit sphere, the other
+    unknowns), or None with ``out`` saying why."""
     n = len(space.direct)
     message = ""
-    for free in (True, False):
+    thrust = space.thrust_input()
+    tries = [(True, None, "nu0 free"), (False, None, "nu0 = 1")]
+    if thrust is not None and spec.thrust_start != 1.0:
+        tries += [(free, thrust, f"{'nu0 free' if free else 'nu0 = 1'}, thrust from {spec.thrust_start:g} times "
+                   "the case's") for free in (True, False)]
+    for free, mission, label in tries:
         d = np.array(direction[:n + int(free)], dtype=float)
         d /= np.linalg.norm(d)
         smooth = runner_of(space.normalized_case(spec.smoothing, multiplier=free))
         try:
+            if mission is not None:  # the first trajectory flies the weaker engine
+                smooth.problem.set_parameters({mission[0]: mission[1] * spec.thrust_start})
             d = _flying(space, smooth, d)
             start = space.direct_inputs(d)
             smooth.problem.set_parameters(start)
-            h = continue_smoothing(smooth, spec)
+            h = continue_smoothing(smooth, spec, mission)
         except BudgetExhausted:  # each formulation has MAXNUM trajectories
             h = HomotopyOutcome("not-converged", f"MAXNUM = {smooth.problem.spec.maxnum} trajectories reached")
         except Stalled:
@@ -185,10 +217,43 @@ def _homotopy(space: CostateStarts, spec, runner_of, direction, out: StartOutcom
             values = dict(zip(smooth.problem.names, map(float, h.x)))
             return {**{k: v for k, v in start.items() if k != MULTIPLIER}, **space.exact_start(smooth.model, values),
                     **{k: values[k] for k in space.physical}}
-        message += f"{'; ' if message else ''}{'nu0 free' if free else 'nu0 = 1'}: {h.message}"
+        message += f"{'; ' if message else ''}{label}: {h.message}"
         out.flight = smooth.problem.best.flight if smooth.problem.best else out.flight
     out.message = f"homotopy: {message}"
     return None
+
+
+def _costates_first(space: CostateStarts, spec, runner_of, start: dict, out: StartOutcome) -> dict | None:
+    """Without coast arcs: the start's costates solved first for the adjoint's end conditions
+    alone, the other unknowns at the case's guesses (:meth:`CostateStarts.costate_problem`;
+    Example 2's psi0 and psi_dot0 for (Lambda/lambda_m)_a = 0: a small problem with a wide
+    basin, whose extremal ends wherever it ends), then every unknown as the state targets
+    move from that end to the case's (:func:`.homotopy.move_targets`). Returns the case's
+    inputs of the solution at the case's targets, or None (the start is then solved on the
+    case's problem as drawn) with ``out.message`` saying why."""
+    first, states = space.costate_problem()
+    runner = runner_of(first)
+    runner.problem.set_parameters(start)
+    try:
+        runner.start({}, first=True)
+        pt = runner.finish(runner.problem.x0())
+        if not pt.converged:
+            out.message = f"costates first: {pt.message}"
+            return None
+        values = {**start, **pt.solution}
+        whole = runner_of(space.own_case(spec.solver))
+        whole.problem.set_parameters(values)
+        ends = {n: float(pt.flight.value(n)) for n in states}
+        targets = dict(zip(whole.problem.outputs, map(float, whole.problem.targets)))
+        status, message = move_targets(whole, spec, ends, {n: targets[n] for n in states})
+    except (BudgetExhausted, Stalled) as exc:
+        out.message = f"costates first: {type(exc).__name__}"
+        return None
+    if status != "converged":
+        out.message = f"costates first, then the targets moved: {message}"
+        return None
+    last = whole.points[-1]
+    return {**values, **last.solution}
 
 
 def _case_inputs(space: CostateStarts, runner: PointRunner, x) -> dict:
