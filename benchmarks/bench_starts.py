@@ -14,9 +14,10 @@ anchor) by the case's ``level1.start`` method with the default solver (trust-reg
   first for the flyby conditions alone, then the radius moved to 0.1 AU with the launch
   speed free (and the start as drawn if that fails).
 
-The homotopy tries three formulations per start, each after the one before fails (nu0 free,
-nu0 = 1, nu0 free with the thrust continuation from ``level1.start.thrust_start`` of stage
-1's thrust); ``--thrust-start 1`` leaves the third out (the figures before it existed).
+The homotopy tries up to four formulations per start, each after the one before fails (nu0
+free, nu0 = 1, then both again with the thrust continuation from ``level1.start.thrust_start``
+times stage 1's thrust); ``--thrust-start 1`` leaves the last two out (the figures before
+they existed).
 A start is one direction: nothing is redrawn, and every trajectory of every try counts.
 
 Printed per problem: starts converged (per 100), those that reached the best optimum found,
