@@ -203,7 +203,10 @@ class ElectricVehicle:
         lambda_a, (lambda_c)_a with (lambda_c)_0 = 0, eq. (73)); masses in kg."""
         nan = math.nan
         out = {"flow_rate": nan, "isp": nan, "launch_speed": nan, "retro_speed": nan}
-        lam = np.linalg.norm(flight.y[:, ILV:ILV + 3], axis=1)
+        with np.errstate(over="ignore"):  # adjoints of a start far from any solution may
+            # overflow to inf: the transversality values are then not finite, which the
+            # iteration reads as a failed trajectory; no RuntimeWarning on the terminal
+            lam = np.linalg.norm(flight.y[:, ILV:ILV + 3], axis=1)
         start = np.flatnonzero(lam > 0.0)
         if not len(start):
             return out
