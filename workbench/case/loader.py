@@ -1324,7 +1324,7 @@ START = Section("level1.start", "Costate search", (
     Key("maximize", "flag", default=True, doc="the best has the largest criterion (false: the smallest)"),
     Key("solver", "use", plugin_kind="solvers", default=DEFAULT_SOLVER, doc="solves the starts' problems"),
     Key("thrust_start", unit="1", default=0.5, low=0.0, strict_low=True, high=10.0,
-        doc="the homotopy's last try starts at this multiple of stage 1's thrust (1: no such try)"),
+        doc="the homotopy's last two tries start at this multiple of stage 1's thrust (1: no such tries)"),
 ), doc="costates: auto: starts on the unit sphere of the costates in canonical units.",
     template="{method: both, samples: 8}")
 LEVEL2 = Section("level2", "Level 2", (

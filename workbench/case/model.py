@@ -160,7 +160,7 @@ class StartSpec:
     maximize: bool = True  # the best start has the largest criterion (False: the smallest)
     solver: PluginUse = field(default_factory=lambda: PluginUse(DEFAULT_SOLVER))  # of the starts' problems
     line: int | None = None
-    # the homotopy's last formulation starts with this multiple of stage 1's thrust (1: not tried)
+    # the homotopy's last two formulations start with this multiple of stage 1's thrust (1: not tried)
     thrust_start: float = 0.5
 
 
