@@ -12,7 +12,8 @@ anchor) by the case's ``level1.start`` method with the default solver (trust-reg
 * Example 1's start problem and Example 3: the homotopy;
 * Example 2 (no coast arcs): multi-start on its own problem, each start's psi0 and psi_dot0
   first for the flyby conditions alone, then the radius moved to 0.1 AU with the launch
-  speed free (and the start as drawn if that fails).
+  speed free; if that fails, the same in turn from the start's three sign reflections of
+  the primer (-Lambda and -Lambda_r, -Lambda_r, -Lambda), and then the start as drawn.
 
 The homotopy tries up to four formulations per start, each after the one before fails (nu0
 free, nu0 = 1, then both again with the thrust continuation from ``level1.start.thrust_start``
@@ -95,8 +96,8 @@ def measure(name: str, n: int, seed: int = 12, thrust_start: float | None = None
     if split:  # the two-step start without coast arcs: where the failed ones failed first
         moved = sum("targets moved" in m for m in split)
         folds = sum("step fell below" in m for m in split)
-        print(f"    their first step: costates alone not converged ({len(split) - moved}), targets moved not to the "
-              f"case's ({moved}; {folds} at a fold); then the start as drawn")
+        print(f"    their two steps (as drawn and reflected): costates alone not converged ({len(split) - moved}), "
+              f"targets moved not to the case's ({moved}; {folds} at a fold); then the start as drawn")
 
 
 def reference(n: int, seed: int = 1) -> None:

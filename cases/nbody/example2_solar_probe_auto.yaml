@@ -64,8 +64,9 @@ level1:
     use: nbody-hybrid        # the case's own problem, from the best start: NBODY's iterator
   start:
     method: multistart       # no coast arcs: each start's psi0, psi_dot0 solved for the flyby conditions
-    samples: 20              # first, then the radius moved to 0.1 AU with the launch speed free: 36 in
-    seed: 12                 # 100 converge, 4 to the manual's optimum (the 10th with this seed)
+    samples: 20              # first, then the radius moved to 0.1 AU with the launch speed free (and from
+    seed: 12                 # the primer's sign reflections): 82 in 100 converge, 11 to the manual's
+                             # optimum (the 3rd and the 10th with this seed)
 
 output:
   interval: 100 d            # DELMAX = 8 640 000 s

@@ -329,3 +329,36 @@ def test_without_coast_arcs_the_costates_are_solved_first():
     assert abs(math.degrees(out.inputs["psi0"]) + 88.27) < 2.0
     assert CostateStarts(load_case(EXAMPLE1_AUTO), FlightModel(load_case(EXAMPLE1_AUTO), registry)) \
         .costate_problem() is None  # coast arcs: the homotopy's normalized problem instead
+
+
+def test_without_coast_arcs_a_start_tries_its_primer_reflections():
+    """Example 2, seed 12's third direction: its two steps fail as drawn (the radius move
+    folds); reflected (-Lambda, -Lambda_r: the first thrust the other way) they reach the
+    manual's solution (payload ratio 0.05638 accurate, l. 1938). The reflections flip the
+    signs of Lambda and Lambda_r and keep lambda_m."""
+    from workbench.engine.flight import FlightModel
+    from workbench.registry import default_registry
+    from workbench.runners.multistart import StartOutcome, StartTask, _costates_first, solve_start
+    from workbench.runners.points import PointRunner
+    from workbench.runners.starts import CostateStarts
+
+    case = load_case(EXAMPLE2_AUTO)
+    registry = default_registry()
+    space = CostateStarts(case, FlightModel(case, registry))
+    direction = space.draw(np.random.default_rng(12), 3)[2]
+    signs = [np.sign(r / direction) for r in space.reflections(direction)]
+    lm = space.direct.index("costate.lambda_m")
+    assert space.direct[:3] == ["costate.lambda_v.x", "costate.lambda_v.y", "costate.lambda_r.x"]
+    assert [list(s) for s in signs] == [[-1, -1, -1, 1], [1, 1, -1, 1], [-1, -1, 1, 1]] and lm == 3
+
+    def runner_of(c):
+        return PointRunner(c, registry, None, None, space.spec.criterion, maxnum=case.level1.maxnum)
+
+    model = runner_of(space.own_case(space.spec.solver)).model
+    drawn = StartOutcome(2, "not-converged", "", "exact")
+    assert _costates_first(space, space.spec, runner_of, space.case_inputs(
+        model, space.direct_inputs(direction), neutral=True), drawn) is None
+    assert "step fell below" in drawn.message
+    out = solve_start(StartTask(case, 2, direction, "exact"), registry)
+    assert out.converged and "reflection 1 of the primer" in out.message, out.message
+    assert abs(out.payload_ratio - 0.05638) < 5e-5

@@ -6,7 +6,8 @@
   exact problem by the starts' solver (``level1.start.solver``, trust-region by default);
   without coast arcs, where the problem splits so, the costates first for the adjoint's
   end conditions alone, then every unknown as the state targets move to the case's
-  (:func:`_costates_first`);
+  (:func:`_costates_first`), from the start and then from its sign reflections of the
+  primer (:meth:`.starts.CostateStarts.reflections`);
 * ``homotopy``: the smoothing homotopy (:mod:`.homotopy`) from the first start, then from
   the next while none has converged (``samples`` tries at most), in up to four
   formulations (:func:`_homotopy`: nu0 free, nu0 = 1, then both from a weaker or stronger
@@ -118,7 +119,7 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
     space = CostateStarts(case, FlightModel(case, registry))
     out = StartOutcome(task.index, "not-converged", "", task.method)
     runners: list[PointRunner] = []
-    before = ""
+    before = via = ""
 
     def runner_of(c):
         r = PointRunner(c, registry, None, should_stop, spec.criterion, maxnum=case.level1.maxnum)
@@ -133,6 +134,17 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
             runner.problem.set_parameters(start)
             if space.costate_problem() is not None:
                 solved = _costates_first(space, spec, runner_of, start, out)
+                # the drawn primer may lead the wrong way: Example 2's outward-thrusting
+                # starts end their first step at 1.8-4.6 AU, in families that fold before
+                # 0.1 AU. Then the same start with the primer's signs reflected, in turn.
+                for k, d in enumerate(space.reflections(task.direction) if solved is None else (), 1):
+                    first = out.message
+                    solved = _costates_first(space, spec, runner_of, space.case_inputs(
+                        runner.model, space.direct_inputs(d), neutral=True), out)
+                    out.message = f"{first}; reflection {k}: {out.message}"
+                    if solved is not None:
+                        via = f"the two steps from the start's reflection {k} of the primer"
+                        break
                 runner = runner_of(space.own_case(spec.solver))  # a fresh count of the case's problem
                 runner.problem.set_parameters({**start, **(solved or {})})
                 # a failed first step: the start as drawn on the case's problem, and why
@@ -153,6 +165,8 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
         out.status, out.message = pt.status, pt.message
         if before:
             out.message = f"{pt.message} (from the start as drawn; {before})"
+        elif via:
+            out.message = f"{pt.message} ({via})"
         out.tau = best.tau if best is not None else math.nan
         out.flight = best.flight if best is not None else None
         if best is not None and math.isfinite(best.tau):
@@ -229,8 +243,9 @@ def _costates_first(space: CostateStarts, spec, runner_of, start: dict, out: Sta
     Example 2's psi0 and psi_dot0 for (Lambda/lambda_m)_a = 0: a small problem with a wide
     basin, whose extremal ends wherever it ends), then every unknown as the state targets
     move from that end to the case's (:func:`.homotopy.move_targets`). Returns the case's
-    inputs of the solution at the case's targets, or None (the start is then solved on the
-    case's problem as drawn) with ``out.message`` saying why."""
+    inputs of the solution at the case's targets, or None with ``out.message`` saying why
+    (:func:`solve_start` then tries the start's reflections, and at last the start as drawn
+    on the case's problem)."""
     first, states = space.costate_problem()
     runner = runner_of(first)
     runner.problem.set_parameters(start)

@@ -135,6 +135,21 @@ class CostateStarts:
         v[self.direct.index("costate.lambda_m")] += 2.0 ** k - 1.0
         return v / np.linalg.norm(v)
 
+    def reflections(self, direction) -> list[np.ndarray]:
+        """The start's three sign reflections of the primer: (-Lambda, -Lambda_r), then
+        (Lambda, -Lambda_r), then (-Lambda, Lambda_r); lambda_m (and the cost multiplier)
+        kept. Reversing Lambda points the first thrust the other way; reversing Lambda_r
+        turns it the other way. Without coast arcs the family a start reaches is mostly
+        fixed by these signs (:func:`.multistart.solve_start` tries them in turn)."""
+        out = []
+        for which in (("costate.lambda_v.", "costate.lambda_r."), ("costate.lambda_r.",), ("costate.lambda_v.",)):
+            d = np.array(direction, dtype=float)
+            for i, name in enumerate(self.direct):
+                if name.startswith(which):
+                    d[i] = -d[i]
+            out.append(d)
+        return out
+
     def costate_problem(self) -> tuple[Case, list[str]] | None:
         """Without coast arcs, the case's own problem split in two (:func:`.multistart.solve_start`):
         its costate unknowns for its end conditions on the adjoint (:data:`ADJOINT_CONDITIONS`:
