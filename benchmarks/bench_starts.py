@@ -18,7 +18,8 @@ anchor) by the case's ``level1.start`` method with the default solver (trust-reg
 The homotopy tries up to four formulations per start, each after the one before fails (nu0
 free, nu0 = 1, then both again with the thrust continuation from ``level1.start.thrust_start``
 times stage 1's thrust); ``--thrust-start 1`` leaves the last two out (the figures before
-they existed).
+they existed). If all four fail, the start's three sign reflections of the primer are tried
+in turn, each through the same formulations.
 A start is one direction: nothing is redrawn, and every trajectory of every try counts.
 
 Printed per problem: starts converged (per 100), those that reached the best optimum found,

@@ -279,15 +279,27 @@ def test_a_start_that_burns_out_converges_through_the_thrust_continuation():
     from workbench.engine.flight import FlightModel
     from workbench.registry import default_registry
     from workbench.runners.level1 import build
-    from workbench.runners.multistart import StartTask, solve_start
+    from workbench.runners.multistart import StartOutcome, StartTask, _homotopy, solve_start
+    from workbench.runners.points import PointRunner
     from workbench.runners.starts import CostateStarts
 
     case = load_case(EXAMPLE1_AUTO)
     registry = default_registry()
     direction = CostateStarts(case, FlightModel(case, registry)).draw(np.random.default_rng(12), 6,
                                                                        multiplier=True)[5]
-    without = solve_start(StartTask(with_start(case, thrust_start=1.0), 6, direction, "homotopy"), registry)
-    assert not without.converged and "nu0 = 1:" in without.message and "thrust from" not in without.message
+    # the drawn direction through the two full-thrust formulations alone (solve_start would
+    # go on to the primer's reflections)
+    plain = with_start(case, thrust_start=1.0)
+    space = CostateStarts(plain, FlightModel(plain, registry))
+
+    def runner_of(c):
+        r = PointRunner(c, registry, None, None, space.spec.criterion, maxnum=plain.level1.maxnum)
+        r.problem.min_radius = r.model.environment(dict(c.inputs)).radius or None
+        return r
+
+    without = StartOutcome(6, "not-converged", "", "homotopy")
+    assert _homotopy(space, space.spec, runner_of, direction, without) is None
+    assert "nu0 = 1:" in without.message and "thrust from" not in without.message
     out = solve_start(StartTask(case, 6, direction, "homotopy"), registry)
     assert out.converged, out.message
     f = out.flight
@@ -362,3 +374,33 @@ def test_without_coast_arcs_a_start_tries_its_primer_reflections():
     out = solve_start(StartTask(case, 2, direction, "exact"), registry)
     assert out.converged and "reflection 1 of the primer" in out.message, out.message
     assert abs(out.payload_ratio - 0.05638) < 5e-5
+
+
+def test_a_homotopy_start_tries_its_primer_reflections():
+    """Example 3, seed 12's second direction: all four homotopy formulations stall from the
+    primer as drawn; its first reflection (-Lambda, -Lambda_r) converges, to the same optimum
+    of the starts' problem (the vehicle at the case's guesses) as the first direction reaches
+    without a reflection, within 2e-5 in payload ratio (0.02 kg of the 1000 kg vehicle)."""
+    from workbench.engine.flight import FlightModel
+    from workbench.registry import default_registry
+    from workbench.runners.multistart import StartOutcome, StartTask, _homotopy, solve_start
+    from workbench.runners.points import PointRunner
+    from workbench.runners.starts import CostateStarts
+
+    case = load_case(EXAMPLE3_AUTO)
+    registry = default_registry()
+    space = CostateStarts(case, FlightModel(case, registry))
+    first, second = space.draw(np.random.default_rng(12), 2, multiplier=True)
+
+    def runner_of(c):
+        r = PointRunner(c, registry, None, None, space.spec.criterion, maxnum=case.level1.maxnum)
+        r.problem.min_radius = r.model.environment(dict(c.inputs)).radius or None
+        return r
+
+    drawn = StartOutcome(2, "not-converged", "", "homotopy")
+    assert _homotopy(space, space.spec, runner_of, second, drawn) is None
+    out = solve_start(StartTask(case, 2, second, "homotopy"), registry)
+    assert out.converged and "reflection 1 of the primer" in out.message, out.message
+    ref = solve_start(StartTask(case, 1, first, "homotopy"), registry)
+    assert ref.converged and "reflection" not in ref.message
+    assert abs(out.payload_ratio - ref.payload_ratio) < 2e-5

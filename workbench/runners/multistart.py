@@ -11,7 +11,7 @@
 * ``homotopy``: the smoothing homotopy (:mod:`.homotopy`) from the first start, then from
   the next while none has converged (``samples`` tries at most), in up to four
   formulations (:func:`_homotopy`: nu0 free, nu0 = 1, then both from a weaker or stronger
-  engine);
+  engine), and if all four fail, the same from the start's sign reflections of the primer;
 * ``both``: every start through the homotopy.
 
 The starts of ``multistart`` and ``both`` run on a study executor: any
@@ -152,6 +152,16 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
         else:
             if task.method == "homotopy":
                 start = _homotopy(space, spec, runner_of, task.direction, out)
+                # every formulation stalled at a local minimum from this primer: the same
+                # start with the primer's signs reflected, in turn (Example 3's starts stall
+                # at epsilon = 1 from directions whose reflection converges)
+                for k, d in enumerate(space.reflections(task.direction) if start is None else (), 1):
+                    first = out.message
+                    start = _homotopy(space, spec, runner_of, d, out)
+                    out.message = f"{first}; reflection {k}: {out.message}"
+                    if start is not None:
+                        via = f"the homotopy from the start's reflection {k} of the primer"
+                        break
                 if start is None:
                     return _counted(out, runners, t0)
             else:
