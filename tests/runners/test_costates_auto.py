@@ -26,6 +26,17 @@ EXAMPLE2_AUTO = ROOT / "cases" / "nbody" / "example2_solar_probe_auto.yaml"
 EXAMPLE3_AUTO = ROOT / "cases" / "nbody" / "example3_jupiter_capture_auto.yaml"
 
 
+def _runners(case, space, registry):
+    """The point runners of one start's problems, as solve_start makes them."""
+    from workbench.runners.points import PointRunner
+
+    def runner_of(c):
+        r = PointRunner(c, registry, None, None, space.spec.criterion, maxnum=case.level1.maxnum)
+        r.problem.min_radius = r.model.environment(dict(c.inputs)).radius or None
+        return r
+    return runner_of
+
+
 def with_start(case, **changes):
     return replace(case, level1=replace(case.level1, start=replace(case.level1.start, **changes)))
 
@@ -280,7 +291,6 @@ def test_a_start_that_burns_out_converges_through_the_thrust_continuation():
     from workbench.registry import default_registry
     from workbench.runners.level1 import build
     from workbench.runners.multistart import StartOutcome, StartTask, _homotopy, solve_start
-    from workbench.runners.points import PointRunner
     from workbench.runners.starts import CostateStarts
 
     case = load_case(EXAMPLE1_AUTO)
@@ -292,10 +302,7 @@ def test_a_start_that_burns_out_converges_through_the_thrust_continuation():
     plain = with_start(case, thrust_start=1.0)
     space = CostateStarts(plain, FlightModel(plain, registry))
 
-    def runner_of(c):
-        r = PointRunner(c, registry, None, None, space.spec.criterion, maxnum=plain.level1.maxnum)
-        r.problem.min_radius = r.model.environment(dict(c.inputs)).radius or None
-        return r
+    runner_of = _runners(plain, space, registry)
 
     without = StartOutcome(6, "not-converged", "", "homotopy")
     assert _homotopy(space, space.spec, runner_of, direction, without) is None
@@ -351,7 +358,6 @@ def test_without_coast_arcs_a_start_tries_its_primer_reflections():
     from workbench.engine.flight import FlightModel
     from workbench.registry import default_registry
     from workbench.runners.multistart import StartOutcome, StartTask, _costates_first, solve_start
-    from workbench.runners.points import PointRunner
     from workbench.runners.starts import CostateStarts
 
     case = load_case(EXAMPLE2_AUTO)
@@ -363,8 +369,7 @@ def test_without_coast_arcs_a_start_tries_its_primer_reflections():
     assert space.direct[:3] == ["costate.lambda_v.x", "costate.lambda_v.y", "costate.lambda_r.x"]
     assert [list(s) for s in signs] == [[-1, -1, -1, 1], [1, 1, -1, 1], [-1, -1, 1, 1]] and lm == 3
 
-    def runner_of(c):
-        return PointRunner(c, registry, None, None, space.spec.criterion, maxnum=case.level1.maxnum)
+    runner_of = _runners(case, space, registry)
 
     model = runner_of(space.own_case(space.spec.solver)).model
     drawn = StartOutcome(2, "not-converged", "", "exact")
@@ -384,7 +389,6 @@ def test_a_homotopy_start_tries_its_primer_reflections():
     from workbench.engine.flight import FlightModel
     from workbench.registry import default_registry
     from workbench.runners.multistart import StartOutcome, StartTask, _homotopy, solve_start
-    from workbench.runners.points import PointRunner
     from workbench.runners.starts import CostateStarts
 
     case = load_case(EXAMPLE3_AUTO)
@@ -392,10 +396,7 @@ def test_a_homotopy_start_tries_its_primer_reflections():
     space = CostateStarts(case, FlightModel(case, registry))
     first, second = space.draw(np.random.default_rng(12), 2, multiplier=True)
 
-    def runner_of(c):
-        r = PointRunner(c, registry, None, None, space.spec.criterion, maxnum=case.level1.maxnum)
-        r.problem.min_radius = r.model.environment(dict(c.inputs)).radius or None
-        return r
+    runner_of = _runners(case, space, registry)
 
     drawn = StartOutcome(2, "not-converged", "", "homotopy")
     assert _homotopy(space, space.spec, runner_of, second, drawn) is None
