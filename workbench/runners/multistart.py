@@ -137,14 +137,10 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
                 # the drawn primer may lead the wrong way: Example 2's outward-thrusting
                 # starts end their first step at 1.8-4.6 AU, in families that fold before
                 # 0.1 AU. Then the same start with the primer's signs reflected, in turn.
-                for k, d in enumerate(space.reflections(task.direction) if solved is None else (), 1):
-                    first = out.message
-                    solved = _costates_first(space, spec, runner_of, space.case_inputs(
-                        runner.model, space.direct_inputs(d), neutral=True), out)
-                    out.message = f"{first}; reflection {k}: {out.message}"
-                    if solved is not None:
-                        via = f"the two steps from the start's reflection {k} of the primer"
-                        break
+                if solved is None:
+                    solved, via = _reflected(space, task.direction, out, "the two steps", lambda d: _costates_first(
+                        space, spec, runner_of, space.case_inputs(runner.model, space.direct_inputs(d), neutral=True),
+                        out))
                 runner = runner_of(space.own_case(spec.solver))  # a fresh count of the case's problem
                 runner.problem.set_parameters({**start, **(solved or {})})
                 # a failed first step: the start as drawn on the case's problem, and why
@@ -155,13 +151,9 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
                 # every formulation stalled at a local minimum from this primer: the same
                 # start with the primer's signs reflected, in turn (Example 3's starts stall
                 # at epsilon = 1 from directions whose reflection converges)
-                for k, d in enumerate(space.reflections(task.direction) if start is None else (), 1):
-                    first = out.message
-                    start = _homotopy(space, spec, runner_of, d, out)
-                    out.message = f"{first}; reflection {k}: {out.message}"
-                    if start is not None:
-                        via = f"the homotopy from the start's reflection {k} of the primer"
-                        break
+                if start is None:
+                    start, via = _reflected(space, task.direction, out, "the homotopy",
+                                            lambda d: _homotopy(space, spec, runner_of, d, out))
                 if start is None:
                     return _counted(out, runners, t0)
             else:
@@ -194,6 +186,20 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
     except NUMERICAL_FAULTS as exc:
         out.status, out.message = "failed", f"numerical fault ({fault_text(exc)})"
     return _counted(out, runners, t0)
+
+
+def _reflected(space: CostateStarts, direction, out: StartOutcome, what: str, attempt):
+    """``attempt(d)`` (a start's solution or None, ``out.message`` saying why) from each of
+    the start's sign reflections of the primer in turn (:meth:`CostateStarts.reflections`),
+    the messages of the failed ones kept. Returns (the first solution, which reflection gave
+    it) or (None, "")."""
+    for k, d in enumerate(space.reflections(direction), 1):
+        before = out.message
+        solved = attempt(d)
+        out.message = f"{before}; reflection {k}: {out.message}"
+        if solved is not None:
+            return solved, f"{what} from the start's reflection {k} of the primer"
+    return None, ""
 
 
 def _homotopy(space: CostateStarts, spec, runner_of, direction, out: StartOutcome) -> dict | None:
