@@ -1,11 +1,13 @@
 """Random-start success of ``costates: auto``: successes per 100 starts and time per converged
 solution, on the 3-D rendezvous and NBODY's Examples 1-3.
 
-For each problem, N normalized random starts (uniform on the unit sphere of the costates in
-canonical units, the generator seeded) are solved in this process (one core, so the time
-per converged solution is comparable with single-core figures: pykep 3.0.1 on a 3-D
-heliocentric fixed-time rendezvous, 62 % and 0.18 s per converged solution, the issue's
-anchor) by the case's ``level1.start`` method with the default solver (trust-region):
+For each problem, N normalized random starts (on the unit sphere of the costates in
+canonical units, the primer's rate at departure within a factor of 3 of the orbit's:
+``level1.start.draw: orbit-rate``; ``--draw sphere``: uniform on the sphere and without the
+retry at the orbit's rate, the starts before the orbit-rate draw; the generator seeded, ``--seed``, 12 by default) are solved in
+this process (one core, so the time per converged solution is comparable with single-core
+figures: pykep 3.0.1 on a 3-D heliocentric fixed-time rendezvous, 62 % and 0.18 s per
+converged solution, the issue's anchor) by the case's ``level1.start`` method with the default solver (trust-region):
 
 * the 3-D rendezvous (``cases/rendezvous/earth_to_nea_3d.yaml``): the homotopy, and plain
   multi-start on the exact problem;
@@ -13,13 +15,15 @@ anchor) by the case's ``level1.start`` method with the default solver (trust-reg
 * Example 2 (no coast arcs): multi-start on its own problem, each start's psi0 and psi_dot0
   first for the flyby conditions alone, then the radius moved to 0.1 AU with the launch
   speed free; if that fails, the same in turn from the start's three sign reflections of
-  the primer (-Lambda and -Lambda_r, -Lambda_r, -Lambda), and then the start as drawn.
+  the primer (-Lambda and -Lambda_r, -Lambda_r, -Lambda), from the start at the orbit's
+  rate and its reflections, and then the start as drawn.
 
 The homotopy tries up to four formulations per start, each after the one before fails (nu0
 free, nu0 = 1, then both again with the thrust continuation from ``level1.start.thrust_start``
 times stage 1's thrust); ``--thrust-start 1`` leaves the last two out (the figures before
 they existed). If all four fail, the start's three sign reflections of the primer are tried
-in turn, each through the same formulations.
+in turn, each through the same formulations, and then (for both methods, with the
+orbit-rate draw) the start at the orbit's rate and its reflections.
 A start is one direction: nothing is redrawn, and every trajectory of every try counts.
 
 Printed per problem: starts converged (per 100), those that reached the best optimum found,
@@ -27,7 +31,8 @@ the distinct optima (criterion, switches, how many starts), wall time per conver
 solution, trajectories per start, and for the homotopy the largest difference between the
 final mass of the smoothed solution at the last epsilon and the exact-switch solution's.
 
-Usage: python benchmarks/bench_starts.py [N] [--only NAME] [--thrust-start F] [--reference]
+Usage: python benchmarks/bench_starts.py [N] [--only NAME] [--seed S] [--draw orbit-rate|sphere]
+[--thrust-start F] [--reference]
 ``--reference`` adds the issue's set-up for comparison (NBODY's hybrid from random costates
 in pykep's bounds, NBODY's RK4 at EREF 1e-5 with its error test; slow: MAXNUM 200 each).
 """
@@ -52,7 +57,7 @@ PROBLEMS = {
 }
 
 
-def measure(name: str, n: int, seed: int = 12, thrust_start: float | None = None) -> None:
+def measure(name: str, n: int, seed: int = 12, thrust_start: float | None = None, draw: str | None = None) -> None:
     from workbench.case import load_case
     from workbench.runners.multistart import run_auto
 
@@ -61,6 +66,8 @@ def measure(name: str, n: int, seed: int = 12, thrust_start: float | None = None
     start = replace(case.level1.start, method=method, samples=n, seed=seed, workers=1)
     if thrust_start is not None:
         start = replace(start, thrust_start=thrust_start)
+    if draw is not None:
+        start = replace(start, draw=draw)
     case = replace(case, level1=replace(case.level1, start=start))
     warm = replace(case, level1=replace(case.level1, start=replace(case.level1.start, samples=1)))
     run_auto(warm)  # compile outside the timing
@@ -73,7 +80,7 @@ def measure(name: str, n: int, seed: int = 12, thrust_start: float | None = None
     best = optima[0] if optima else None
     at_best = len(best["starts"]) if best else 0
     traj = np.mean([s["trajectories"] for s in starts])
-    print(f"{name} ({method}, {n} starts, seed {seed}, thrust_start {start.thrust_start:g}): {len(ok)} converged = {100 * len(ok) / n:.0f} per 100; "
+    print(f"{name} ({method}, {n} starts, seed {seed}, thrust_start {start.thrust_start:g}, draw {start.draw}): {len(ok)} converged = {100 * len(ok) / n:.0f} per 100; "
           f"{at_best} at the best optimum; {wall / max(len(ok), 1):.3f} s per converged solution "
           f"({wall:.1f} s in all, {traj:.0f} trajectories per start)")
     for o in optima:
@@ -128,8 +135,10 @@ def main(argv) -> None:
     n = int(argv[0]) if argv and argv[0].isdigit() else 100
     names = [argv[argv.index("--only") + 1]] if "--only" in argv else list(PROBLEMS)
     thrust = float(argv[argv.index("--thrust-start") + 1]) if "--thrust-start" in argv else None
+    draw = argv[argv.index("--draw") + 1] if "--draw" in argv else None
+    seed = int(argv[argv.index("--seed") + 1]) if "--seed" in argv else 12
     for name in names:
-        measure(name, n, thrust_start=thrust)
+        measure(name, n, seed=seed, thrust_start=thrust, draw=draw)
     if "--reference" in argv:
         reference(min(n, 30))
 

@@ -75,9 +75,10 @@ def test_declared_defaults_are_the_loaders():
 def test_counts_and_reference():
     n_sections, n_keys = S.counts()
     core = S.core_sections()
-    assert len(core) == 24 and sum(len(s.keys) for s in core) == 164  # as declared (the reference's size;
-    # the stage's right_ascension and declination of steering: inertial among them; level1.start.thrust_start)
-    assert n_sections >= len(core) and n_keys >= 164
+    assert len(core) == 24 and sum(len(s.keys) for s in core) == 165  # as declared (the reference's size;
+    # the stage's right_ascension and declination of steering: inertial among them; level1.start.thrust_start
+    # and level1.start.draw)
+    assert n_sections >= len(core) and n_keys >= 165
     ref = S.reference_markdown()
     for sec in S.sections():
         assert f": `{sec.path}`" in ref or sec.path == S.ROOT

@@ -178,7 +178,9 @@ def test_auto_with_its_defaults():
     case = loads_case(rendezvous_text(), "r.yaml")
     s = case.level1.start
     assert (s.method, s.samples, s.seed, s.smoothing, s.epsilon, s.epsilon_start) == ("both", 8, 0, "log", 1e-6, 1.0)
-    assert s.thrust_start == 0.5
+    assert s.thrust_start == 0.5 and s.draw == "orbit-rate"
+    assert loads_case(rendezvous_text(**{"  tolerance: 1.0e-9": "  tolerance: 1.0e-9\n  start: {draw: sphere}"}),
+                      "r.yaml").level1.start.draw == "sphere"
     assert s.solver.name == "trust-region" and case.costate_form == "direct"
 
 
@@ -192,6 +194,8 @@ def test_auto_with_its_defaults():
      "expected a value <= 0.5"),
     ("  tolerance: 1.0e-9", "  tolerance: 1.0e-9\n  start: {thrust_start: 0}",
      "r.yaml:48: level1.start.thrust_start:", "expected a value > 0"),
+    ("  tolerance: 1.0e-9", "  tolerance: 1.0e-9\n  start: {draw: cube}", "r.yaml:48: level1.start.draw:",
+     "expected one of orbit-rate, sphere"),
     ("  tolerance: 1.0e-9", "  tolerance: 1.0e-9\n  start: {seeds: 3}", "r.yaml:48: level1.start.seeds:",
      "unknown key 'seeds'"),
     ("      coast: true", "      coast: false", "r.yaml:48: level1.start.method:", "no optimally steered stage has coast"),
@@ -216,18 +220,43 @@ def test_start_needs_auto_and_auto_needs_level1():
         loads_case(text, "r.yaml")
 
 
-def test_directions_are_uniform_on_the_sphere():
-    """The starts' directions: unit vectors whose mean over many draws is near 0 and whose
-    components have variance 1/n (uniform on S^(n-1))."""
+def test_directions_on_the_sphere_are_uniform():
+    """``level1.start.draw: sphere``: unit vectors whose mean over many draws is near 0 and
+    whose components have variance 1/n (uniform on S^(n-1))."""
     from workbench.engine.flight import FlightModel
     from workbench.runners.starts import CostateStarts
 
     case = load_case(RENDEZVOUS)
     space = CostateStarts(case, FlightModel(case))
-    d = space.draw(np.random.default_rng(0), 4000)
+    d = space.draw(np.random.default_rng(0), 4000, orbit_rate=False)
     assert np.allclose(np.linalg.norm(d, axis=1), 1.0)
     assert np.all(np.abs(d.mean(axis=0)) < 0.05)
     assert np.allclose(d.var(axis=0), 1.0 / d.shape[1], rtol=0.1)
+
+
+def test_directions_tie_the_primer_rate_to_the_orbit():
+    """The default draw (``orbit-rate``): unit vectors whose position costates have |Lambda_r|
+    = w |Lambda| (canonical units), w log-uniform from 1/3 to 3 of the orbit's rate (mean of
+    ln w 0, variance (ln 9)^2 / 12), with Lambda, Lambda_r and the whole pointing every way
+    (each block's unit vector has mean near 0); with the cost multiplier, nu0 >= 0 last."""
+    import math
+
+    from workbench.engine.flight import FlightModel
+    from workbench.runners.starts import CostateStarts
+
+    case = load_case(RENDEZVOUS)
+    space = CostateStarts(case, FlightModel(case))
+    assert case.level1.start.draw == "orbit-rate"  # the default
+    d = space.draw(np.random.default_rng(0), 4000, multiplier=True)
+    assert np.allclose(np.linalg.norm(d, axis=1), 1.0) and np.all(d[:, -1] >= 0.0)
+    lv = d[:, [space.direct.index(f"costate.lambda_v.{a}") for a in "xyz"]]
+    lr = d[:, [space.direct.index(f"costate.lambda_r.{a}") for a in "xyz"]]
+    w = np.log(np.linalg.norm(lr, axis=1) / np.linalg.norm(lv, axis=1))
+    assert w.min() >= -math.log(3.0) - 1e-12 and w.max() <= math.log(3.0) + 1e-12
+    assert abs(w.mean()) < 0.03 and w.var() == pytest.approx(math.log(9.0) ** 2 / 12.0, rel=0.05)
+    for block in (lv, lr, d[:, :-1]):
+        unit = block / np.linalg.norm(block, axis=1)[:, None]
+        assert np.all(np.abs(unit.mean(axis=0)) < 0.05)
 
 
 def test_the_starts_run_on_a_dask_cluster(rendezvous):
@@ -281,7 +310,7 @@ def test_level1_converges_tightly_where_the_integrator_allows(rendezvous, integr
 
 
 def test_a_start_that_burns_out_converges_through_the_thrust_continuation():
-    """Example 1's engine burns 1.7 vehicle masses in 500 days at full thrust: seed 12's sixth
+    """Example 1's engine burns 1.7 vehicle masses in 500 days at full thrust: seed 12's fourth
     direction fails both full-thrust homotopies (nu0 free, nu0 = 1); the third try, from half
     the thrust grown back to the case's with epsilon, converges, and the solution is the
     case's problem: flown at T/W = 2e-4, at the manual's end conditions (l. 1646-1666:
@@ -295,8 +324,8 @@ def test_a_start_that_burns_out_converges_through_the_thrust_continuation():
 
     case = load_case(EXAMPLE1_AUTO)
     registry = default_registry()
-    direction = CostateStarts(case, FlightModel(case, registry)).draw(np.random.default_rng(12), 6,
-                                                                       multiplier=True)[5]
+    direction = CostateStarts(case, FlightModel(case, registry)).draw(np.random.default_rng(12), 4,
+                                                                       multiplier=True)[3]
     # the drawn direction through the two full-thrust formulations alone (solve_start would
     # go on to the primer's reflections)
     plain = with_start(case, thrust_start=1.0)
@@ -304,11 +333,11 @@ def test_a_start_that_burns_out_converges_through_the_thrust_continuation():
 
     runner_of = _runners(plain, space, registry)
 
-    without = StartOutcome(6, "not-converged", "", "homotopy")
+    without = StartOutcome(4, "not-converged", "", "homotopy")
     assert _homotopy(space, space.spec, runner_of, direction, without) is None
     assert "nu0 = 1:" in without.message and "thrust from" not in without.message
-    out = solve_start(StartTask(case, 6, direction, "homotopy"), registry)
-    assert out.converged, out.message
+    out = solve_start(StartTask(case, 4, direction, "homotopy"), registry)
+    assert out.converged and "reflection" not in out.message, out.message
     f = out.flight
     assert f.inputs["stage[1].thrust_to_weight"] == 2.0e-4
     problem = build(case, registry)[1]  # the case's end conditions and weights (eq. (94))
@@ -317,7 +346,7 @@ def test_a_start_that_burns_out_converges_through_the_thrust_continuation():
 
 
 def test_without_coast_arcs_the_costates_are_solved_first():
-    """Example 2 (no coast arcs): seed 12's tenth direction stalls on the case's own problem
+    """Example 2 (no coast arcs): seed 12's 86th direction stalls on the case's own problem
     (tau ~ 0.03); solved first for the flyby conditions (69) alone, psi0 and psi_dot0 with the
     launch speed held, then with the radius moved from where that trajectory ends to 0.1 AU,
     it converges to the manual's solution (payload ratio 0.05638 accurate, 0.056444 printed
@@ -337,13 +366,13 @@ def test_without_coast_arcs_the_costates_are_solved_first():
     assert first.level1.vary == ("psi0", "psi_dot0") and states == ["r"]
     assert [m.quantity for m in first.level1.match] == ["primer_over_lambda_m.x", "primer_over_lambda_m.y"]
     assert space.thrust_input() == ("electric.power", 10000.0)  # POWER, 10 kW: what thrust_start would scale
-    direction = space.draw(np.random.default_rng(12), 10)[9]
+    direction = space.draw(np.random.default_rng(12), 86)[85]
     plain = PointRunner(space.own_case(space.spec.solver), registry)
     plain.problem.set_parameters(space.case_inputs(plain.model, space.direct_inputs(direction), neutral=True))
     plain.start({}, first=True)
     assert not plain.finish(plain.problem.x0()).converged
-    out = solve_start(StartTask(case, 10, direction, "exact"), registry)
-    assert out.converged, out.message
+    out = solve_start(StartTask(case, 86, direction, "exact"), registry)
+    assert out.converged and "reflection" not in out.message, out.message
     assert abs(out.payload_ratio - 0.05638) < 5e-5
     assert abs(math.degrees(out.inputs["psi0"]) + 88.27) < 2.0
     assert CostateStarts(load_case(EXAMPLE1_AUTO), FlightModel(load_case(EXAMPLE1_AUTO), registry)) \
@@ -351,10 +380,10 @@ def test_without_coast_arcs_the_costates_are_solved_first():
 
 
 def test_without_coast_arcs_a_start_tries_its_primer_reflections():
-    """Example 2, seed 12's third direction: its two steps fail as drawn (the radius move
-    folds); reflected (-Lambda, -Lambda_r: the first thrust the other way) they reach the
-    manual's solution (payload ratio 0.05638 accurate, l. 1938). The reflections flip the
-    signs of Lambda and Lambda_r and keep lambda_m."""
+    """Example 2, seed 12's 26th direction: its two steps fail as drawn; reflected (-Lambda:
+    the first thrust the other way, turning the other way) they reach the manual's solution
+    (payload ratio 0.05638 accurate, l. 1938). The reflections flip the signs of Lambda and
+    Lambda_r and keep lambda_m."""
     from workbench.engine.flight import FlightModel
     from workbench.registry import default_registry
     from workbench.runners.multistart import StartOutcome, StartTask, _costates_first, solve_start
@@ -363,7 +392,7 @@ def test_without_coast_arcs_a_start_tries_its_primer_reflections():
     case = load_case(EXAMPLE2_AUTO)
     registry = default_registry()
     space = CostateStarts(case, FlightModel(case, registry))
-    direction = space.draw(np.random.default_rng(12), 3)[2]
+    direction = space.draw(np.random.default_rng(12), 26)[25]
     signs = [np.sign(r / direction) for r in space.reflections(direction)]
     lm = space.direct.index("costate.lambda_m")
     assert space.direct[:3] == ["costate.lambda_v.x", "costate.lambda_v.y", "costate.lambda_r.x"]
@@ -372,12 +401,12 @@ def test_without_coast_arcs_a_start_tries_its_primer_reflections():
     runner_of = _runners(case, space, registry)
 
     model = runner_of(space.own_case(space.spec.solver)).model
-    drawn = StartOutcome(2, "not-converged", "", "exact")
+    drawn = StartOutcome(26, "not-converged", "", "exact")
     assert _costates_first(space, space.spec, runner_of, space.case_inputs(
         model, space.direct_inputs(direction), neutral=True), drawn) is None
-    assert "step fell below" in drawn.message
-    out = solve_start(StartTask(case, 2, direction, "exact"), registry)
-    assert out.converged and "reflection 1 of the primer" in out.message, out.message
+    assert "step fell below" in drawn.message, drawn.message
+    out = solve_start(StartTask(case, 26, direction, "exact"), registry)
+    assert out.converged and "reflection 3 of the primer" in out.message, out.message
     assert abs(out.payload_ratio - 0.05638) < 5e-5
 
 
@@ -405,3 +434,34 @@ def test_a_homotopy_start_tries_its_primer_reflections():
     ref = solve_start(StartTask(case, 1, first, "homotopy"), registry)
     assert ref.converged and "reflection" not in ref.message
     assert abs(out.payload_ratio - ref.payload_ratio) < 2e-5
+
+
+def test_a_start_far_from_the_orbit_rate_is_tried_at_it():
+    """Example 2, seed 12's 22nd direction turns at 2.43 times the orbit's rate (|Lambda_r| /
+    |Lambda| in canonical units); its two steps fold from the start and from its three
+    reflections. At the orbit's rate (Lambda_r rescaled to |Lambda|, Lambda and lambda_m
+    kept, the whole normalized again) and reflected (-Lambda, -Lambda_r), they converge:
+    the case's own problem at the flyby radius 0.1 AU within TOLER times its weight."""
+    from workbench.engine.flight import FlightModel
+    from workbench.registry import default_registry
+    from workbench.runners.level1 import build
+    from workbench.runners.multistart import StartTask, solve_start
+    from workbench.runners.starts import CostateStarts
+
+    case = load_case(EXAMPLE2_AUTO)
+    registry = default_registry()
+    space = CostateStarts(case, FlightModel(case, registry))
+    direction = space.draw(np.random.default_rng(12), 22)[21]
+    assert space.primer_rate(direction) == pytest.approx(2.43, abs=0.01)
+    rated = space.at_orbit_rate(direction)
+    assert space.primer_rate(rated) == pytest.approx(1.0, abs=1e-12) and np.linalg.norm(rated) == pytest.approx(1.0)
+    keep = [space.direct.index(n) for n in ("costate.lambda_v.x", "costate.lambda_v.y", "costate.lambda_m")]
+    assert np.allclose(rated[keep] / np.linalg.norm(rated[keep]), direction[keep] / np.linalg.norm(direction[keep]))
+    assert space.at_orbit_rate(space.at_orbit_rate(direction) * 1.0) is None  # within 10 %: nothing to retry
+
+    out = solve_start(StartTask(case, 22, direction, "exact"), registry)
+    assert out.converged, out.message
+    assert "the start at the orbit's rate, reflection 1 of its primer" in out.message, out.message
+    problem = build(case, registry)[1]
+    i = problem.outputs.index("r")
+    assert abs(out.flight.value("r") - problem.targets[i]) < case.level1.tolerance * problem.weights[i]

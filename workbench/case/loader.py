@@ -48,6 +48,7 @@ OPTIMIZE_KEYS = ("flow_rate", "isp", "launch_speed", "retro_speed")
 _SWEEP_COMMON = ("scheme", "criterion", "fit_order", "fit_points", "falter_runs")
 ARRIVAL_TARGETS = ("position", "velocity", "both")
 START_METHODS = ("homotopy", "multistart", "both")
+START_DRAWS = ("orbit-rate", "sphere")  # where costates: auto draws its starts (CostateStarts.draw)
 
 
 class _Ctx:
@@ -748,11 +749,12 @@ def _start(ctx, l1, auto, stages, registry) -> "StartSpec | None":
     maximize = ctx.key(START.key("maximize"), st, "level1.start.maximize")
     solver = ctx.use(st, "solver", "level1.start.solver", "solvers", registry, default={"use": DEFAULT_SOLVER})
     thrust_start = ctx.key(START.key("thrust_start"), st, "level1.start.thrust_start")
+    draw = ctx.key(START.key("draw"), st, "level1.start.draw")
     if method != "multistart" and not any(s.steering == "optimal" and s.coast for s in stages):
         ctx.fail(st, "method", "level1.start.method", f"{method} smooths the engine switches, and no optimally "
                  "steered stage has coast arcs (coast: true); use multistart")
     return StartSpec(method, samples, seed, workers, smoothing, epsilon, epsilon_start, criterion, maximize, solver,
-                     ctx.marks.line(l1, "start"), thrust_start)
+                     ctx.marks.line(l1, "start"), thrust_start, draw)
 
 
 def _level1(ctx, data, dims, stages, form, registry, electric=None, solar=(None, "sun", None),
@@ -1325,6 +1327,9 @@ START = Section("level1.start", "Costate search", (
     Key("solver", "use", plugin_kind="solvers", default=DEFAULT_SOLVER, doc="solves the starts' problems"),
     Key("thrust_start", unit="1", default=0.5, low=0.0, strict_low=True, high=10.0,
         doc="the homotopy's last two tries start at this multiple of stage 1's thrust (1: no such tries)"),
+    Key("draw", "choice", default="orbit-rate", choices=START_DRAWS,
+        doc="orbit-rate: the primer turning at 1/3 to 3 times the orbit's rate at departure (a failed start "
+            "tried at the orbit's rate); sphere: uniform on the sphere"),
 ), doc="costates: auto: starts on the unit sphere of the costates in canonical units.",
     template="{method: both, samples: 8}")
 LEVEL2 = Section("level2", "Level 2", (

@@ -143,7 +143,8 @@ class StartSpec:
     until one converges), ``multistart`` (``samples`` normalized random starts solved on
     the exact problem, ranked by ``criterion``) or ``both`` (every start through the
     homotopy, ranked). The starts are drawn on the unit sphere of the costates in the
-    case's canonical units with the generator seeded by ``seed``; ``workers`` processes
+    case's canonical units with the generator seeded by ``seed``, as ``draw`` says
+    (:meth:`workbench.runners.starts.CostateStarts.draw`); ``workers`` processes
     solve them (None: one per CPU, 1: in this process). ``smoothing`` is the penalty of the
     smoothed throttle and ``epsilon`` the value the continuation from ``epsilon_start`` ends at,
     before the exact switches. The converged starts are ranked by ``criterion`` (largest
@@ -162,6 +163,8 @@ class StartSpec:
     line: int | None = None
     # the homotopy's last two formulations start with this multiple of stage 1's thrust (1: not tried)
     thrust_start: float = 0.5
+    # where the starts are drawn: orbit-rate (|Lambda_r| = w |Lambda|, w from 1/3 to 3 orbit rates) or sphere
+    draw: str = "orbit-rate"
 
 
 @dataclass(frozen=True)

@@ -6,12 +6,14 @@
   exact problem by the starts' solver (``level1.start.solver``, trust-region by default);
   without coast arcs, where the problem splits so, the costates first for the adjoint's
   end conditions alone, then every unknown as the state targets move to the case's
-  (:func:`_costates_first`), from the start and then from its sign reflections of the
-  primer (:meth:`.starts.CostateStarts.reflections`);
+  (:func:`_costates_first`), from the start, then from its sign reflections of the
+  primer (:meth:`.starts.CostateStarts.reflections`), then from the start at the orbit's
+  rate and its reflections (:meth:`.starts.CostateStarts.at_orbit_rate`);
 * ``homotopy``: the smoothing homotopy (:mod:`.homotopy`) from the first start, then from
   the next while none has converged (``samples`` tries at most), in up to four
   formulations (:func:`_homotopy`: nu0 free, nu0 = 1, then both from a weaker or stronger
-  engine), and if all four fail, the same from the start's sign reflections of the primer;
+  engine), and if all four fail, the same from the start's sign reflections of the primer,
+  then from the start at the orbit's rate and its reflections;
 * ``both``: every start through the homotopy.
 
 The starts of ``multistart`` and ``both`` run on a study executor: any
@@ -190,15 +192,25 @@ def solve_start(task: StartTask, registry: Registry | None = None, should_stop=N
 
 def _reflected(space: CostateStarts, direction, out: StartOutcome, what: str, attempt):
     """``attempt(d)`` (a start's solution or None, ``out.message`` saying why) from each of
-    the start's sign reflections of the primer in turn (:meth:`CostateStarts.reflections`),
-    the messages of the failed ones kept. Returns (the first solution, which reflection gave
-    it) or (None, "")."""
-    for k, d in enumerate(space.reflections(direction), 1):
+    the start's sign reflections of the primer in turn (:meth:`CostateStarts.reflections`);
+    then, with ``level1.start.draw: orbit-rate`` and for a start whose primer turns far from
+    the orbit's rate, from the start at the orbit's rate (:meth:`CostateStarts.at_orbit_rate`)
+    and its reflections (``draw: sphere`` leaves them out: the starts as they were before the
+    orbit-rate draw). The messages of the failed ones are kept. Returns (the first solution,
+    which try gave it) or (None, "")."""
+    tries = [(d, f"reflection {k}", f"the start's reflection {k} of the primer")
+             for k, d in enumerate(space.reflections(direction), 1)]
+    rated = space.at_orbit_rate(direction) if space.spec.draw == "orbit-rate" else None
+    if rated is not None:
+        tries.append((rated, "at the orbit's rate", "the start at the orbit's rate"))
+        tries += [(d, f"at the orbit's rate, reflection {k}", f"the start at the orbit's rate, reflection {k} "
+                   "of its primer") for k, d in enumerate(space.reflections(rated), 1)]
+    for d, label, says in tries:
         before = out.message
         solved = attempt(d)
-        out.message = f"{before}; reflection {k}: {out.message}"
+        out.message = f"{before}; {label}: {out.message}"
         if solved is not None:
-            return solved, f"{what} from the start's reflection {k} of the primer"
+            return solved, f"{what} from {says}"
     return None, ""
 
 
@@ -419,7 +431,8 @@ def run_auto(case: Case, registry: Registry | None = None, observer=None, should
     method = {"homotopy": "homotopy", "both": "homotopy", "multistart": "exact"}[spec.method]
     if not space.normalized:
         method = "exact"  # no coast arcs: nothing to smooth (the loader refuses homotopy there)
-    directions = space.draw(np.random.default_rng(spec.seed), spec.samples, multiplier=method == "homotopy")
+    directions = space.draw(np.random.default_rng(spec.seed), spec.samples, multiplier=method == "homotopy",
+                            orbit_rate=spec.draw == "orbit-rate")
     tasks = [StartTask(case, i + 1, d, method, os.getpid()) for i, d in enumerate(directions)]
 
     def note(out: StartOutcome):

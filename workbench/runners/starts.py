@@ -7,10 +7,11 @@ multiple of an extremal's adjoint vector flies the same trajectory (the adjoint 
 sign). NBODY fixes the factor by holding one costate (lambda_m, or lambda_1 without coast
 arcs), which leaves the user to guess a value of the right size and sign. Here:
 
-* the starts are drawn uniformly on the unit sphere of the direct costates (Lambda,
-  Lambda_r, lambda_m) in the case's canonical units (:mod:`workbench.engine.canonical`:
-  M/V, M/L and 1), so every direction is equally likely and each component has the size
-  the solutions have;
+* the starts are drawn on the unit sphere of the direct costates (Lambda, Lambda_r,
+  lambda_m) in the case's canonical units (:mod:`workbench.engine.canonical`: M/V, M/L and
+  1), where each component has the size the solutions have, with the primer's rate at
+  departure tied to the orbit's (:meth:`CostateStarts.draw`): Lambda, Lambda_r and lambda_m
+  point every way, and |Lambda_r| = n |Lambda|;
 * with coast arcs all the direct costates are unknowns and the factor is fixed by one more
   end condition, ``costate_norm`` = 1: the *normalized problem*
   (:meth:`CostateStarts.normalized_case`), whose solution flies the case's own trajectory.
@@ -46,6 +47,9 @@ GAUGE_MATCH = MatchSpec("costate_norm", 1.0, 1.0)
 #: the smoothed problems' cost multiplier nu0 and their condition lambda_m(t_f) = nu0
 MULTIPLIER = "smoothing.multiplier"
 EXCESS_MATCH = MatchSpec("smoothing.mass_costate_excess", 0.0, 1.0)
+#: the band of the primer's rate at departure the starts are drawn in (``level1.start.draw``
+#: orbit-rate): |Lambda_r| / |Lambda| log-uniform within a factor of 3 of the orbit's rate
+ORBIT_RATE_BAND = (1.0 / 3.0, 3.0)
 ALTERNATIVE_DEFAULTS = {"psi0": 0.0, "psi_dot0": 0.0, "kappa0": 0.0, "kappa_dot0": 0.0, "lambda0": 1.0}
 
 
@@ -96,11 +100,39 @@ class CostateStarts:
         return self.coast
 
     # -- drawing ----------------------------------------------------------------------------
-    def draw(self, rng: np.random.Generator, n: int, multiplier: bool = False) -> np.ndarray:
-        """``n`` directions uniform on the unit sphere of the free direct costates (canonical
-        units): normalized Gaussian vectors; with ``multiplier`` the sphere of (costates, nu0)
-        with nu0 >= 0, the smoothed problems' cost multiplier last."""
-        v = rng.standard_normal((n, len(self.direct) + int(multiplier)))
+    def draw(self, rng: np.random.Generator, n: int, multiplier: bool = False,
+             orbit_rate: bool = True) -> np.ndarray:
+        """``n`` unit directions of the free direct costates (canonical units): Gaussian
+        vectors (every direction of Lambda, of Lambda_r and of the whole equally likely) with
+        the block of Lambda_r rescaled to |Lambda_r| = w |Lambda|, w log-uniform in
+        :data:`ORBIT_RATE_BAND` (1/3 to 3 times n = 1, the circular orbit rate at the
+        departure radius), then normalized; with ``multiplier`` the sphere of (costates,
+        nu0) with nu0 >= 0, the smoothed problems' cost multiplier last. ``orbit_rate``
+        False: uniform on the unit sphere (Gaussian vectors normalized).
+
+        Lambda_r is the primer's rate at departure (eq. (46): dLambda/dt = -Lambda_r), and
+        a primer in orbit turns at about the orbit's rate (Lawden's primer of near-circular
+        transfers rotates with the orbit): the solutions of the rendezvous and of Examples
+        1-3 have |Lambda_r| / |Lambda| = 1.4, 1.03, 0.49 and 0.85 in canonical units. On the
+        unit sphere that ratio is the ratio of two independent Gaussian norms, often far from
+        1: with one free component of Lambda_r against two of Lambda (the optimum travel
+        angle in 2-D), many starts have a primer that barely turns, and those are the starts
+        that failed. Example 3, seed 12, on the sphere: of the 30 starts with |Lambda_r| <
+        0.3 |Lambda|, 24 failed; of the other 70, one. A single rate (w = 1) served Examples
+        2 and 3 better still (96 and 100 of 100 converged), but then none of Example 2's 100
+        starts reached the manual's optimum, whose primer turns at half the orbit's rate;
+        the band reaches it from 2, and a start that fails from its own rate is tried at the
+        orbit's (:meth:`at_orbit_rate`; ``benchmarks/bench_starts.py``)."""
+        k = len(self.direct) + int(multiplier)
+        lv, lr = self._primer_blocks()
+        if not (orbit_rate and lv and lr):
+            v = rng.standard_normal((n, k))
+        else:
+            # start by start (a Gaussian vector, then its rate): the first m of n starts are
+            # the m starts of the same seed, whatever n is
+            v = np.empty((n, k))
+            for i in range(n):
+                v[i] = self._with_rate(rng.standard_normal(k), math.exp(rng.uniform(*np.log(ORBIT_RATE_BAND))))
         v /= np.linalg.norm(v, axis=1)[:, None]
         if multiplier:
             v[:, -1] = np.abs(v[:, -1])
@@ -133,6 +165,39 @@ class CostateStarts:
         1.7 times its mass at full thrust) is moved this way until it flies."""
         v = np.array(direction, dtype=float)
         v[self.direct.index("costate.lambda_m")] += 2.0 ** k - 1.0
+        return v / np.linalg.norm(v)
+
+    def _primer_blocks(self) -> tuple[list[int], list[int]]:
+        """The indices of the free Lambda and Lambda_r in a direction."""
+        return ([i for i, name in enumerate(self.direct) if name.startswith("costate.lambda_v.")],
+                [i for i, name in enumerate(self.direct) if name.startswith("costate.lambda_r.")])
+
+    def _with_rate(self, direction, rate: float) -> np.ndarray:
+        """``direction`` with its Lambda_r rescaled to |Lambda_r| = rate |Lambda| (not normalized)."""
+        lv, lr = self._primer_blocks()
+        v = np.array(direction, dtype=float)
+        size_v, size_r = np.linalg.norm(v[lv]), np.linalg.norm(v[lr])
+        if lv and lr and size_r > 0.0:
+            v[lr] *= rate * size_v / size_r
+        return v
+
+    def primer_rate(self, direction) -> float:
+        """|Lambda_r| / |Lambda| of a direction (canonical units: in orbit rates at departure)."""
+        lv, lr = self._primer_blocks()
+        v = np.asarray(direction, dtype=float)
+        size_v = float(np.linalg.norm(v[lv]))
+        return float(np.linalg.norm(v[lr])) / size_v if size_v > 0.0 else math.inf
+
+    def at_orbit_rate(self, direction) -> np.ndarray | None:
+        """The start with its primer turning at the orbit's rate (|Lambda_r| = |Lambda|, the
+        rest kept, normalized again), or None when it turns within 10 % of that already or
+        cannot be rescaled. :func:`.multistart.solve_start`'s last resort: a start far from
+        the orbit's rate that fails in every try (Example 3's starts below half the orbit's
+        rate stall at local minima)."""
+        rate = self.primer_rate(direction)
+        if not (math.isfinite(rate) and rate > 0.0) or abs(math.log(rate)) < math.log(1.1):
+            return None
+        v = self._with_rate(direction, 1.0)
         return v / np.linalg.norm(v)
 
     def reflections(self, direction) -> list[np.ndarray]:
