@@ -69,9 +69,9 @@ level1:
     use: nbody-hybrid                    # the case's own problem, from the best start: NBODY's iterator
   start:
     method: homotopy                     # starts through the homotopy in turn until one converges:
-    samples: 30                          # 75 in 100 do here (benchmarks/bench_starts.py; 39 without the
-    seed: 12                             # primer's reflections, 3 without the thrust continuation); with
-                                         # this seed the 1st (the 22nd without the continuation),
+    samples: 30                          # 99 in 100 do here (benchmarks/bench_starts.py; uniform on the
+    seed: 12                             # sphere 75, 39 without the primer's reflections, 3 without the
+                                         # thrust continuation); with this seed the 1st,
     thrust_start: 2                      # and the case's own problem then finds the vehicle. The last try
                                          # from twice the thrust: a weak engine's smoothed problem at
                                          # epsilon = 1 reaches Jupiter from few directions
