@@ -257,6 +257,8 @@ def test_directions_tie_the_primer_rate_to_the_orbit():
     for block in (lv, lr, d[:, :-1]):
         unit = block / np.linalg.norm(block, axis=1)[:, None]
         assert np.all(np.abs(unit.mean(axis=0)) < 0.05)
+    # drawn start by start: the first 20 of 4000 are the 20 starts of the same seed
+    assert np.array_equal(space.draw(np.random.default_rng(0), 20, multiplier=True), d[:20])
 
 
 def test_the_starts_run_on_a_dask_cluster(rendezvous):
@@ -412,23 +414,19 @@ def test_without_coast_arcs_a_start_tries_its_primer_reflections():
 
 def test_a_homotopy_start_tries_its_primer_reflections():
     """Example 3, seed 12's second direction: all four homotopy formulations stall from the
-    primer as drawn; its first reflection (-Lambda, -Lambda_r) converges, to the same optimum
-    of the starts' problem (the vehicle at the case's guesses) as the first direction reaches
-    without a reflection, within 2e-5 in payload ratio (0.02 kg of the 1000 kg vehicle)."""
+    primer as drawn (solve_start tries a reflection only then); its first reflection
+    (-Lambda, -Lambda_r) converges, to the same optimum of the starts' problem (the vehicle
+    at the case's guesses) as the first direction reaches without a reflection, within 2e-5
+    in payload ratio (0.02 kg of the 1000 kg vehicle)."""
     from workbench.engine.flight import FlightModel
     from workbench.registry import default_registry
-    from workbench.runners.multistart import StartOutcome, StartTask, _homotopy, solve_start
+    from workbench.runners.multistart import StartTask, solve_start
     from workbench.runners.starts import CostateStarts
 
     case = load_case(EXAMPLE3_AUTO)
     registry = default_registry()
     space = CostateStarts(case, FlightModel(case, registry))
     first, second = space.draw(np.random.default_rng(12), 2, multiplier=True)
-
-    runner_of = _runners(case, space, registry)
-
-    drawn = StartOutcome(2, "not-converged", "", "homotopy")
-    assert _homotopy(space, space.spec, runner_of, second, drawn) is None
     out = solve_start(StartTask(case, 2, second, "homotopy"), registry)
     assert out.converged and "reflection 1 of the primer" in out.message, out.message
     ref = solve_start(StartTask(case, 1, first, "homotopy"), registry)
