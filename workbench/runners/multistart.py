@@ -200,7 +200,7 @@ def _reflected(space: CostateStarts, direction, out: StartOutcome, what: str, at
     which try gave it) or (None, "")."""
     tries = [(d, f"reflection {k}", f"the start's reflection {k} of the primer")
              for k, d in enumerate(space.reflections(direction), 1)]
-    rated = space.at_orbit_rate(direction) if space.spec.draw == "orbit-rate" else None
+    rated = space.at_orbit_rate(direction) if space.orbit_rate else None
     if rated is not None:
         tries.append((rated, "at the orbit's rate", "the start at the orbit's rate"))
         tries += [(d, f"at the orbit's rate, reflection {k}", f"the start at the orbit's rate, reflection {k} "
@@ -431,8 +431,7 @@ def run_auto(case: Case, registry: Registry | None = None, observer=None, should
     method = {"homotopy": "homotopy", "both": "homotopy", "multistart": "exact"}[spec.method]
     if not space.normalized:
         method = "exact"  # no coast arcs: nothing to smooth (the loader refuses homotopy there)
-    directions = space.draw(np.random.default_rng(spec.seed), spec.samples, multiplier=method == "homotopy",
-                            orbit_rate=spec.draw == "orbit-rate")
+    directions = space.draw(np.random.default_rng(spec.seed), spec.samples, multiplier=method == "homotopy")
     tasks = [StartTask(case, i + 1, d, method, os.getpid()) for i, d in enumerate(directions)]
 
     def note(out: StartOutcome):

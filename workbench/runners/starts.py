@@ -11,7 +11,7 @@ arcs), which leaves the user to guess a value of the right size and sign. Here:
   lambda_m) in the case's canonical units (:mod:`workbench.engine.canonical`: M/V, M/L and
   1), where each component has the size the solutions have, with the primer's rate at
   departure tied to the orbit's (:meth:`CostateStarts.draw`): Lambda, Lambda_r and lambda_m
-  point every way, and |Lambda_r| = n |Lambda|;
+  point every way, and |Lambda_r| = w |Lambda| with w from 1/3 to 3 orbit rates;
 * with coast arcs all the direct costates are unknowns and the factor is fixed by one more
   end condition, ``costate_norm`` = 1: the *normalized problem*
   (:meth:`CostateStarts.normalized_case`), whose solution flies the case's own trajectory.
@@ -100,15 +100,22 @@ class CostateStarts:
         return self.coast
 
     # -- drawing ----------------------------------------------------------------------------
+    @property
+    def orbit_rate(self) -> bool:
+        """``level1.start.draw: orbit-rate``: the starts drawn around the orbit's rate, and a
+        start that fails in every try tried at it (:meth:`draw`, :meth:`at_orbit_rate`)."""
+        return self.spec.draw == "orbit-rate"
+
     def draw(self, rng: np.random.Generator, n: int, multiplier: bool = False,
-             orbit_rate: bool = True) -> np.ndarray:
+             orbit_rate: bool | None = None) -> np.ndarray:
         """``n`` unit directions of the free direct costates (canonical units): Gaussian
         vectors (every direction of Lambda, of Lambda_r and of the whole equally likely) with
         the block of Lambda_r rescaled to |Lambda_r| = w |Lambda|, w log-uniform in
         :data:`ORBIT_RATE_BAND` (1/3 to 3 times n = 1, the circular orbit rate at the
         departure radius), then normalized; with ``multiplier`` the sphere of (costates,
         nu0) with nu0 >= 0, the smoothed problems' cost multiplier last. ``orbit_rate``
-        False: uniform on the unit sphere (Gaussian vectors normalized).
+        (default: the case's ``draw``, :attr:`orbit_rate`) False: uniform on the unit sphere
+        (Gaussian vectors normalized).
 
         Lambda_r is the primer's rate at departure (eq. (46): dLambda/dt = -Lambda_r), and
         a primer in orbit turns at about the orbit's rate (Lawden's primer of near-circular
@@ -125,7 +132,7 @@ class CostateStarts:
         orbit's (:meth:`at_orbit_rate`; ``benchmarks/bench_starts.py``)."""
         k = len(self.direct) + int(multiplier)
         lv, lr = self._primer_blocks()
-        if not (orbit_rate and lv and lr):
+        if not ((self.orbit_rate if orbit_rate is None else orbit_rate) and lv and lr):
             v = rng.standard_normal((n, k))
         else:
             # start by start (a Gaussian vector, then its rate): the first m of n starts are
